@@ -214,7 +214,9 @@ max_lateral_accel_mps2 = 1.5
     #[test]
     fn unknown_key_is_named() {
         let text = CAR.replace("wheelbase_m = 2.6", "wheelbase_m = 2.6\nwheel_base = 2.6");
-        let e = Robot::from_toml_str(&text, "car.toml").unwrap_err().to_string();
+        let e = Robot::from_toml_str(&text, "car.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("car.toml: "), "{e}");
         assert!(e.contains("wheel_base"), "{e}");
     }
@@ -222,14 +224,18 @@ max_lateral_accel_mps2 = 1.5
     #[test]
     fn wrong_type_names_key_and_line() {
         let text = CAR.replace("wheelbase_m = 2.6", "wheelbase_m = \"long\"");
-        let e = Robot::from_toml_str(&text, "car.toml").unwrap_err().to_string();
+        let e = Robot::from_toml_str(&text, "car.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("wheelbase_m") && e.contains("line 6"), "{e}");
     }
 
     #[test]
     fn nan_value_is_named() {
         let text = CAR.replace("max_speed_mps = 3.0", "max_speed_mps = nan");
-        let e = Robot::from_toml_str(&text, "car.toml").unwrap_err().to_string();
+        let e = Robot::from_toml_str(&text, "car.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("car.max_speed_mps") && e.contains("NaN"), "{e}");
     }
 }

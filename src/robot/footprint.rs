@@ -176,8 +176,20 @@ impl Footprint {
         match self {
             Footprint::Circle { radius_m: r } => [-r, -r, *r, *r],
             Footprint::Polygon { vertices_m } => vertices_m.iter().fold(
-                [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY],
-                |b, p| [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])],
+                [
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ],
+                |b, p| {
+                    [
+                        b[0].min(p[0]),
+                        b[1].min(p[1]),
+                        b[2].max(p[0]),
+                        b[3].max(p[1]),
+                    ]
+                },
             ),
         }
     }
@@ -193,9 +205,7 @@ fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 fn signed_area(v: &[[f64; 2]]) -> f64 {
     let n = v.len();
-    0.5 * (0..n)
-        .map(|i| cross(v[i], v[(i + 1) % n]))
-        .sum::<f64>()
+    0.5 * (0..n).map(|i| cross(v[i], v[(i + 1) % n])).sum::<f64>()
 }
 
 /// Distance from point `p` to segment `ab`.
@@ -217,7 +227,10 @@ fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 }
 
 fn on_segment(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
-    p[0] >= a[0].min(b[0]) && p[0] <= a[0].max(b[0]) && p[1] >= a[1].min(b[1]) && p[1] <= a[1].max(b[1])
+    p[0] >= a[0].min(b[0])
+        && p[0] <= a[0].max(b[0])
+        && p[1] >= a[1].min(b[1])
+        && p[1] <= a[1].max(b[1])
 }
 
 fn segments_intersect(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
@@ -270,7 +283,8 @@ mod tests {
 
     #[test]
     fn bowtie_is_rejected() {
-        let e = Footprint::polygon(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).unwrap_err();
+        let e =
+            Footprint::polygon(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).unwrap_err();
         assert!(e.to_string().contains("intersects itself"), "{e}");
     }
 

@@ -298,7 +298,10 @@ pub fn command_exceedances(
                     "speed_exceeded",
                     v,
                     -max,
-                    format!("reverse speed {} m/s exceeds max_reverse_speed_mps {max} m/s", -v),
+                    format!(
+                        "reverse speed {} m/s exceeds max_reverse_speed_mps {max} m/s",
+                        -v
+                    ),
                 );
             }
             if let Some(max) = l.max_yaw_rate_radps.filter(|&m| omega.abs() > m) {
