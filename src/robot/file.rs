@@ -60,11 +60,24 @@ pub(crate) fn toml_error_sentence(text: &str, err: &toml::de::Error) -> String {
                 .split_once('=')
                 .map(|(k, _)| k.trim())
                 .filter(|k| !k.is_empty() && !k.starts_with('#') && !k.starts_with('['));
+            let section = text
+                .lines()
+                .take(line_no)
+                .filter_map(|l| {
+                    let t = l.trim();
+                    t.starts_with('[')
+                        .then(|| t.trim_matches(|c| c == '[' || c == ']').trim())
+                })
+                .last();
+            let place = match section {
+                Some(sec) => format!("line {line_no}, section [{sec}]"),
+                None => format!("line {line_no}"),
+            };
             match key {
                 Some(k) if !message.contains(&format!("`{k}`")) => {
-                    format!("line {line_no}, key `{k}`: {message}")
+                    format!("{place}, key `{k}`: {message}")
                 }
-                _ => format!("line {line_no}: {message}"),
+                _ => format!("{place}: {message}"),
             }
         }
         None => message,
@@ -75,6 +88,25 @@ impl Robot {
     /// Parses and validates a robot description. `origin` names the source (a file path)
     /// in error messages.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Robot, RobotError> {
+        // A section of the other platform is reported as such, before its fields are read.
+        if let Ok(table) = text.parse::<toml::Table>() {
+            let model = table.get("model").and_then(|m| m.as_str());
+            let wrong = match model {
+                Some("car") => Some(("diff_drive", "car")),
+                Some("diff-drive") => Some(("car", "diff-drive")),
+                _ => None,
+            };
+            if let Some((section, model)) = wrong.filter(|(s, _)| table.contains_key(*s)) {
+                return Err(RobotError::invalid(
+                    section,
+                    "(section present)",
+                    &format!(
+                        "a [{section}] section does not belong in a model = \"{model}\" robot"
+                    ),
+                )
+                .in_file(origin));
+            }
+        }
         let raw: RawRobot = toml::from_str(text).map_err(|e| RobotError::Parse {
             file: origin.to_string(),
             message: toml_error_sentence(text, &e),
