@@ -251,3 +251,39 @@ fn usage_errors_exit_2() {
     let out = kinoplan(&["--help"], None);
     assert_eq!(code(&out), 0);
 }
+
+#[test]
+fn readme_main_command_closes_the_square() {
+    let out = kinoplan(
+        &[
+            "rollout",
+            "--robot",
+            "maps/robots/turtlebot3-burger.toml",
+            "--commands",
+            "examples/data/burger-square.csv",
+            "--dt-s",
+            "1",
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = stdout(&out);
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let end = rows.last().unwrap();
+    assert!(
+        end[1].hypot(end[2]) < 1e-9,
+        "ends at ({}, {})",
+        end[1],
+        end[2]
+    );
+    assert!(end[3].abs() < 1e-9);
+    // It went around: the far corner (1, 1) was visited.
+    assert!(
+        rows.iter()
+            .any(|r| (r[1] - 1.0).abs() < 1e-9 && (r[2] - 1.0).abs() < 1e-9)
+    );
+}
