@@ -5,6 +5,7 @@
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
 //! - [`robot`]: platform models (differential drive, car-like bicycle), footprints, limits,
 //!   robot files, and exact kinematics ([`robot::kinematics`]).
+//! - [`search`]: generic deterministic A* with budgets, analytic finishing edges and stats.
 //!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,
@@ -13,6 +14,7 @@
 
 pub mod geom;
 pub mod robot;
+pub mod search;
 
 pub use geom::Pose2;
 pub use robot::{Car, DiffDrive, Footprint, Platform, Robot};
