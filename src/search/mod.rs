@@ -23,7 +23,9 @@ use serde::Serialize;
 
 /// The caller's side of a search.
 pub trait SearchProblem {
-    /// A discrete search state (for a lattice: cell and heading bin).
+    /// A search state. `Eq` and `Hash` define which states are the same node (for a lattice:
+    /// cell and heading bin); a state may carry more data (a continuous pose), and a cheaper
+    /// arrival at the same node replaces the stored state.
     type State: Clone + Eq + Hash;
     /// What an edge carries (for a lattice: the motion primitive and its end pose).
     type Edge: Clone;
@@ -266,6 +268,9 @@ pub fn astar<P: SearchProblem>(
                     if node.closed || g_next >= node.g {
                         continue;
                     }
+                    // Hybrid A*: the state may carry continuous data beside its key (a
+                    // pose); the cheaper arrival replaces it.
+                    node.state = next;
                     node.g = g_next;
                     node.parent = Some(entry.node);
                     node.edge = Some(edge);
