@@ -125,6 +125,23 @@ impl Footprint {
         }
     }
 
+    /// The radius of the largest disk about the reference point that lies inside the
+    /// footprint, metres (zero when the reference point is outside it). Any pose whose
+    /// reference point is closer than this to an obstacle collides.
+    pub fn inscribed_radius_m(&self) -> f64 {
+        match self {
+            Footprint::Circle { radius_m } => *radius_m,
+            Footprint::Polygon { vertices_m: v } => {
+                if !self.contains_point([0.0, 0.0]) {
+                    return 0.0;
+                }
+                (0..v.len())
+                    .map(|i| point_segment_distance([0.0, 0.0], v[i], v[(i + 1) % v.len()]))
+                    .fold(f64::INFINITY, f64::min)
+            }
+        }
+    }
+
     /// True when the polygon is convex (a circle is convex).
     pub fn is_convex(&self) -> bool {
         match self {
@@ -303,6 +320,11 @@ mod tests {
         assert!(f.contains_point([0.5, 1.5]));
         assert!(!f.contains_point([1.5, 1.5]));
         assert!((f.max_radius_m() - 5f64.sqrt()).abs() < 1e-12);
+        assert_eq!(f.inscribed_radius_m(), 0.0); // the origin is a vertex
+        let car = Footprint::rectangle(0.9, 3.6, 0.85, 0.85).unwrap();
+        assert!((car.inscribed_radius_m() - 0.85).abs() < 1e-12);
+        let behind = Footprint::rectangle(-1.0, 3.0, 1.0, 1.0).unwrap();
+        assert_eq!(behind.inscribed_radius_m(), 0.0);
     }
 
     #[test]

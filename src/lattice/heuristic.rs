@@ -1,0 +1,198 @@
+//! The obstacle-aware 2D heuristic: Dijkstra from the goal over a coarse grid of cells that a
+//! reference point can occupy, computed once per goal.
+//!
+//! A cell is blocked only when no pose with its reference point in the cell can be free: the
+//! clearance at the cell centre plus half the cell diagonal is below the footprint's inscribed
+//! radius (clearance is 1-Lipschitz). Blocking is therefore sound: every free pose lies in an
+//! open cell, and two poses joined by a free motion lie in 8-connected open cells, so an
+//! unreachable cell proves that no path exists from it.
+//!
+//! The 8-connected distance `D` overestimates Euclidean lengths by at most
+//! `1 / cos(pi/8) = 1.0824`; the bound used is `D / 1.0824 - 2 cell`, which is a lower bound on the
+//! length of any path of the reference point up to how a path crosses cell corners.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use rayon::prelude::*;
+
+/// Octile-to-Euclidean worst-case ratio, `1 / cos(pi / 8)`.
+const OCTILE_RATIO: f64 = 1.082_392_200_292_394;
+
+/// A distance-to-goal table over a coarse grid.
+#[derive(Debug, Clone)]
+pub struct ObstacleHeuristic {
+    origin_m: [f64; 2],
+    cell_m: f64,
+    width: usize,
+    height: usize,
+    dist_m: Vec<f32>,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+struct Entry(f32, u32);
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.0.total_cmp(&self.0).then_with(|| other.1.cmp(&self.1))
+    }
+}
+
+impl ObstacleHeuristic {
+    /// Builds the table over `bounds_m = [min_x, min_y, max_x, max_y]` with cells of `cell_m`,
+    /// from `goal_m`. `clearance_m(p)` is the distance from point `p` to the nearest obstacle
+    /// (evaluated in parallel, so it must be `Sync`); `inscribed_m` the footprint's inscribed
+    /// radius about the reference point (0 when unknown: then only occupied centres block).
+    pub fn build(
+        bounds_m: [f64; 4],
+        cell_m: f64,
+        goal_m: [f64; 2],
+        inscribed_m: f64,
+        clearance_m: impl Fn([f64; 2]) -> f64 + Sync,
+    ) -> Self {
+        let width = (((bounds_m[2] - bounds_m[0]) / cell_m).ceil() as usize).max(1);
+        let height = (((bounds_m[3] - bounds_m[1]) / cell_m).ceil() as usize).max(1);
+        let origin_m = [bounds_m[0], bounds_m[1]];
+        let half_diag = 0.5 * cell_m * std::f64::consts::SQRT_2;
+        let open: Vec<bool> = (0..width * height)
+            .into_par_iter()
+            .map(|k| {
+                let c = [
+                    origin_m[0] + ((k % width) as f64 + 0.5) * cell_m,
+                    origin_m[1] + ((k / width) as f64 + 0.5) * cell_m,
+                ];
+                let d = clearance_m(c);
+                d > 0.0 && d + half_diag >= inscribed_m
+            })
+            .collect();
+        let mut dist_m = vec![f32::INFINITY; width * height];
+        let mut table = Self {
+            origin_m,
+            cell_m,
+            width,
+            height,
+            dist_m: Vec::new(),
+        };
+        if let Some(g) = table.index_of(goal_m) {
+            let mut heap = BinaryHeap::new();
+            dist_m[g] = 0.0;
+            heap.push(Entry(0.0, g as u32));
+            let diag = (cell_m * std::f64::consts::SQRT_2) as f32;
+            let straight = cell_m as f32;
+            while let Some(Entry(d, k)) = heap.pop() {
+                let k = k as usize;
+                if d > dist_m[k] {
+                    continue;
+                }
+                let (cx, cy) = ((k % width) as i64, (k / width) as i64);
+                for (dx, dy) in [
+                    (1, 0),
+                    (-1, 0),
+                    (0, 1),
+                    (0, -1),
+                    (1, 1),
+                    (1, -1),
+                    (-1, 1),
+                    (-1, -1),
+                ] {
+                    let (nx, ny) = (cx + dx, cy + dy);
+                    if nx < 0 || ny < 0 || nx >= width as i64 || ny >= height as i64 {
+                        continue;
+                    }
+                    let n = ny as usize * width + nx as usize;
+                    if !open[n] {
+                        continue;
+                    }
+                    let nd = d + if dx != 0 && dy != 0 { diag } else { straight };
+                    if nd < dist_m[n] {
+                        dist_m[n] = nd;
+                        heap.push(Entry(nd, n as u32));
+                    }
+                }
+            }
+        }
+        table.dist_m = dist_m;
+        table
+    }
+
+    fn index_of(&self, p: [f64; 2]) -> Option<usize> {
+        let cx = ((p[0] - self.origin_m[0]) / self.cell_m).floor();
+        let cy = ((p[1] - self.origin_m[1]) / self.cell_m).floor();
+        (cx >= 0.0 && cy >= 0.0 && (cx as usize) < self.width && (cy as usize) < self.height)
+            .then(|| cy as usize * self.width + cx as usize)
+    }
+
+    /// A lower bound on the remaining path length from `p`, metres; infinite when `p`'s cell
+    /// cannot reach the goal (or lies outside the table).
+    pub fn lower_bound_m(&self, p: [f64; 2]) -> f64 {
+        match self.index_of(p) {
+            Some(k) => {
+                let d = self.dist_m[k] as f64;
+                if d.is_finite() {
+                    (d / OCTILE_RATIO - 2.0 * self.cell_m).max(0.0)
+                } else {
+                    f64::INFINITY
+                }
+            }
+            None => f64::INFINITY,
+        }
+    }
+
+    /// True when `p`'s cell is connected to the goal.
+    pub fn is_reachable(&self, p: [f64; 2]) -> bool {
+        self.lower_bound_m(p).is_finite()
+    }
+
+    /// The cell size, metres.
+    pub fn cell_m(&self) -> f64 {
+        self.cell_m
+    }
+
+    /// The number of cells.
+    pub fn cell_count(&self) -> usize {
+        self.width * self.height
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 10 m x 10 m room with a wall at x in [4.9, 5.1] from y = 0 to y = 8.
+    fn wall_clearance(p: [f64; 2]) -> f64 {
+        let dx = (p[0] - 5.0).abs() - 0.1;
+        let dy = p[1] - 8.0;
+        let to_wall = if dy <= 0.0 {
+            dx.max(0.0)
+        } else {
+            dx.max(0.0).hypot(dy)
+        };
+        if dx < 0.0 && dy < 0.0 { 0.0 } else { to_wall }
+    }
+
+    #[test]
+    fn detours_around_a_wall_and_stays_below_the_true_length() {
+        let h = ObstacleHeuristic::build([0.0, 0.0, 10.0, 10.0], 0.25, [8.0, 1.0], 0.3, wall_clearance);
+        let from = [2.0, 1.0];
+        let lb = h.lower_bound_m(from);
+        // True shortest path for a point with clearance 0.3: over the wall end at (5, 8.4).
+        let true_len = (3.0f64).hypot(7.4) * 2.0;
+        assert!(lb <= true_len, "{lb} > {true_len}");
+        assert!(lb > 6.0 * 1.5, "the wall must lengthen the bound: {lb}");
+        assert!(h.lower_bound_m([8.0, 1.0]) == 0.0);
+        assert!(h.lower_bound_m([20.0, 1.0]).is_infinite());
+    }
+
+    #[test]
+    fn a_closed_wall_makes_the_far_side_unreachable() {
+        let clearance = |p: [f64; 2]| ((p[0] - 5.0).abs() - 0.1).max(0.0);
+        let h = ObstacleHeuristic::build([0.0, 0.0, 10.0, 10.0], 0.25, [8.0, 1.0], 0.3, clearance);
+        assert!(!h.is_reachable([2.0, 1.0]));
+        assert!(h.is_reachable([7.0, 9.0]));
+    }
+}
