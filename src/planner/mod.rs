@@ -1,0 +1,687 @@
+//! The planning facade: a robot, a world and a configuration in; a drivable path, or the
+//! exact reason there is none, out.
+//!
+//! Entry points: [`Planner`], [`PlannerConfig`], [`Plan`], [`PlanError`], [`Budget`].
+//!
+//! A [`Planner`] is built once per robot and world (it builds the collision checker and its
+//! distance field) and answers many queries; the obstacle-aware heuristic table is cached per
+//! goal cell, so replanning to the same goal on the same map reuses it. The search is
+//! [`crate::search::astar`] over [`crate::lattice`]; see there for primitives and costs.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use crate::collision::{CollisionChecker, CollisionOptions, HitCause, PoseVerdict, Primitive};
+use crate::geom::Pose2;
+use crate::lattice::{
+    CostModel, GoalTolerance, LatticeProblem, LatticeSpec, MotionValidator,
+    ObstacleHeuristic, sample_motions,
+};
+use crate::map::World;
+use crate::path::Path;
+use crate::robot::{Platform, Robot};
+use crate::search::{SearchOptions, SearchStatus, astar};
+
+/// Planner settings. Every field has a documented default; a scenario's `[planner]` table
+/// overrides them by name (unknown names are errors).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerConfig {
+    /// Cell size of the search lattice, metres; `None` = automatic: for a car
+    /// `clamp(R_min / 8, 0.1, 0.5)`, for a differential drive `clamp(inscribed radius, 0.05,
+    /// 0.25)`, never finer than the map.
+    pub lattice_cell_m: Option<f64>,
+    /// Heading bins of the car lattice. Default 72 (5 degrees).
+    pub heading_bins: u32,
+    /// Multiplier on reverse length (>= 1). Default 1.5.
+    pub reverse_penalty: f64,
+    /// Multiplier on arc length (>= 1). Default 1.05.
+    pub turn_penalty: f64,
+    /// Cost of each gear change, metres. Default 2.0.
+    pub gear_change_penalty_m: f64,
+    /// Weight of the time cost of in-place rotations (>= 0). A rotation of `a` radians costs
+    /// `weight * a / max_yaw_rate * max_speed` metres. Default 1.0.
+    pub rotation_penalty: f64,
+    /// Maximum number of gear changes; `None` = unlimited.
+    pub max_gear_changes: Option<u32>,
+    /// Expansion budget. Default 200,000.
+    pub max_expansions: usize,
+    /// Wall-time budget of the search, milliseconds. Default 10,000.
+    pub time_budget_ms: f64,
+    /// Try analytic expansions (a Dubins / Reeds-Shepp or rotate-straight-rotate shot to the
+    /// exact goal). Default true.
+    pub analytic_expansion: bool,
+    /// Return the first collision-free analytic shot instead of waiting until no open node
+    /// could beat it. Default true (as hybrid A* does); false gives shorter paths in clutter
+    /// at the price of more expansions.
+    pub accept_first_solution: bool,
+    /// Spacing of the output path samples, metres; `None` = half a map cell (at most 0.05).
+    pub sample_step_m: Option<f64>,
+    /// Seed recorded with the plan. The search itself uses no randomness.
+    pub seed: u64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self {
+            lattice_cell_m: None,
+            heading_bins: 72,
+            reverse_penalty: 1.5,
+            turn_penalty: 1.05,
+            gear_change_penalty_m: 2.0,
+            rotation_penalty: 1.0,
+            max_gear_changes: None,
+            max_expansions: 200_000,
+            time_budget_ms: 10_000.0,
+            analytic_expansion: true,
+            accept_first_solution: true,
+            sample_step_m: None,
+            seed: 0,
+        }
+    }
+}
+
+impl PlannerConfig {
+    /// Checks every setting; the error names the field and value.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let bad = |field: &'static str, value: String, reason: &'static str| {
+            Err(PlanError::InvalidConfig {
+                field,
+                value,
+                reason,
+            })
+        };
+        if let Some(c) = self.lattice_cell_m {
+            if !(c.is_finite() && c > 0.0) {
+                return bad("lattice_cell_m", c.to_string(), "must be a positive number of metres");
+            }
+        }
+        if !(4..=720).contains(&self.heading_bins) {
+            return bad("heading_bins", self.heading_bins.to_string(), "must be between 4 and 720");
+        }
+        for (field, v) in [
+            ("reverse_penalty", self.reverse_penalty),
+            ("turn_penalty", self.turn_penalty),
+        ] {
+            if !(v.is_finite() && v >= 1.0) {
+                return bad(field, v.to_string(), "must be a finite number >= 1");
+            }
+        }
+        for (field, v) in [
+            ("gear_change_penalty_m", self.gear_change_penalty_m),
+            ("rotation_penalty", self.rotation_penalty),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(field, v.to_string(), "must be a finite number >= 0");
+            }
+        }
+        if self.max_expansions == 0 {
+            return bad("max_expansions", "0".into(), "must be at least 1");
+        }
+        if !(self.time_budget_ms.is_finite() && self.time_budget_ms > 0.0) {
+            return bad(
+                "time_budget_ms",
+                self.time_budget_ms.to_string(),
+                "must be a positive number of milliseconds",
+            );
+        }
+        if let Some(s) = self.sample_step_m {
+            if !(s.is_finite() && s > 0.0) {
+                return bad("sample_step_m", s.to_string(), "must be a positive number of metres");
+            }
+        }
+        Ok(())
+    }
+
+    /// Settings from a TOML table (a scenario's `[planner]`), over the defaults.
+    pub fn from_toml_table(table: &toml::Table) -> Result<Self, String> {
+        let config: PlannerConfig = toml::Value::Table(table.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| format!("[planner]: {}", e.message().trim()))?;
+        config.validate().map_err(|e| format!("[planner]: {e}"))?;
+        Ok(config)
+    }
+}
+
+/// Why a pose cannot start or end a plan.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "problem", rename_all = "snake_case")]
+pub enum PoseProblem {
+    /// A coordinate is NaN or infinite.
+    NotFinite,
+    /// The footprint sticks out of the map.
+    OutOfMap {
+        /// How far, metres, when known.
+        depth_m: Option<f64>,
+    },
+    /// The footprint overlaps an obstacle.
+    InCollision {
+        /// Which obstacle: `"map"` (occupied cells) or `"obstacle N"` (a polygon, 0-based).
+        obstacle: String,
+        /// Penetration depth, metres, when known.
+        depth_m: Option<f64>,
+    },
+    /// The footprint overlaps unknown space, which is not allowed.
+    UnknownSpace,
+}
+
+impl std::fmt::Display for PoseProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let depth = |d: &Option<f64>| d.map(|d| format!(" by {d:.3} m")).unwrap_or_default();
+        match self {
+            PoseProblem::NotFinite => f.write_str("is not a finite pose"),
+            PoseProblem::OutOfMap { depth_m } => {
+                write!(f, "puts the footprint outside the map{}", depth(depth_m))
+            }
+            PoseProblem::InCollision { obstacle, depth_m } => {
+                write!(f, "puts the footprint into {obstacle}{}", depth(depth_m))
+            }
+            PoseProblem::UnknownSpace => {
+                f.write_str("puts the footprint into unknown space (allow_unknown is off)")
+            }
+        }
+    }
+}
+
+/// The failures a navigation stack handles, one variant each.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// A planner setting is out of range.
+    #[error("planner setting `{field}` = {value}: {reason}")]
+    InvalidConfig {
+        /// The setting.
+        field: &'static str,
+        /// Its value.
+        value: String,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// The world cannot be used (the collision checker could not be built).
+    #[error("the world cannot be used for collision checking: {0}")]
+    InvalidWorld(String),
+    /// A bug: the planner produced something its own invariants reject.
+    #[error("internal error (a bug, please report it): {0}")]
+    Internal(String),
+    /// The start pose is invalid.
+    #[error("start pose ({:.3}, {:.3}, {:.4}) {problem}", pose.x, pose.y, pose.theta)]
+    StartInvalid {
+        /// The pose.
+        pose: Pose2,
+        /// What is wrong with it.
+        problem: PoseProblem,
+    },
+    /// The goal pose is invalid.
+    #[error("goal pose ({:.3}, {:.3}, {:.4}) {problem}", pose.x, pose.y, pose.theta)]
+    GoalInvalid {
+        /// The pose.
+        pose: Pose2,
+        /// What is wrong with it.
+        problem: PoseProblem,
+    },
+    /// No obstacle-free corridor joins start and goal, even for a robot that could move in any
+    /// direction: the goal is unreachable in any heading.
+    #[error("the goal is unreachable in any heading: no corridor wide enough for the footprint's inscribed disk joins start and goal")]
+    GoalUnreachable,
+    /// The search expanded every reachable lattice state without reaching the goal.
+    #[error("no path: all {expansions} reachable lattice states were expanded without reaching the goal{}", reverse_hint(.reverse_would_help))]
+    NoPath {
+        /// Expansions performed.
+        expansions: usize,
+        /// For a forward-only robot: whether a search that may reverse found a path.
+        reverse_would_help: Option<bool>,
+    },
+    /// The expansion or time budget ran out.
+    #[error("search budget exhausted: {budget} after {expansions} expansions{}", reverse_hint(.reverse_would_help))]
+    BudgetExhausted {
+        /// Which budget: `"max_expansions = N"` or `"time_budget_ms = T"`.
+        budget: String,
+        /// Expansions performed.
+        expansions: usize,
+        /// For a forward-only robot: whether a search that may reverse found a path.
+        reverse_would_help: Option<bool>,
+    },
+    /// The caller cancelled the search.
+    #[error("cancelled after {expansions} expansions")]
+    Cancelled {
+        /// Expansions performed.
+        expansions: usize,
+    },
+}
+
+fn reverse_hint(h: &Option<bool>) -> &'static str {
+    match h {
+        Some(true) => "; allowing reverse would have found a path",
+        Some(false) => "; allowing reverse would not have helped",
+        None => "",
+    }
+}
+
+impl PlanError {
+    /// The failure label of DESIGN §7.
+    pub fn label(&self) -> &'static str {
+        match self {
+            PlanError::InvalidConfig { .. } => "invalid_input",
+            PlanError::InvalidWorld(_) => "perception_error",
+            PlanError::Internal(_) => "evaluation_error",
+            PlanError::StartInvalid { .. } | PlanError::GoalInvalid { .. } => "state_error",
+            PlanError::GoalUnreachable
+            | PlanError::NoPath { .. }
+            | PlanError::BudgetExhausted { .. }
+            | PlanError::Cancelled { .. } => "planning_error",
+        }
+    }
+
+    /// A finer, stable kind: `start_in_collision`, `goal_out_of_map`, `no_path`, ...
+    pub fn kind(&self) -> String {
+        let pose_kind = |which: &str, p: &PoseProblem| {
+            let what = match p {
+                PoseProblem::NotFinite => "not_finite",
+                PoseProblem::OutOfMap { .. } => "out_of_map",
+                PoseProblem::InCollision { .. } => "in_collision",
+                PoseProblem::UnknownSpace => "in_unknown_space",
+            };
+            format!("{which}_{what}")
+        };
+        match self {
+            PlanError::InvalidConfig { .. } => "invalid_config".into(),
+            PlanError::InvalidWorld(_) => "invalid_world".into(),
+            PlanError::Internal(_) => "internal".into(),
+            PlanError::StartInvalid { problem, .. } => pose_kind("start", problem),
+            PlanError::GoalInvalid { problem, .. } => pose_kind("goal", problem),
+            PlanError::GoalUnreachable => "goal_unreachable".into(),
+            PlanError::NoPath { .. } => "no_path".into(),
+            PlanError::BudgetExhausted { .. } => "budget_exhausted".into(),
+            PlanError::Cancelled { .. } => "cancelled".into(),
+        }
+    }
+}
+
+/// External limits of one query: a deadline and a cancellation flag, both optional.
+#[derive(Debug, Clone, Default)]
+pub struct Budget {
+    /// Stop at this instant (in addition to the configured time budget).
+    pub deadline: Option<Instant>,
+    /// Set to true from another thread to cancel.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// Counters and timings of one query.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct PlanStats {
+    /// Lattice states expanded.
+    pub expansions: usize,
+    /// Successor edges generated.
+    pub generated: usize,
+    /// Swept motion checks asked by the search.
+    pub motion_checks: usize,
+    /// Analytic shots attempted.
+    pub analytic_shots: usize,
+    /// Cells of the 2D heuristic table.
+    pub heuristic_cells: usize,
+    /// Whether the heuristic table came from the cache.
+    pub heuristic_cached: bool,
+    /// Building the heuristic table, ms.
+    pub heuristic_ms: f64,
+    /// The search, ms.
+    pub search_ms: f64,
+}
+
+/// A plan: the path as motions and as samples, with its metrics and stats.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Start pose.
+    pub start: Pose2,
+    /// Goal pose.
+    pub goal: Pose2,
+    /// The motions, each with its start pose.
+    pub motions: Vec<(Pose2, Primitive)>,
+    /// The sampled path (DESIGN §6).
+    pub path: Path,
+    /// Total cost under the configured cost model.
+    pub cost: f64,
+    /// Counters and timings.
+    pub stats: PlanStats,
+    /// Lattice cell used, metres.
+    pub lattice_cell_m: f64,
+}
+
+struct CheckerValidator<'a>(&'a CollisionChecker);
+
+impl MotionValidator for CheckerValidator<'_> {
+    fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
+        self.0.check_motion(start, primitive).is_free()
+    }
+}
+
+/// A planner for one robot in one world.
+pub struct Planner {
+    robot: Robot,
+    world: World,
+    config: PlannerConfig,
+    checker: CollisionChecker,
+    heuristics: Mutex<HashMap<(i64, i64, u64), Arc<ObstacleHeuristic>>>,
+}
+
+impl Planner {
+    /// Builds the collision checker (distance field and exact shapes) once.
+    pub fn new(robot: Robot, world: World, config: PlannerConfig) -> Result<Self, PlanError> {
+        config.validate()?;
+        let checker = CollisionChecker::new(&world, &robot.footprint, CollisionOptions::default())
+            .map_err(|e| PlanError::InvalidWorld(e.to_string()))?;
+        Ok(Self {
+            robot,
+            world,
+            config,
+            checker,
+            heuristics: Mutex::new(HashMap::new()),
+        })
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &PlannerConfig {
+        &self.config
+    }
+
+    /// The collision checker (shared with the feasibility check).
+    pub fn checker(&self) -> &CollisionChecker {
+        &self.checker
+    }
+
+    /// The lattice cell size this planner uses, metres.
+    pub fn lattice_cell_m(&self) -> f64 {
+        let map_res = self.world.grid().map_or(0.0, |g| g.resolution_m());
+        let auto = match &self.robot.platform {
+            Platform::Car(c) => (c.min_turn_radius_m() / 8.0).clamp(0.1, 0.5),
+            Platform::DiffDrive(_) => self.robot.footprint.inscribed_radius_m().clamp(0.05, 0.25),
+        };
+        self.config.lattice_cell_m.unwrap_or(auto).max(map_res)
+    }
+
+    fn sample_step_m(&self) -> f64 {
+        self.config.sample_step_m.unwrap_or_else(|| {
+            let half_cell = self.world.grid().map_or(0.05, |g| 0.5 * g.resolution_m());
+            half_cell.min(0.05)
+        })
+    }
+
+    fn cost_model(&self) -> CostModel {
+        let rotation_m_per_rad = match &self.robot.platform {
+            Platform::DiffDrive(d) => {
+                self.config.rotation_penalty * d.max_speed_mps() / d.max_yaw_rate_radps()
+            }
+            Platform::Car(_) => 0.0,
+        };
+        CostModel {
+            reverse_factor: self.config.reverse_penalty,
+            turn_factor: self.config.turn_penalty,
+            gear_change_m: self.config.gear_change_penalty_m,
+            rotation_m_per_rad,
+        }
+    }
+
+    /// Why `pose` cannot start or end a plan, if it cannot.
+    pub fn pose_problem(&self, pose: &Pose2) -> Option<PoseProblem> {
+        if !pose.is_finite() {
+            return Some(PoseProblem::NotFinite);
+        }
+        match self.checker.check_pose(pose) {
+            PoseVerdict::Free => None,
+            PoseVerdict::Collision {
+                cause,
+                polygon_index,
+                depth_m,
+            } => Some(match cause {
+                HitCause::OutOfMap => PoseProblem::OutOfMap { depth_m },
+                HitCause::Unknown => PoseProblem::UnknownSpace,
+                HitCause::Obstacle => PoseProblem::InCollision {
+                    obstacle: polygon_index
+                        .map_or_else(|| "occupied map cells".to_string(), |i| format!("obstacle {i}")),
+                    depth_m,
+                },
+            }),
+        }
+    }
+
+    fn heuristic_for(&self, goal: &Pose2, cell_m: f64) -> (Arc<ObstacleHeuristic>, bool) {
+        let key = (
+            (goal.x / cell_m).floor() as i64,
+            (goal.y / cell_m).floor() as i64,
+            cell_m.to_bits(),
+        );
+        if let Some(h) = self.heuristics.lock().ok().and_then(|m| m.get(&key).cloned()) {
+            return (h, true);
+        }
+        let bounds = self.world.bounds_m();
+        let inscribed = self.robot.footprint.inscribed_radius_m();
+        // The distance field's lower bound is at most ~2.2 map cells below the true distance;
+        // adding that slack keeps the blocking sound (a blocked cell holds no free pose).
+        let slack = 2.25 * self.world.grid().map_or(0.05, |g| g.resolution_m());
+        let checker = &self.checker;
+        let table = Arc::new(ObstacleHeuristic::build(
+            bounds,
+            cell_m,
+            [goal.x, goal.y],
+            inscribed,
+            |p| checker.obstacle_distance_lower_bound_m(p) + slack,
+        ));
+        if let Ok(mut m) = self.heuristics.lock() {
+            m.insert(key, table.clone());
+        }
+        (table, false)
+    }
+
+    /// Plans from `start` to `goal` within `tolerance` and `budget`.
+    pub fn plan(
+        &self,
+        start: Pose2,
+        goal: Pose2,
+        tolerance: GoalTolerance,
+        budget: &Budget,
+    ) -> Result<Plan, PlanError> {
+        if !(tolerance.position_m.is_finite() && tolerance.position_m >= 0.0) {
+            return Err(PlanError::InvalidConfig {
+                field: "goal_tolerance.position_m",
+                value: tolerance.position_m.to_string(),
+                reason: "must be a finite number of metres >= 0",
+            });
+        }
+        if !(tolerance.heading_rad.is_finite() && tolerance.heading_rad >= 0.0) {
+            return Err(PlanError::InvalidConfig {
+                field: "goal_tolerance.heading_rad",
+                value: tolerance.heading_rad.to_string(),
+                reason: "must be a finite number of radians >= 0",
+            });
+        }
+        let start = start.normalized();
+        let goal = goal.normalized();
+        if let Some(problem) = self.pose_problem(&start) {
+            return Err(PlanError::StartInvalid { pose: start, problem });
+        }
+        if let Some(problem) = self.pose_problem(&goal) {
+            return Err(PlanError::GoalInvalid { pose: goal, problem });
+        }
+        let reverse = self.robot.platform.allows_reverse();
+        let result = self.search(start, goal, tolerance, budget, reverse);
+        match result {
+            Err(PlanError::NoPath { expansions, .. }) if !reverse => Err(PlanError::NoPath {
+                expansions,
+                reverse_would_help: Some(self.reverse_would_help(start, goal, tolerance, budget)),
+            }),
+            Err(PlanError::BudgetExhausted {
+                budget: b,
+                expansions,
+                ..
+            }) if !reverse => Err(PlanError::BudgetExhausted {
+                budget: b,
+                expansions,
+                reverse_would_help: Some(self.reverse_would_help(start, goal, tolerance, budget)),
+            }),
+            other => other,
+        }
+    }
+
+    fn reverse_would_help(&self, start: Pose2, goal: Pose2, tol: GoalTolerance, budget: &Budget) -> bool {
+        self.search(start, goal, tol, budget, true).is_ok()
+    }
+
+    fn search(
+        &self,
+        start: Pose2,
+        goal: Pose2,
+        tolerance: GoalTolerance,
+        budget: &Budget,
+        reverse: bool,
+    ) -> Result<Plan, PlanError> {
+        let cell_m = self.lattice_cell_m();
+        let t0 = Instant::now();
+        let (h2d, cached) = self.heuristic_for(&goal, cell_m.max(0.1).min(0.5));
+        let heuristic_ms = t0.elapsed().as_secs_f64() * 1e3;
+        if !h2d.is_reachable([start.x, start.y]) {
+            return Err(PlanError::GoalUnreachable);
+        }
+        let spec = match &self.robot.platform {
+            Platform::Car(c) => LatticeSpec::car(
+                start,
+                cell_m,
+                self.config.heading_bins,
+                c.min_turn_radius_m(),
+                reverse,
+            ),
+            Platform::DiffDrive(_) => LatticeSpec::diff_drive(start, cell_m, reverse),
+        };
+        let validator = CheckerValidator(&self.checker);
+        let t1 = Instant::now();
+        let own_deadline = t1 + Duration::from_secs_f64(self.config.time_budget_ms / 1e3);
+        let deadline = budget.deadline.map_or(own_deadline, |d| d.min(own_deadline));
+        let cancelled = AtomicBool::new(false);
+        let stop = || {
+            if budget.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+                cancelled.store(true, Ordering::Relaxed);
+                return true;
+            }
+            Instant::now() >= deadline
+        };
+        let max_gear_changes = self.config.max_gear_changes;
+        let mut problem = LatticeProblem::new(
+            &spec,
+            self.cost_model(),
+            &validator,
+            &h2d,
+            goal,
+            tolerance,
+            max_gear_changes,
+            self.config.analytic_expansion,
+            &stop,
+        );
+        let start_state = problem.start_state();
+        let options = SearchOptions {
+            max_expansions: self.config.max_expansions,
+            accept_first_finish: self.config.accept_first_solution,
+            poll_every: 64,
+        };
+        let outcome = astar(&mut problem, start_state, &options);
+        let search_ms = t1.elapsed().as_secs_f64() * 1e3;
+        let stats = PlanStats {
+            expansions: outcome.stats.expansions,
+            generated: outcome.stats.generated,
+            motion_checks: problem.motion_checks,
+            analytic_shots: problem.shots_tried,
+            heuristic_cells: h2d.cell_count(),
+            heuristic_cached: cached,
+            heuristic_ms,
+            search_ms,
+        };
+        match outcome.status {
+            SearchStatus::Found => {}
+            SearchStatus::Exhausted => {
+                return Err(PlanError::NoPath {
+                    expansions: stats.expansions,
+                    reverse_would_help: None,
+                });
+            }
+            SearchStatus::ExpansionBudget => {
+                return Err(PlanError::BudgetExhausted {
+                    budget: format!("max_expansions = {}", self.config.max_expansions),
+                    expansions: stats.expansions,
+                    reverse_would_help: None,
+                });
+            }
+            SearchStatus::Stopped => {
+                if cancelled.load(Ordering::Relaxed) {
+                    return Err(PlanError::Cancelled {
+                        expansions: stats.expansions,
+                    });
+                }
+                return Err(PlanError::BudgetExhausted {
+                    budget: format!("time_budget_ms = {}", self.config.time_budget_ms),
+                    expansions: stats.expansions,
+                    reverse_would_help: None,
+                });
+            }
+        }
+        let mut motions: Vec<(Pose2, Primitive)> = Vec::new();
+        for (_, edge) in &outcome.path {
+            if let Some(edge) = edge {
+                motions.extend(edge.iter().copied());
+            }
+        }
+        let end = match &outcome.finish {
+            Some(edge) => {
+                motions.extend(edge.iter().copied());
+                goal
+            }
+            None => outcome.path.last().map_or(start, |(s, _)| s.pose),
+        };
+        let step_m = self.sample_step_m();
+        let r_max = self.robot.footprint.max_radius_m().max(1e-3);
+        let step_rad = (step_m / r_max).min(0.1);
+        let samples = if motions.is_empty() {
+            vec![]
+        } else {
+            sample_motions(&motions, end, step_m, step_rad)
+        };
+        let path = if samples.len() >= 2 {
+            Path::from_samples(samples).map_err(|e| PlanError::Internal(e.to_string()))?
+        } else {
+            Path::from_samples(vec![
+                crate::path::PathSample {
+                    pose: start,
+                    s_m: 0.0,
+                    kappa_per_m: Some(0.0),
+                    motion: crate::path::Motion::Forward,
+                },
+                crate::path::PathSample {
+                    pose: start,
+                    s_m: 0.0,
+                    kappa_per_m: Some(0.0),
+                    motion: crate::path::Motion::Forward,
+                },
+            ])
+            .map_err(|e| PlanError::Internal(e.to_string()))?
+        };
+        Ok(Plan {
+            start,
+            goal,
+            motions,
+            path,
+            cost: outcome.cost,
+            stats,
+            lattice_cell_m: cell_m,
+        })
+    }
+}
