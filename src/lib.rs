@@ -5,14 +5,20 @@
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
 //! - [`robot`]: platform models (differential drive, car-like bicycle), footprints, limits,
 //!   robot files, and exact kinematics ([`robot::kinematics`]).
+//! - [`map`]: occupancy grids (ROS YAML+PGM/PNG, MovingAI), polygon obstacles, TPCAP cases.
+//! - [`collision`]: footprint vs world, exact poses and sound swept motions (parry2d inside).
+//! - [`scenario`]: scenario files (DESIGN §4) and TPCAP cases as planning problems.
 //!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,
 //! y north, heading counter-clockwise from +x in (-pi, pi]. Robot base frame: x forward,
 //! y left.
 
+pub mod collision;
 pub mod geom;
+pub mod map;
 pub mod robot;
+pub mod scenario;
 
 pub use geom::Pose2;
 pub use robot::{Car, DiffDrive, Footprint, Platform, Robot};

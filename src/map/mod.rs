@@ -1,0 +1,439 @@
+//! Maps: occupancy grids, polygon obstacles and the world the collision checker sees.
+//!
+//! Entry points:
+//! - [`load_ros_map`]: a ROS map_server YAML file with its PGM (P5/P2, 8 or 16 bit) or PNG image.
+//! - [`load_movingai`]: a MovingAI `.map` grid, with a resolution chosen by the caller.
+//! - [`parse_tpcap_case`]: one TPCAP parking case (`CaseN.csv`): start, goal, obstacle polygons.
+//! - [`OccupancyGrid`]: cells [`Cell::Free`] / [`Cell::Occupied`] / [`Cell::Unknown`], row 0 at the
+//!   bottom (smallest y), with world <-> cell conversions.
+//! - [`World`]: an optional grid plus [`PolygonObstacle`]s inside rectangular bounds, and the
+//!   policy for unknown space ([`World::allow_unknown`]).
+//! - [`write_ros_map`]: writes a grid as ROS YAML + binary PGM (used by the map generator).
+//!
+//! Frames (DESIGN §3): the world frame is the map frame of the files (x east, y north). Map
+//! origins may be large (UTM-style, ~1e6..1e9 m); every grid keeps its lower-left corner as a
+//! *local origin* ([`OccupancyGrid::origin_m`]) and all cell arithmetic is done on coordinates
+//! relative to it, so that cell lookups do not lose precision far from zero.
+//!
+//! Size limit: a grid may have at most [`MAX_MAP_CELLS`] cells and at most
+//! [`MAX_MAP_SIDE_CELLS`] cells per side; larger maps are rejected with
+//! [`MapError::TooLarge`].
+
+use std::path::{Path, PathBuf};
+
+mod movingai;
+mod polygon;
+mod ros;
+mod tpcap;
+
+pub use movingai::{load_movingai, parse_movingai};
+pub use polygon::PolygonObstacle;
+pub use ros::{RosMapMode, RosMapMeta, load_ros_map, parse_pgm, write_ros_map};
+pub use tpcap::{TPCAP_BOUNDS_MARGIN_M, TpcapCase, load_tpcap_case, parse_tpcap_case};
+
+/// The largest number of cells a grid may have (50 million; a 7,000 x 7,000 map).
+pub const MAX_MAP_CELLS: usize = 50_000_000;
+/// The largest number of cells along one side of a grid.
+pub const MAX_MAP_SIDE_CELLS: usize = 65_536;
+
+/// Errors of map loading and map construction. Each names the file (or `<input>`), the field
+/// and the offending value.
+#[derive(Debug, thiserror::Error)]
+pub enum MapError {
+    /// A file could not be read.
+    #[error("cannot read map file {path}: {message}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's message.
+        message: String,
+    },
+    /// A field has a missing, malformed or out-of-range value.
+    #[error("{file}: field `{field}` = {value}: {reason}")]
+    Invalid {
+        /// The file (or `<input>`).
+        file: String,
+        /// The field or location inside the file.
+        field: String,
+        /// The offending value as written.
+        value: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// An image is truncated, malformed, or disagrees with its header.
+    #[error("{file}: malformed image: {reason}")]
+    Image {
+        /// The image file.
+        file: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The map exceeds the documented size limit.
+    #[error(
+        "{file}: map of {width} x {height} cells exceeds the limit of {MAX_MAP_CELLS} cells \
+         and {MAX_MAP_SIDE_CELLS} cells per side"
+    )]
+    TooLarge {
+        /// The file.
+        file: String,
+        /// Width in cells.
+        width: usize,
+        /// Height in cells.
+        height: usize,
+    },
+}
+
+impl MapError {
+    pub(crate) fn invalid(
+        file: &str,
+        field: &str,
+        value: impl std::fmt::Display,
+        reason: &str,
+    ) -> Self {
+        MapError::Invalid {
+            file: file.to_string(),
+            field: field.to_string(),
+            value: value.to_string(),
+            reason: reason.to_string(),
+        }
+    }
+
+    pub(crate) fn image(file: &str, reason: impl Into<String>) -> Self {
+        MapError::Image {
+            file: file.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    pub(crate) fn io(path: &Path, err: &std::io::Error) -> Self {
+        MapError::Io {
+            path: path.to_path_buf(),
+            message: err.to_string(),
+        }
+    }
+}
+
+/// The state of one grid cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Cell {
+    /// Known free space.
+    Free,
+    /// Known obstacle.
+    Occupied,
+    /// Not observed; an obstacle unless the world allows unknown space.
+    Unknown,
+}
+
+/// A rectangular occupancy grid. Cell `(col, row)` covers
+/// `[origin_x + col h, origin_x + (col+1) h] x [origin_y + row h, origin_y + (row+1) h]`
+/// in the world frame (`h` = resolution); row 0 is the bottom row (smallest y).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OccupancyGrid {
+    width: usize,
+    height: usize,
+    resolution_m: f64,
+    origin_m: [f64; 2],
+    cells: Vec<Cell>,
+}
+
+impl OccupancyGrid {
+    /// A grid of `width x height` cells, all set to `fill`.
+    ///
+    /// Errors when a dimension is zero, the size limit is exceeded, the resolution is not a
+    /// finite positive number, or the origin is not finite.
+    pub fn new(
+        width: usize,
+        height: usize,
+        resolution_m: f64,
+        origin_m: [f64; 2],
+        fill: Cell,
+    ) -> Result<Self, MapError> {
+        Self::check_dims("<input>", width, height)?;
+        Self::check_resolution("<input>", "resolution_m", resolution_m)?;
+        if !(origin_m[0].is_finite() && origin_m[1].is_finite()) {
+            return Err(MapError::invalid(
+                "<input>",
+                "origin_m",
+                format!("[{}, {}]", origin_m[0], origin_m[1]),
+                "the origin must be finite",
+            ));
+        }
+        Ok(OccupancyGrid {
+            width,
+            height,
+            resolution_m,
+            origin_m,
+            cells: vec![fill; width * height],
+        })
+    }
+
+    /// A grid from row-major cells with row 0 at the bottom. Errors as [`OccupancyGrid::new`],
+    /// and when `cells.len() != width * height`.
+    pub fn from_cells(
+        width: usize,
+        height: usize,
+        resolution_m: f64,
+        origin_m: [f64; 2],
+        cells: Vec<Cell>,
+    ) -> Result<Self, MapError> {
+        let mut grid = Self::new(width, height, resolution_m, origin_m, Cell::Free)?;
+        if cells.len() != width * height {
+            return Err(MapError::invalid(
+                "<input>",
+                "cells",
+                cells.len(),
+                &format!("expected width x height = {} cells", width * height),
+            ));
+        }
+        grid.cells = cells;
+        Ok(grid)
+    }
+
+    pub(crate) fn check_dims(file: &str, width: usize, height: usize) -> Result<(), MapError> {
+        if width == 0 || height == 0 {
+            return Err(MapError::invalid(
+                file,
+                "size",
+                format!("{width} x {height}"),
+                "a map needs at least one cell",
+            ));
+        }
+        if width > MAX_MAP_SIDE_CELLS
+            || height > MAX_MAP_SIDE_CELLS
+            || width.saturating_mul(height) > MAX_MAP_CELLS
+        {
+            return Err(MapError::TooLarge {
+                file: file.to_string(),
+                width,
+                height,
+            });
+        }
+        Ok(())
+    }
+
+    pub(crate) fn check_resolution(file: &str, field: &str, value: f64) -> Result<(), MapError> {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(MapError::invalid(
+                file,
+                field,
+                value,
+                "the resolution must be a finite positive number of metres per cell",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Width in cells (number of columns).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height in cells (number of rows).
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Cell edge length in metres.
+    pub fn resolution_m(&self) -> f64 {
+        self.resolution_m
+    }
+
+    /// World coordinates of the lower-left corner of cell (0, 0): the grid's local origin.
+    pub fn origin_m(&self) -> [f64; 2] {
+        self.origin_m
+    }
+
+    /// Width and height of the grid in metres.
+    pub fn extent_m(&self) -> [f64; 2] {
+        [
+            self.width as f64 * self.resolution_m,
+            self.height as f64 * self.resolution_m,
+        ]
+    }
+
+    /// The world-frame bounds `[min_x, min_y, max_x, max_y]` of the grid.
+    pub fn bounds_m(&self) -> [f64; 4] {
+        let e = self.extent_m();
+        [
+            self.origin_m[0],
+            self.origin_m[1],
+            self.origin_m[0] + e[0],
+            self.origin_m[1] + e[1],
+        ]
+    }
+
+    /// All cells, row-major, row 0 at the bottom.
+    pub fn cells(&self) -> &[Cell] {
+        &self.cells
+    }
+
+    /// The cell at `(col, row)`, or `None` outside the grid.
+    pub fn cell(&self, col: usize, row: usize) -> Option<Cell> {
+        if col < self.width && row < self.height {
+            Some(self.cells[row * self.width + col])
+        } else {
+            None
+        }
+    }
+
+    /// Sets the cell at `(col, row)`; returns false (and changes nothing) outside the grid.
+    pub fn set_cell(&mut self, col: usize, row: usize, cell: Cell) -> bool {
+        if col < self.width && row < self.height {
+            self.cells[row * self.width + col] = cell;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// The cell containing the world point `p_m`, as signed `(col, row)` (may lie outside
+    /// the grid). Computed relative to the local origin.
+    pub fn world_to_cell(&self, p_m: [f64; 2]) -> (i64, i64) {
+        let lx = p_m[0] - self.origin_m[0];
+        let ly = p_m[1] - self.origin_m[1];
+        (
+            (lx / self.resolution_m).floor() as i64,
+            (ly / self.resolution_m).floor() as i64,
+        )
+    }
+
+    /// The world coordinates of the centre of cell `(col, row)`.
+    pub fn cell_center_m(&self, col: i64, row: i64) -> [f64; 2] {
+        [
+            self.origin_m[0] + (col as f64 + 0.5) * self.resolution_m,
+            self.origin_m[1] + (row as f64 + 0.5) * self.resolution_m,
+        ]
+    }
+
+    /// The cell containing the world point, `None` outside the grid.
+    pub fn cell_at(&self, p_m: [f64; 2]) -> Option<Cell> {
+        let (c, r) = self.world_to_cell(p_m);
+        if c < 0 || r < 0 {
+            return None;
+        }
+        self.cell(c as usize, r as usize)
+    }
+
+    /// Numbers of (occupied, free, unknown) cells.
+    pub fn counts(&self) -> (usize, usize, usize) {
+        let mut n = (0, 0, 0);
+        for c in &self.cells {
+            match c {
+                Cell::Occupied => n.0 += 1,
+                Cell::Free => n.1 += 1,
+                Cell::Unknown => n.2 += 1,
+            }
+        }
+        n
+    }
+
+    /// Sets every cell of the axis-aligned world rectangle `[x0, x1] x [y0, y1]` whose centre
+    /// lies inside it to `cell` (a drawing helper for generated maps and tests).
+    pub fn fill_rect_m(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, cell: Cell) {
+        let h = self.resolution_m;
+        for row in 0..self.height {
+            let cy = self.origin_m[1] + (row as f64 + 0.5) * h;
+            if cy < y0.min(y1) || cy > y0.max(y1) {
+                continue;
+            }
+            for col in 0..self.width {
+                let cx = self.origin_m[0] + (col as f64 + 0.5) * h;
+                if cx >= x0.min(x1) && cx <= x0.max(x1) {
+                    self.cells[row * self.width + col] = cell;
+                }
+            }
+        }
+    }
+}
+
+/// What the collision checker checks against: an optional grid, polygon obstacles, and the
+/// rectangular bounds of the world. Everything outside the bounds is out of the map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct World {
+    grid: Option<OccupancyGrid>,
+    polygons: Vec<PolygonObstacle>,
+    bounds_m: [f64; 4],
+    /// When true, [`Cell::Unknown`] cells are treated as free space; when false (the default)
+    /// they are obstacles.
+    pub allow_unknown: bool,
+}
+
+impl World {
+    /// A world made of a grid; its bounds are the grid's extent.
+    pub fn from_grid(grid: OccupancyGrid) -> Self {
+        let bounds_m = grid.bounds_m();
+        World {
+            grid: Some(grid),
+            polygons: Vec::new(),
+            bounds_m,
+            allow_unknown: false,
+        }
+    }
+
+    /// A polygon-only world inside `bounds_m = [min_x, min_y, max_x, max_y]`.
+    ///
+    /// Errors when the bounds are not finite or empty.
+    pub fn from_polygons(
+        bounds_m: [f64; 4],
+        polygons: Vec<PolygonObstacle>,
+    ) -> Result<Self, MapError> {
+        if !bounds_m.iter().all(|v| v.is_finite())
+            || bounds_m[2] <= bounds_m[0]
+            || bounds_m[3] <= bounds_m[1]
+        {
+            return Err(MapError::invalid(
+                "<input>",
+                "bounds_m",
+                format!("{bounds_m:?}"),
+                "bounds must be finite with min < max",
+            ));
+        }
+        Ok(World {
+            grid: None,
+            polygons,
+            bounds_m,
+            allow_unknown: false,
+        })
+    }
+
+    /// Adds a polygon obstacle on top of the world (builder style).
+    pub fn with_polygon(mut self, polygon: PolygonObstacle) -> Self {
+        self.polygons.push(polygon);
+        self
+    }
+
+    /// Sets the unknown-space policy (builder style).
+    pub fn with_allow_unknown(mut self, allow_unknown: bool) -> Self {
+        self.allow_unknown = allow_unknown;
+        self
+    }
+
+    /// The grid, if any.
+    pub fn grid(&self) -> Option<&OccupancyGrid> {
+        self.grid.as_ref()
+    }
+
+    /// The polygon obstacles, in the order given (their index is reported in collisions).
+    pub fn polygons(&self) -> &[PolygonObstacle] {
+        &self.polygons
+    }
+
+    /// World bounds `[min_x, min_y, max_x, max_y]`, metres.
+    pub fn bounds_m(&self) -> [f64; 4] {
+        self.bounds_m
+    }
+
+    /// The local origin: world coordinates that internal computations subtract first (the
+    /// lower-left corner of the bounds).
+    pub fn local_origin_m(&self) -> [f64; 2] {
+        [self.bounds_m[0], self.bounds_m[1]]
+    }
+
+    /// True when the point lies inside the bounds (closed).
+    pub fn contains_point(&self, p_m: [f64; 2]) -> bool {
+        p_m[0] >= self.bounds_m[0]
+            && p_m[0] <= self.bounds_m[2]
+            && p_m[1] >= self.bounds_m[1]
+            && p_m[1] <= self.bounds_m[3]
+    }
+}
