@@ -1,1 +1,909 @@
-//! placeholder
+//! Footprint collision checking against a [`World`]: exact pose checks and sound swept checks
+//! of straight segments, constant-curvature arcs and in-place rotations.
+//!
+//! Entry points:
+//! - [`CollisionChecker::new`]: builds, once per world and footprint, a distance field of the
+//!   obstacle cells and the parry2d shapes of obstacles and footprint. The checker is
+//!   `Send + Sync`; share it by reference across rayon threads.
+//! - [`CollisionChecker::is_pose_free`] (fast, exact), [`CollisionChecker::check_pose`] (which
+//!   cause, which polygon, how deep), [`CollisionChecker::clearance_m`] (signed, exact).
+//! - [`CollisionChecker::check_motion`] with a [`Primitive`] -> [`MotionVerdict`].
+//! - [`CollisionChecker::stats`]: counters of the checks performed.
+//!
+//! This module is the only place in the crate that names parry2d types (parry2d-f64 0.25.3,
+//! nalgebra 0.34).
+//!
+//! # Pose checks
+//! A pose collides when the closed footprint intersects an obstacle (occupied cell square,
+//! unknown cell square unless [`World::allow_unknown`], solid polygon) or leaves the world's
+//! bounds. Before parry's exact narrow phase is asked, a distance field decides most poses:
+//! the exact Euclidean distance transform (Felzenszwalb & Huttenlocher 2012) of the blocked
+//! cells gives, at a point p in a cell with centre c and stored value D, the sound bounds
+//! `D - |p - c| - h/sqrt(2)` (to the nearest blocked square) and `D + |p - c|` (to the nearest
+//! blocked cell centre). If the circumscribed disk or a disk cover of the footprint is clear,
+//! the pose is free; if a blocked cell centre lies strictly inside the inscribed disk, it
+//! collides; otherwise parry decides. Every decision equals parry's (tested on random poses).
+//! Polygon obstacles enter the distance field as a conservative raster (every cell within
+//! `h/sqrt(2)` of the polygon is blocked), so the lower bounds stay sound.
+//!
+//! # Swept checks
+//! Conservative advancement (as in Mirtich's time-of-impact scheme, and the disk-cover variant
+//! of the project's design study): if the footprint's clearance at parameter u is d and no
+//! footprint point moves faster than V per unit parameter, the motion is free on `[u, u + d/V]`.
+//! Far from obstacles, disks of the cover (each needs only its centre's speed, since a disk is
+//! rotation-invariant) give long steps from the distance field. Near obstacles, the exact
+//! distance from parry gives the step, and never less than `tolerance_m / V`. Soundness: if
+//! any pose of the continuous motion has a footprint point deeper than
+//! [`CollisionOptions::tolerance_m`] inside an obstacle (or outside the bounds), the check
+//! reports a hit, at most `tolerance_m / V` after the first contact.
+
+mod esdf;
+mod shapes;
+
+use std::f64::consts::{FRAC_1_SQRT_2, TAU};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use esdf::DistanceField;
+use shapes::{FootprintShape, Obstacles, PartTag};
+
+use crate::geom::Pose2;
+use crate::map::polygon::{boundary_distance, contains_point};
+use crate::map::{Cell, World};
+use crate::robot::Footprint;
+
+/// Settings of the collision checker, with documented defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollisionOptions {
+    /// Swept checks report every motion in which some footprint point goes deeper than this
+    /// into an obstacle, metres. Default 0.001 (1 mm). Smaller values cost more steps only
+    /// where the footprint grazes an obstacle.
+    pub tolerance_m: f64,
+    /// Cell size of the distance field of a polygon-only world, metres. Default 0.05. (Grid
+    /// worlds use the grid's cells.)
+    pub polygon_field_resolution_m: f64,
+    /// The largest distance field built for a polygon-only world, cells; the resolution is
+    /// doubled until the field fits. Default 4,000,000.
+    pub max_polygon_field_cells: usize,
+}
+
+impl Default for CollisionOptions {
+    fn default() -> Self {
+        CollisionOptions {
+            tolerance_m: 1e-3,
+            polygon_field_resolution_m: 0.05,
+            max_polygon_field_cells: 4_000_000,
+        }
+    }
+}
+
+/// Errors of building a checker.
+#[derive(Debug, thiserror::Error)]
+pub enum CollisionError {
+    /// An option is out of range.
+    #[error("collision option `{field}` = {value}: {reason}")]
+    InvalidOption {
+        /// The option.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// The footprint cannot be turned into a collision shape.
+    #[error("footprint cannot be used for collision checking: {reason}")]
+    Footprint {
+        /// Why.
+        reason: String,
+    },
+}
+
+/// One motion primitive from a start pose. Signed lengths: negative = reverse gear.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Primitive {
+    /// A straight segment along the heading.
+    Straight {
+        /// Signed length, metres (negative = backwards).
+        length_m: f64,
+    },
+    /// A constant-curvature arc (positive curvature turns left when driving forward).
+    Arc {
+        /// Curvature, 1/m.
+        curvature_per_m: f64,
+        /// Signed arc length of the reference point, metres (negative = backwards).
+        length_m: f64,
+    },
+    /// An in-place rotation about the reference point.
+    Rotate {
+        /// Signed angle, radians (positive = counter-clockwise).
+        angle_rad: f64,
+    },
+}
+
+impl Primitive {
+    fn is_finite(&self) -> bool {
+        match *self {
+            Primitive::Straight { length_m } => length_m.is_finite(),
+            Primitive::Arc {
+                curvature_per_m,
+                length_m,
+            } => curvature_per_m.is_finite() && length_m.is_finite(),
+            Primitive::Rotate { angle_rad } => angle_rad.is_finite(),
+        }
+    }
+
+    /// The pose after the signed parameter `at` (arc length, or angle for rotations) from
+    /// `start`, in closed form. The heading is not normalised.
+    pub fn pose_at(&self, start: &Pose2, at: f64) -> Pose2 {
+        match *self {
+            Primitive::Straight { .. } => Pose2::new(
+                start.x + at * start.theta.cos(),
+                start.y + at * start.theta.sin(),
+                start.theta,
+            ),
+            Primitive::Arc {
+                curvature_per_m, ..
+            } => {
+                let half = 0.5 * curvature_per_m * at;
+                let sinc = if half.abs() < 1e-8 {
+                    1.0 - half * half / 6.0
+                } else {
+                    half.sin() / half
+                };
+                let mid = start.theta + half;
+                Pose2::new(
+                    start.x + at * sinc * mid.cos(),
+                    start.y + at * sinc * mid.sin(),
+                    start.theta + 2.0 * half,
+                )
+            }
+            Primitive::Rotate { .. } => Pose2::new(start.x, start.y, start.theta + at),
+        }
+    }
+
+    /// The end pose (heading normalised).
+    pub fn end_pose(&self, start: &Pose2) -> Pose2 {
+        self.pose_at(start, self.signed_extent()).normalized()
+    }
+
+    /// The signed length (m) or angle (rad) of the primitive.
+    pub fn signed_extent(&self) -> f64 {
+        match *self {
+            Primitive::Straight { length_m } | Primitive::Arc { length_m, .. } => length_m,
+            Primitive::Rotate { angle_rad } => angle_rad,
+        }
+    }
+
+    /// Speed of the body point `q` per unit of the motion parameter.
+    #[inline]
+    fn point_speed(&self, q: [f64; 2]) -> f64 {
+        match *self {
+            Primitive::Straight { .. } => 1.0,
+            Primitive::Arc {
+                curvature_per_m: k,
+                ..
+            } => (1.0 - k * q[1]).hypot(k * q[0]),
+            Primitive::Rotate { .. } => q[0].hypot(q[1]),
+        }
+    }
+
+    /// |yaw rate| per unit parameter.
+    fn yaw_rate(&self) -> f64 {
+        match *self {
+            Primitive::Straight { .. } => 0.0,
+            Primitive::Arc {
+                curvature_per_m, ..
+            } => curvature_per_m.abs(),
+            Primitive::Rotate { .. } => 1.0,
+        }
+    }
+}
+
+/// Why a pose or motion collides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum HitCause {
+    /// An occupied cell or a polygon obstacle.
+    Obstacle,
+    /// The footprint leaves the world's bounds (or the input is not finite).
+    OutOfMap,
+    /// An unknown cell, unknown space not being allowed.
+    Unknown,
+}
+
+/// The verdict on one motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MotionVerdict {
+    /// No pose of the motion overlaps an obstacle by more than the tolerance.
+    Free {
+        /// The smallest clearance lower bound found at the evaluated poses, metres (each is
+        /// at most the true clearance there).
+        min_clearance_m: f64,
+    },
+    /// The motion collides.
+    Hit {
+        /// Signed parameter of the first contact found (arc length in m, or angle in rad for
+        /// rotations; same sign as the primitive); at most `tolerance_m / V` after the true
+        /// first contact.
+        at: f64,
+        /// The pose there (world frame, heading normalised).
+        pose: Pose2,
+        /// Why.
+        cause: HitCause,
+    },
+}
+
+impl MotionVerdict {
+    /// True for [`MotionVerdict::Free`].
+    pub fn is_free(&self) -> bool {
+        matches!(self, MotionVerdict::Free { .. })
+    }
+}
+
+/// The verdict on one pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PoseVerdict {
+    /// The footprint touches nothing.
+    Free,
+    /// The footprint collides.
+    Collision {
+        /// Why (out of map has priority over obstacles, obstacles over unknown space).
+        cause: HitCause,
+        /// Index into [`World::polygons`] when the obstacle is a polygon.
+        polygon_index: Option<usize>,
+        /// Penetration depth of the deepest contact with that kind of obstacle, metres
+        /// (parry's contact depth; for out-of-map, how far the footprint sticks out).
+        depth_m: Option<f64>,
+    },
+}
+
+/// Counters of the checks a checker performed (since construction or the last reset).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CollisionStats {
+    /// Pose checks asked for (`is_pose_free`, `check_pose`).
+    pub pose_checks: u64,
+    /// Pose checks that needed parry's exact narrow phase.
+    pub exact_pose_checks: u64,
+    /// Swept motion checks asked for.
+    pub motion_checks: u64,
+    /// Poses evaluated inside swept checks (all steps).
+    pub motion_steps: u64,
+    /// Steps that needed parry's exact distance.
+    pub exact_motion_steps: u64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Disk {
+    c: [f64; 2],
+    r: f64,
+}
+
+struct FootprintModel {
+    /// Polygon vertices in the body frame (empty for a circle).
+    vertices: Vec<[f64; 2]>,
+    circle_r: Option<f64>,
+    circ: Disk,
+    inscribed: Option<Disk>,
+    cover: Vec<Disk>,
+    shape: FootprintShape,
+}
+
+impl FootprintModel {
+    fn new(fp: &Footprint) -> Result<Self, CollisionError> {
+        match fp {
+            Footprint::Circle { radius_m } => {
+                let r = *radius_m;
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(CollisionError::Footprint {
+                        reason: format!("circle radius {r} m"),
+                    });
+                }
+                let d = Disk { c: [0.0, 0.0], r };
+                Ok(FootprintModel {
+                    vertices: Vec::new(),
+                    circle_r: Some(r),
+                    circ: d,
+                    inscribed: Some(d),
+                    cover: vec![d],
+                    shape: FootprintShape::circle(r),
+                })
+            }
+            Footprint::Polygon { vertices_m } => {
+                let v = vertices_m.clone();
+                let shape =
+                    FootprintShape::polygon(&v).ok_or_else(|| CollisionError::Footprint {
+                        reason: "the polygon is degenerate".to_string(),
+                    })?;
+                let b = crate::map::polygon::bounds_of(&v);
+                let centre = [(b[0] + b[2]) / 2.0, (b[1] + b[3]) / 2.0];
+                let circ_r = v
+                    .iter()
+                    .map(|p| (p[0] - centre[0]).hypot(p[1] - centre[1]))
+                    .fold(0.0, f64::max);
+                let (lx, ly) = (b[2] - b[0], b[3] - b[1]);
+                let (long, short) = (lx.max(ly), lx.min(ly));
+                let k = ((long / short).round() as usize + 1).clamp(1, 6);
+                let seg = long / k as f64;
+                let r = (seg / 2.0).hypot(short / 2.0);
+                let cover = (0..k)
+                    .map(|i| {
+                        let t = (i as f64 + 0.5) * seg;
+                        let c = if lx >= ly {
+                            [b[0] + t, centre[1]]
+                        } else {
+                            [centre[0], b[1] + t]
+                        };
+                        Disk { c, r }
+                    })
+                    .collect();
+                let inscribed = if matches!(shape, FootprintShape::Cuboid(..)) {
+                    Some(Disk {
+                        c: centre,
+                        r: short / 2.0,
+                    })
+                } else {
+                    let mut best: Option<Disk> = None;
+                    let n = 24;
+                    for i in 0..=n {
+                        for j in 0..=n {
+                            let p = [
+                                b[0] + lx * i as f64 / n as f64,
+                                b[1] + ly * j as f64 / n as f64,
+                            ];
+                            if contains_point(&v, p) {
+                                let r = boundary_distance(&v, p);
+                                if r > best.map_or(0.0, |d| d.r) {
+                                    best = Some(Disk { c: p, r });
+                                }
+                            }
+                        }
+                    }
+                    best
+                };
+                Ok(FootprintModel {
+                    vertices: v,
+                    circle_r: None,
+                    circ: Disk {
+                        c: centre,
+                        r: circ_r,
+                    },
+                    inscribed,
+                    cover,
+                    shape,
+                })
+            }
+        }
+    }
+
+    /// The largest speed of any footprint point under the primitive.
+    fn max_speed(&self, p: &Primitive) -> f64 {
+        match self.circle_r {
+            Some(r) => p.point_speed([0.0, 0.0]) + p.yaw_rate() * r,
+            None => self
+                .vertices
+                .iter()
+                .map(|&q| p.point_speed(q))
+                .fold(0.0, f64::max),
+        }
+    }
+}
+
+#[inline]
+fn tf(x: f64, y: f64, c: f64, s: f64, q: [f64; 2]) -> [f64; 2] {
+    [x + c * q[0] - s * q[1], y + s * q[0] + c * q[1]]
+}
+
+/// Footprint vs world checker. See the module docs.
+pub struct CollisionChecker {
+    origin: [f64; 2],
+    size: [f64; 2],
+    field: DistanceField,
+    /// Distance field of real obstacle cells only (for the inscribed-disk reject), when it
+    /// differs from `field` (polygons present); `None` with polygons and no blocked cells.
+    reject_field: RejectField,
+    obstacles: Obstacles,
+    fp: FootprintModel,
+    options: CollisionOptions,
+    pose_checks: AtomicU64,
+    exact_pose_checks: AtomicU64,
+    motion_checks: AtomicU64,
+    motion_steps: AtomicU64,
+    exact_motion_steps: AtomicU64,
+}
+
+enum RejectField {
+    Same,
+    Own(DistanceField),
+    None,
+}
+
+impl CollisionChecker {
+    /// Builds the checker for `footprint` in `world`.
+    ///
+    /// Errors on an out-of-range option or a footprint without area.
+    pub fn new(
+        world: &World,
+        footprint: &Footprint,
+        options: CollisionOptions,
+    ) -> Result<Self, CollisionError> {
+        if !(options.tolerance_m.is_finite() && options.tolerance_m > 0.0) {
+            return Err(CollisionError::InvalidOption {
+                field: "tolerance_m",
+                value: options.tolerance_m,
+                reason: "must be a finite positive number of metres",
+            });
+        }
+        if !(options.polygon_field_resolution_m.is_finite()
+            && options.polygon_field_resolution_m > 0.0)
+        {
+            return Err(CollisionError::InvalidOption {
+                field: "polygon_field_resolution_m",
+                value: options.polygon_field_resolution_m,
+                reason: "must be a finite positive number of metres",
+            });
+        }
+        if options.max_polygon_field_cells == 0 {
+            return Err(CollisionError::InvalidOption {
+                field: "max_polygon_field_cells",
+                value: 0.0,
+                reason: "must be positive",
+            });
+        }
+        let fp = FootprintModel::new(footprint)?;
+        let b = world.bounds_m();
+        let origin = [b[0], b[1]];
+        let size = [b[2] - b[0], b[3] - b[1]];
+        let mut parts = Vec::new();
+        let (w, h, res, mut blocked) = match world.grid() {
+            Some(grid) => {
+                let (w, h, res) = (grid.width(), grid.height(), grid.resolution_m());
+                let blocked_of = |c: Cell| match c {
+                    Cell::Free => None,
+                    Cell::Occupied => Some(PartTag::Occupied),
+                    Cell::Unknown if world.allow_unknown => None,
+                    Cell::Unknown => Some(PartTag::Unknown),
+                };
+                let cells = grid.cells();
+                let blocked: Vec<bool> = cells.iter().map(|&c| blocked_of(c).is_some()).collect();
+                // Maximal horizontal runs, merged vertically when a run repeats exactly.
+                let mut open: Vec<(usize, usize, usize, PartTag)> = Vec::new(); // (c0, c1, row0, tag)
+                for row in 0..=h {
+                    let mut runs = Vec::new();
+                    if row < h {
+                        let mut col = 0;
+                        while col < w {
+                            let Some(tag) = blocked_of(cells[row * w + col]) else {
+                                col += 1;
+                                continue;
+                            };
+                            let c0 = col;
+                            while col < w && blocked_of(cells[row * w + col]) == Some(tag) {
+                                col += 1;
+                            }
+                            runs.push((c0, col, tag));
+                        }
+                    }
+                    let mut next_open = Vec::with_capacity(runs.len());
+                    for (c0, c1, tag) in runs {
+                        if let Some(k) = open
+                            .iter()
+                            .position(|o| o.0 == c0 && o.1 == c1 && o.3 == tag)
+                        {
+                            next_open.push(open.swap_remove(k));
+                        } else {
+                            next_open.push((c0, c1, row, tag));
+                        }
+                    }
+                    for (c0, c1, r0, tag) in open.drain(..) {
+                        parts.push(Obstacles::cell_run(
+                            c0 as f64 * res,
+                            r0 as f64 * res,
+                            c1 as f64 * res,
+                            row as f64 * res,
+                            tag,
+                        ));
+                    }
+                    open = next_open;
+                }
+                (w, h, res, blocked)
+            }
+            None => {
+                let mut res = options.polygon_field_resolution_m;
+                let cells = |r: f64| ((size[0] / r).ceil() * (size[1] / r).ceil()).max(1.0);
+                while cells(res) > options.max_polygon_field_cells as f64 {
+                    res *= 2.0;
+                }
+                let w = ((size[0] / res).ceil() as usize).max(1);
+                let h = ((size[1] / res).ceil() as usize).max(1);
+                (w, h, res, vec![false; w * h])
+            }
+        };
+        let cells_only = blocked.clone();
+        let any_cells = cells_only.iter().any(|&b| b);
+        for (i, poly) in world.polygons().iter().enumerate() {
+            let v = poly.translated(origin);
+            parts.extend(Obstacles::polygon_parts(&v, PartTag::Polygon(i)));
+            let pb = crate::map::polygon::bounds_of(&v);
+            let reach = res * FRAC_1_SQRT_2 * (1.0 + 1e-9) + 1e-12;
+            let c0 = (((pb[0] - reach) / res).floor().max(0.0)) as usize;
+            let r0 = (((pb[1] - reach) / res).floor().max(0.0)) as usize;
+            let c1 = ((((pb[2] + reach) / res).ceil()).max(0.0) as usize).min(w);
+            let r1 = ((((pb[3] + reach) / res).ceil()).max(0.0) as usize).min(h);
+            for row in r0..r1 {
+                for col in c0..c1 {
+                    let c = [(col as f64 + 0.5) * res, (row as f64 + 0.5) * res];
+                    if contains_point(&v, c) || boundary_distance(&v, c) <= reach {
+                        blocked[row * w + col] = true;
+                    }
+                }
+            }
+        }
+        let field = DistanceField::new(w, h, res, &blocked);
+        let reject_field = if world.polygons().is_empty() {
+            RejectField::Same
+        } else if any_cells {
+            RejectField::Own(DistanceField::new(w, h, res, &cells_only))
+        } else {
+            RejectField::None
+        };
+        Ok(CollisionChecker {
+            origin,
+            size,
+            field,
+            reject_field,
+            obstacles: Obstacles::new(parts),
+            fp,
+            options,
+            pose_checks: AtomicU64::new(0),
+            exact_pose_checks: AtomicU64::new(0),
+            motion_checks: AtomicU64::new(0),
+            motion_steps: AtomicU64::new(0),
+            exact_motion_steps: AtomicU64::new(0),
+        })
+    }
+
+    /// The options in use.
+    pub fn options(&self) -> &CollisionOptions {
+        &self.options
+    }
+
+    /// The number of convex obstacle parts given to parry (cell rectangles and polygon
+    /// pieces).
+    pub fn obstacle_part_count(&self) -> usize {
+        self.obstacles.len()
+    }
+
+    /// A snapshot of the counters.
+    pub fn stats(&self) -> CollisionStats {
+        CollisionStats {
+            pose_checks: self.pose_checks.load(Ordering::Relaxed),
+            exact_pose_checks: self.exact_pose_checks.load(Ordering::Relaxed),
+            motion_checks: self.motion_checks.load(Ordering::Relaxed),
+            motion_steps: self.motion_steps.load(Ordering::Relaxed),
+            exact_motion_steps: self.exact_motion_steps.load(Ordering::Relaxed),
+        }
+    }
+
+    /// Sets all counters to zero.
+    pub fn reset_stats(&self) {
+        for c in [
+            &self.pose_checks,
+            &self.exact_pose_checks,
+            &self.motion_checks,
+            &self.motion_steps,
+            &self.exact_motion_steps,
+        ] {
+            c.store(0, Ordering::Relaxed);
+        }
+    }
+
+    /// A lower bound on the distance from a world point to the nearest obstacle or to the
+    /// world's boundary, metres (negative outside the bounds). Cheap: one distance-field
+    /// lookup. Useful for heuristics and inflation.
+    pub fn obstacle_distance_lower_bound_m(&self, p_m: [f64; 2]) -> f64 {
+        self.lb([p_m[0] - self.origin[0], p_m[1] - self.origin[1]])
+    }
+
+    /// Local-frame lower bound on the distance to obstacles and the bounds.
+    #[inline]
+    fn lb(&self, p: [f64; 2]) -> f64 {
+        let bd = p[0].min(p[1]).min(self.size[0] - p[0]).min(self.size[1] - p[1]);
+        if bd <= 0.0 {
+            return bd;
+        }
+        self.field.lower_bound_m(p).min(bd)
+    }
+
+    /// Exact distance from the footprint at a local pose to the world's boundary (negative
+    /// when it sticks out).
+    #[inline]
+    fn boundary_clearance(&self, x: f64, y: f64, c: f64, s: f64) -> f64 {
+        let gap = |p: [f64; 2]| p[0].min(p[1]).min(self.size[0] - p[0]).min(self.size[1] - p[1]);
+        match self.fp.circle_r {
+            Some(r) => gap([x, y]) - r,
+            None => self
+                .fp
+                .vertices
+                .iter()
+                .map(|&q| gap(tf(x, y, c, s, q)))
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    fn local(&self, pose: &Pose2) -> (f64, f64, f64) {
+        (pose.x - self.origin[0], pose.y - self.origin[1], pose.theta)
+    }
+
+    fn global(&self, x: f64, y: f64, theta: f64) -> Pose2 {
+        Pose2::new(x + self.origin[0], y + self.origin[1], theta).normalized()
+    }
+
+    /// True when the footprint at `pose` touches no obstacle and stays inside the bounds.
+    /// Exact (agrees with [`CollisionChecker::is_pose_free_exact`]); a non-finite pose is not
+    /// free.
+    pub fn is_pose_free(&self, pose: &Pose2) -> bool {
+        self.pose_checks.fetch_add(1, Ordering::Relaxed);
+        if !pose.is_finite() {
+            return false;
+        }
+        let (x, y, th) = self.local(pose);
+        let (s, c) = th.sin_cos();
+        let cc = tf(x, y, c, s, self.fp.circ.c);
+        if self.lb(cc) > self.fp.circ.r {
+            return true;
+        }
+        if let Some(ins) = self.fp.inscribed {
+            let field = match &self.reject_field {
+                RejectField::Same => Some(&self.field),
+                RejectField::Own(f) => Some(f),
+                RejectField::None => None,
+            };
+            if let Some(f) = field {
+                if f.upper_bound_to_center_m(tf(x, y, c, s, ins.c)) < ins.r {
+                    return false;
+                }
+            }
+        }
+        if self
+            .fp
+            .cover
+            .iter()
+            .all(|d| self.lb(tf(x, y, c, s, d.c)) > d.r)
+        {
+            return true;
+        }
+        self.exact_pose_checks.fetch_add(1, Ordering::Relaxed);
+        self.exact_free(x, y, th, c, s)
+    }
+
+    fn exact_free(&self, x: f64, y: f64, th: f64, c: f64, s: f64) -> bool {
+        self.boundary_clearance(x, y, c, s) >= 0.0 && !self.obstacles.any_hit(&self.fp.shape, x, y, th)
+    }
+
+    /// The same answer as [`CollisionChecker::is_pose_free`] from the plain exact queries
+    /// (bounds test and parry intersection tests against every nearby part), without the
+    /// distance-field shortcuts. For cross-checks and debugging.
+    pub fn is_pose_free_exact(&self, pose: &Pose2) -> bool {
+        if !pose.is_finite() {
+            return false;
+        }
+        let (x, y, th) = self.local(pose);
+        let (s, c) = th.sin_cos();
+        self.exact_free(x, y, th, c, s)
+    }
+
+    /// Which cause, which polygon, how deep: the pose-level verdict for error messages.
+    pub fn check_pose(&self, pose: &Pose2) -> PoseVerdict {
+        self.pose_checks.fetch_add(1, Ordering::Relaxed);
+        self.exact_pose_checks.fetch_add(1, Ordering::Relaxed);
+        if !pose.is_finite() {
+            return PoseVerdict::Collision {
+                cause: HitCause::OutOfMap,
+                polygon_index: None,
+                depth_m: None,
+            };
+        }
+        let (x, y, th) = self.local(pose);
+        let (s, c) = th.sin_cos();
+        let bd = self.boundary_clearance(x, y, c, s);
+        if bd < 0.0 {
+            return PoseVerdict::Collision {
+                cause: HitCause::OutOfMap,
+                polygon_index: None,
+                depth_m: Some(-bd),
+            };
+        }
+        match self.obstacles.first_hit(&self.fp.shape, x, y, th) {
+            None => PoseVerdict::Free,
+            Some(tag) => PoseVerdict::Collision {
+                cause: cause_of(tag),
+                polygon_index: match tag {
+                    PartTag::Polygon(i) => Some(i),
+                    _ => None,
+                },
+                depth_m: self.obstacles.depth(&self.fp.shape, x, y, th, tag),
+            },
+        }
+    }
+
+    /// Signed clearance of the footprint at `pose`, metres: the exact distance to the nearest
+    /// obstacle or to the world's boundary when free; minus the penetration depth when
+    /// colliding (minus how far it sticks out of the bounds when it does). `-inf` for a
+    /// non-finite pose.
+    pub fn clearance_m(&self, pose: &Pose2) -> f64 {
+        if !pose.is_finite() {
+            return f64::NEG_INFINITY;
+        }
+        let (x, y, th) = self.local(pose);
+        let (s, c) = th.sin_cos();
+        let bd = self.boundary_clearance(x, y, c, s);
+        if bd < 0.0 {
+            return bd;
+        }
+        if let Some(tag) = self.obstacles.first_hit(&self.fp.shape, x, y, th) {
+            let depth = [PartTag::Occupied, PartTag::Unknown, tag]
+                .iter()
+                .filter_map(|&t| self.obstacles.depth(&self.fp.shape, x, y, th, t))
+                .fold(0.0, f64::max);
+            return -depth;
+        }
+        let mut radius = self.field.h_m.max(1e-3);
+        loop {
+            let q = self.obstacles.near(&self.fp.shape, x, y, th, radius);
+            if q.distance_m < radius || radius >= bd {
+                return q.distance_m.min(bd);
+            }
+            radius *= 4.0;
+        }
+    }
+
+    /// Sound swept check of `primitive` from `start`; see the module docs. A non-finite input
+    /// is a hit at 0 with cause [`HitCause::OutOfMap`].
+    pub fn check_motion(&self, start: &Pose2, primitive: &Primitive) -> MotionVerdict {
+        self.motion_checks.fetch_add(1, Ordering::Relaxed);
+        if !start.is_finite() || !primitive.is_finite() {
+            return MotionVerdict::Hit {
+                at: 0.0,
+                pose: *start,
+                cause: HitCause::OutOfMap,
+            };
+        }
+        let extent = primitive.signed_extent();
+        let sign = if extent < 0.0 { -1.0 } else { 1.0 };
+        // Poses repeat after a full turn.
+        let period = match *primitive {
+            Primitive::Straight { .. } => f64::INFINITY,
+            Primitive::Arc {
+                curvature_per_m, ..
+            } => TAU / curvature_per_m.abs(),
+            Primitive::Rotate { .. } => TAU,
+        };
+        let total = extent.abs().min(period);
+        let (x0, y0, th0) = self.local(start);
+        let local_start = Pose2::new(x0, y0, th0);
+        let v_max = self.fp.max_speed(primitive);
+        let disk_speeds: Vec<f64> = self
+            .fp
+            .cover
+            .iter()
+            .map(|d| primitive.point_speed(d.c))
+            .collect();
+        let circ_speed = primitive.point_speed(self.fp.circ.c);
+        let tol = self.options.tolerance_m;
+        let switch_m = 0.5 * self.field.h_m;
+        let search_m = 3.0 * self.field.h_m;
+        let step_of = |gap: f64, speed: f64| {
+            if speed > 0.0 {
+                gap / speed
+            } else if gap > 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            }
+        };
+        let mut u = 0.0;
+        let mut min_clear = f64::INFINITY;
+        let mut steps = 0u64;
+        let mut exact_steps = 0u64;
+        let verdict = loop {
+            steps += 1;
+            let p = primitive.pose_at(&local_start, sign * u);
+            let (s, c) = p.theta.sin_cos();
+            // Distance-field certificates: the circumscribed disk, or all disks of the cover.
+            let circ_gap = self.lb(tf(p.x, p.y, c, s, self.fp.circ.c)) - self.fp.circ.r;
+            let mut cover_gap = f64::INFINITY;
+            let mut cover_step = f64::INFINITY;
+            for (d, &v) in self.fp.cover.iter().zip(&disk_speeds) {
+                let gap = self.lb(tf(p.x, p.y, c, s, d.c)) - d.r;
+                cover_gap = cover_gap.min(gap);
+                cover_step = cover_step.min(step_of(gap, v));
+            }
+            let field_step = step_of(circ_gap, circ_speed).max(cover_step);
+            let field_gap = circ_gap.max(cover_gap);
+            if field_gap > 0.0 && (field_step * v_max >= switch_m || u + field_step >= total) {
+                min_clear = min_clear.min(field_gap);
+                if u + field_step >= total {
+                    break MotionVerdict::Free {
+                        min_clearance_m: min_clear,
+                    };
+                }
+                u += field_step;
+                continue;
+            }
+            exact_steps += 1;
+            let bd = self.boundary_clearance(p.x, p.y, c, s);
+            if bd < 0.0 {
+                break MotionVerdict::Hit {
+                    at: sign * u,
+                    pose: self.global(p.x, p.y, p.theta),
+                    cause: HitCause::OutOfMap,
+                };
+            }
+            let q = self.obstacles.near(&self.fp.shape, p.x, p.y, p.theta, search_m);
+            if let Some(tag) = q.hit {
+                break MotionVerdict::Hit {
+                    at: sign * u,
+                    pose: self.global(p.x, p.y, p.theta),
+                    cause: cause_of(tag),
+                };
+            }
+            let d = q.distance_m.min(bd);
+            min_clear = min_clear.min(d);
+            let step = step_of(d.max(tol), v_max);
+            if u + step >= total {
+                break MotionVerdict::Free {
+                    min_clearance_m: min_clear,
+                };
+            }
+            u += step;
+        };
+        self.motion_steps.fetch_add(steps, Ordering::Relaxed);
+        self.exact_motion_steps
+            .fetch_add(exact_steps, Ordering::Relaxed);
+        verdict
+    }
+}
+
+fn cause_of(tag: PartTag) -> HitCause {
+    match tag {
+        PartTag::Occupied | PartTag::Polygon(_) => HitCause::Obstacle,
+        PartTag::Unknown => HitCause::Unknown,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arc_pose_matches_the_circle() {
+        let start = Pose2::new(1.0, 2.0, 0.3);
+        let arc = Primitive::Arc {
+            curvature_per_m: 0.5,
+            length_m: 2.0,
+        };
+        let p = arc.pose_at(&start, 2.0);
+        // Centre of the turning circle at distance 1/k to the left.
+        let cx = start.x - 2.0 * start.theta.sin();
+        let cy = start.y + 2.0 * start.theta.cos();
+        assert!(((p.x - cx).hypot(p.y - cy) - 2.0).abs() < 1e-12);
+        assert!((p.theta - (0.3 + 1.0)).abs() < 1e-12);
+        let straight = Primitive::Arc {
+            curvature_per_m: 0.0,
+            length_m: -1.0,
+        };
+        let q = straight.pose_at(&start, -1.0);
+        assert!((q.x - (1.0 - 0.3f64.cos())).abs() < 1e-12);
+        assert!((q.y - (2.0 - 0.3f64.sin())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn point_speed_of_an_arc_is_distance_to_the_icr_times_curvature() {
+        let arc = Primitive::Arc {
+            curvature_per_m: 0.25,
+            length_m: 1.0,
+        };
+        let q = [1.5, -0.7];
+        // ICR at (0, 4) in the body frame.
+        let expect = 0.25 * (q[0] - 0.0f64).hypot(q[1] - 4.0);
+        assert!((arc.point_speed(q) - expect).abs() < 1e-12);
+    }
+}

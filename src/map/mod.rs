@@ -22,7 +22,7 @@
 use std::path::{Path, PathBuf};
 
 mod movingai;
-mod polygon;
+pub(crate) mod polygon;
 mod ros;
 mod tpcap;
 
