@@ -77,7 +77,7 @@ pub enum ScenarioError {
 }
 
 /// How close to the goal counts as arrived.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GoalTolerance {
     /// Position tolerance, metres.

@@ -32,6 +32,7 @@ use crate::collision::Primitive;
 use crate::curves::{self, Curve, Gear, Steer};
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 use crate::path::{Motion, PathSample};
+pub use crate::scenario::GoalTolerance;
 use crate::search::SearchProblem;
 
 /// Decides whether a motion is free. The planner's default is the swept collision checker;
@@ -298,25 +299,6 @@ impl Hash for LatticeState {
 
 /// An edge: the motions it drives, each from its start pose.
 pub type LatticeEdge = Vec<(Pose2, Primitive)>;
-
-/// Goal tolerance.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GoalTolerance {
-    /// Position tolerance, metres.
-    pub position_m: f64,
-    /// Heading tolerance, radians.
-    pub heading_rad: f64,
-}
-
-impl Default for GoalTolerance {
-    fn default() -> Self {
-        Self {
-            position_m: 0.05,
-            heading_rad: 0.02,
-        }
-    }
-}
 
 /// The lattice search problem for one query.
 pub struct LatticeProblem<'a> {
