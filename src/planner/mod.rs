@@ -276,6 +276,16 @@ impl PlanError {
         }
     }
 
+    /// Expansions performed before the failure, when a search ran.
+    pub fn expansions(&self) -> Option<usize> {
+        match self {
+            PlanError::NoPath { expansions, .. }
+            | PlanError::BudgetExhausted { expansions, .. }
+            | PlanError::Cancelled { expansions } => Some(*expansions),
+            _ => None,
+        }
+    }
+
     /// A finer, stable kind: `start_in_collision`, `goal_out_of_map`, `no_path`, ...
     pub fn kind(&self) -> String {
         let pose_kind = |which: &str, p: &PoseProblem| {
