@@ -1,0 +1,501 @@
+//! Shortest paths of bounded curvature: Dubins (forward only) and Reeds-Shepp (forward and
+//! reverse) steering functions, with exact closed-form poses along the curves.
+//!
+//! Entry points:
+//! - Dubins (Dubins 1957; word classification of Shkel & Lumelsky 2001):
+//!   [`dubins_shortest`], [`dubins_all`], [`dubins_length`].
+//! - Reeds-Shepp (Reeds & Shepp 1990, all 48 words): [`reeds_shepp_shortest`],
+//!   [`reeds_shepp_all`], [`reeds_shepp_length`], [`reeds_shepp_length_bounded`].
+//! - Either model by value: [`CurveModel`], [`steer`], [`steer_length`].
+//! - A curve: [`Curve`] with [`Curve::length_m`], [`Curve::pose_at`], [`Curve::end_pose`],
+//!   [`Curve::sample`]; its parts [`Segment`], [`Steer`], [`Gear`], [`CurveSample`].
+//!
+//! References:
+//! - L. E. Dubins, "On curves of minimal length with a constraint on average curvature, and
+//!   with prescribed initial and terminal positions and tangents", American Journal of
+//!   Mathematics 79(3), 1957.
+//! - J. A. Reeds and L. A. Shepp, "Optimal paths for a car that goes both forwards and
+//!   backwards", Pacific Journal of Mathematics 145(2), 1990.
+//! - A. M. Shkel and V. Lumelsky, "Classification of the Dubins set", Robotics and
+//!   Autonomous Systems 34, 2001.
+//!
+//! Conventions. Every query is solved in the frame of the start pose, scaled by the radius
+//! (so poses with coordinates near 1e9 m lose no precision in the solver); the answer is in
+//! metres. A segment's `length_m` is metres of travel (never negative); its [`Gear`] says
+//! whether it is driven forwards or in reverse; its [`Steer`] is the turn direction of the
+//! *path* (`Left` = counter-clockwise heading change when driven forwards). Every arc has
+//! curvature exactly `1 / radius_m`.
+//!
+//! Words. [`Curve::word`] names the segment sequence: for Dubins the three letters
+//! (`"LSL"`, `"LSR"`, `"RSL"`, `"RSR"`, `"RLR"`, `"LRL"`); for Reeds-Shepp each letter
+//! followed by `p` (forward) or `m` (reverse), e.g. `"LpSpRm"`, as in Reeds & Shepp's
+//! `L+ S+ R-`. Segments of zero length are kept in the word, so the family is visible.
+//!
+//! Invalid input (a non-finite pose component, a radius that is not a finite positive
+//! number): the `*_shortest` functions return `None`, the `*_all` functions an empty
+//! vector, the `*_length` functions `f64::INFINITY`; [`steer`] returns the reason as a
+//! [`CurveError`]. Nothing here panics.
+//!
+//! Endpoint exactness: in the start frame, the end pose of every returned curve equals the
+//! goal within about 1e-12 (1 + length) m and 1e-12 rad. In world coordinates the error is
+//! that plus the rounding of the coordinates themselves (one ulp of 1e9 m is 1.2e-7 m).
+
+pub mod dubins;
+pub mod reeds_shepp;
+
+use std::f64::consts::PI;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::geom::{Pose2, normalize_angle};
+
+pub use dubins::{dubins_all, dubins_length, dubins_shortest};
+pub use reeds_shepp::{
+    reeds_shepp_all, reeds_shepp_length, reeds_shepp_length_bounded, reeds_shepp_shortest,
+};
+
+/// Turn direction of a segment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Steer {
+    /// Arc of radius `radius_m` turning left (counter-clockwise when driven forwards).
+    Left,
+    /// Straight line.
+    Straight,
+    /// Arc of radius `radius_m` turning right (clockwise when driven forwards).
+    Right,
+}
+
+impl Steer {
+    /// +1 for left, 0 for straight, -1 for right: the curvature of the segment in units of
+    /// `1 / radius_m`, along the direction of travel of the *vehicle's heading* when driven
+    /// forwards.
+    #[inline]
+    pub fn sign(self) -> f64 {
+        match self {
+            Steer::Left => 1.0,
+            Steer::Straight => 0.0,
+            Steer::Right => -1.0,
+        }
+    }
+
+    /// The letter used in words: `L`, `S` or `R`.
+    #[inline]
+    pub fn letter(self) -> char {
+        match self {
+            Steer::Left => 'L',
+            Steer::Straight => 'S',
+            Steer::Right => 'R',
+        }
+    }
+
+    /// Left <-> right (a reflection about the heading axis).
+    #[inline]
+    pub fn mirrored(self) -> Steer {
+        match self {
+            Steer::Left => Steer::Right,
+            Steer::Straight => Steer::Straight,
+            Steer::Right => Steer::Left,
+        }
+    }
+}
+
+/// Direction of travel along a segment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Gear {
+    /// Driven forwards (along the heading).
+    Forward,
+    /// Driven in reverse (against the heading).
+    Reverse,
+}
+
+impl Gear {
+    /// +1 forwards, -1 in reverse.
+    #[inline]
+    pub fn sign(self) -> f64 {
+        match self {
+            Gear::Forward => 1.0,
+            Gear::Reverse => -1.0,
+        }
+    }
+}
+
+/// One piece of a curve: an arc of radius `radius_m` or a straight line.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Segment {
+    /// Turn direction.
+    pub steer: Steer,
+    /// Forwards or in reverse.
+    pub gear: Gear,
+    /// Metres of travel along the segment, >= 0.
+    pub length_m: f64,
+}
+
+/// The steering model of a curve family.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum CurveModel {
+    /// Dubins: forwards only.
+    #[serde(rename = "dubins")]
+    Dubins,
+    /// Reeds-Shepp: forwards and in reverse.
+    #[serde(rename = "reeds-shepp")]
+    ReedsShepp,
+}
+
+impl CurveModel {
+    /// The name used in files and on the command line: `"dubins"` or `"reeds-shepp"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CurveModel::Dubins => "dubins",
+            CurveModel::ReedsShepp => "reeds-shepp",
+        }
+    }
+
+    /// Parses `"dubins"` or `"reeds-shepp"` (also `"reeds_shepp"`).
+    pub fn from_name(name: &str) -> Option<CurveModel> {
+        match name {
+            "dubins" => Some(CurveModel::Dubins),
+            "reeds-shepp" | "reeds_shepp" => Some(CurveModel::ReedsShepp),
+            _ => None,
+        }
+    }
+}
+
+/// Why a steering query cannot be answered.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CurveError {
+    /// The radius is not a finite positive number.
+    #[error("radius_m {radius_m} is not a finite positive number of metres")]
+    BadRadius {
+        /// The offending radius, metres.
+        radius_m: f64,
+    },
+    /// A pose component is NaN or infinite.
+    #[error("{which} pose ({x_m}, {y_m}, {theta_rad}) has a non-finite component")]
+    NonFinitePose {
+        /// `"start"` or `"goal"`.
+        which: &'static str,
+        /// x, metres.
+        x_m: f64,
+        /// y, metres.
+        y_m: f64,
+        /// heading, radians.
+        theta_rad: f64,
+    },
+}
+
+/// Checks a query: both poses finite, radius finite and positive.
+pub fn validate(start: &Pose2, goal: &Pose2, radius_m: f64) -> Result<(), CurveError> {
+    if !(radius_m.is_finite() && radius_m > 0.0) {
+        return Err(CurveError::BadRadius { radius_m });
+    }
+    for (which, p) in [("start", start), ("goal", goal)] {
+        if !p.is_finite() {
+            return Err(CurveError::NonFinitePose {
+                which,
+                x_m: p.x,
+                y_m: p.y,
+                theta_rad: p.theta,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The shortest curve of `model` from `start` to `goal` with turning radius `radius_m`.
+pub fn steer(
+    model: CurveModel,
+    start: &Pose2,
+    goal: &Pose2,
+    radius_m: f64,
+) -> Result<Curve, CurveError> {
+    validate(start, goal, radius_m)?;
+    let curve = match model {
+        CurveModel::Dubins => dubins_shortest(start, goal, radius_m),
+        CurveModel::ReedsShepp => reeds_shepp_shortest(start, goal, radius_m),
+    };
+    // Both families always have a solution for valid input; the fallback keeps this total.
+    curve.ok_or(CurveError::BadRadius { radius_m })
+}
+
+/// The length of the shortest curve of `model` (metres; `INFINITY` on invalid input).
+#[inline]
+pub fn steer_length(model: CurveModel, start: &Pose2, goal: &Pose2, radius_m: f64) -> f64 {
+    match model {
+        CurveModel::Dubins => dubins_length(start, goal, radius_m),
+        CurveModel::ReedsShepp => reeds_shepp_length(start, goal, radius_m),
+    }
+}
+
+/// A curve of bounded curvature: a sequence of arcs of radius `radius_m` and straight lines.
+///
+/// The curve is a shape, placed by the start pose given to [`Curve::pose_at`],
+/// [`Curve::end_pose`] and [`Curve::sample`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Curve {
+    /// Turning radius of every arc, metres.
+    pub radius_m: f64,
+    /// The word, e.g. `"LSL"` (Dubins) or `"LpSpRm"` (Reeds-Shepp); see the module docs.
+    pub word: String,
+    /// The segments in driving order.
+    pub segments: Vec<Segment>,
+}
+
+/// One sample of a curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CurveSample {
+    /// Pose at this sample (world frame of the start pose).
+    pub pose: Pose2,
+    /// Arc length from the start of the curve, metres of travel.
+    pub s_m: f64,
+    /// Signed curvature of the path, 1/m (positive = heading increases per metre driven
+    /// forwards), of the segment that starts at (or contains) this sample; at the end, of
+    /// the last segment.
+    pub kappa_per_m: f64,
+    /// Gear of that same segment.
+    pub gear: Gear,
+}
+
+impl Curve {
+    /// Total length, metres of travel.
+    pub fn length_m(&self) -> f64 {
+        self.segments.iter().map(|s| s.length_m).sum()
+    }
+
+    /// Number of changes of gear along the curve (zero-length segments ignored).
+    pub fn cusps(&self) -> usize {
+        let mut last: Option<Gear> = None;
+        let mut n = 0;
+        for s in self.segments.iter().filter(|s| s.length_m > 0.0) {
+            if let Some(g) = last
+                && g != s.gear
+            {
+                n += 1;
+            }
+            last = Some(s.gear);
+        }
+        n
+    }
+
+    /// The pose at arc length `s_m` (clamped to `[0, length]`; NaN counts as 0), placed at
+    /// `start`. Exact closed form.
+    pub fn pose_at(&self, start: &Pose2, s_m: f64) -> Pose2 {
+        start.compose(&self.local_pose_at(s_m))
+    }
+
+    /// The end pose, placed at `start`.
+    pub fn end_pose(&self, start: &Pose2) -> Pose2 {
+        start.compose(&self.local_end_pose())
+    }
+
+    /// The end pose in the start frame (start = origin, heading 0).
+    pub fn local_end_pose(&self) -> Pose2 {
+        let mut p = Pose2::default();
+        for seg in &self.segments {
+            p = advance(&p, seg, seg.length_m, self.radius_m);
+        }
+        p
+    }
+
+    /// The pose at arc length `s_m` in the start frame.
+    pub fn local_pose_at(&self, s_m: f64) -> Pose2 {
+        let mut rest = if s_m.is_nan() { 0.0 } else { s_m.max(0.0) };
+        let mut p = Pose2::default();
+        for seg in &self.segments {
+            let d = rest.min(seg.length_m);
+            p = advance(&p, seg, d, self.radius_m);
+            rest -= d;
+            if rest <= 0.0 {
+                break;
+            }
+        }
+        p
+    }
+
+    /// Samples placed at `start`, at most `step_m` apart along the curve, including `s = 0`,
+    /// every segment junction and the exact end. A `step_m` that is not a finite positive
+    /// number gives the junctions only. The number of samples is at most
+    /// `length / step_m + 2 * segments + 1`; callers with untrusted input bound it first.
+    pub fn sample(&self, start: &Pose2, step_m: f64) -> Vec<CurveSample> {
+        let step_ok = step_m.is_finite() && step_m > 0.0;
+        let mut out = Vec::new();
+        let mut local = Pose2::default();
+        let mut s0 = 0.0;
+        for seg in &self.segments {
+            let kappa = seg.steer.sign() / self.radius_m;
+            let n = if step_ok {
+                (seg.length_m / step_m).ceil().max(1.0) as usize
+            } else {
+                1
+            };
+            for i in 0..n {
+                let d = seg.length_m * (i as f64) / (n as f64);
+                let p = advance(&local, seg, d, self.radius_m);
+                out.push(CurveSample {
+                    pose: start.compose(&p),
+                    s_m: s0 + d,
+                    kappa_per_m: kappa,
+                    gear: seg.gear,
+                });
+            }
+            local = advance(&local, seg, seg.length_m, self.radius_m);
+            s0 += seg.length_m;
+        }
+        let (kappa, gear) = self
+            .segments
+            .last()
+            .map(|s| (s.steer.sign() / self.radius_m, s.gear))
+            .unwrap_or((0.0, Gear::Forward));
+        out.push(CurveSample {
+            pose: start.compose(&local),
+            s_m: s0,
+            kappa_per_m: kappa,
+            gear,
+        });
+        out
+    }
+
+    /// Builds a curve from signed normalised segment values: `vals[i] * radius_m` metres,
+    /// the sign being the gear.
+    pub(crate) fn from_signed(
+        radius_m: f64,
+        steers: &[Steer],
+        vals: &[f64],
+        with_gears_in_word: bool,
+    ) -> Curve {
+        let mut word = String::with_capacity(2 * steers.len());
+        let mut segments = Vec::with_capacity(steers.len());
+        for (&steer, &v) in steers.iter().zip(vals) {
+            let gear = if v < 0.0 {
+                Gear::Reverse
+            } else {
+                Gear::Forward
+            };
+            word.push(steer.letter());
+            if with_gears_in_word {
+                word.push(if gear == Gear::Forward { 'p' } else { 'm' });
+            }
+            segments.push(Segment {
+                steer,
+                gear,
+                length_m: v.abs() * radius_m,
+            });
+        }
+        Curve {
+            radius_m,
+            word,
+            segments,
+        }
+    }
+}
+
+/// Drives `d_m` metres (>= 0) along `seg` from the local pose `p`; exact closed form.
+#[inline]
+fn advance(p: &Pose2, seg: &Segment, d_m: f64, radius_m: f64) -> Pose2 {
+    let signed = seg.gear.sign() * d_m;
+    let k = seg.steer.sign();
+    let local = if k == 0.0 {
+        Pose2::new(signed, 0.0, 0.0)
+    } else {
+        // Turn angle of the heading, radians.
+        let phi = k * signed / radius_m;
+        let half = 0.5 * phi;
+        let (sh, ch) = half.sin_cos();
+        // chord of length 2 R |sin(phi/2)| at angle phi/2.
+        let chord = 2.0 * radius_m * sh * k; // signed: sin(phi)/kappa = 2 R sin(phi/2) cos(phi/2) k
+        Pose2::new(chord * ch, chord * sh, phi)
+    };
+    let (s, c) = p.theta.sin_cos();
+    Pose2::new(
+        p.x + c * local.x - s * local.y,
+        p.y + s * local.x + c * local.y,
+        normalize_angle(p.theta + local.theta),
+    )
+}
+
+/// The goal in the normalised start frame: `(x / R, y / R, phi)`.
+#[inline]
+pub(crate) fn normalized_goal(start: &Pose2, goal: &Pose2, radius_m: f64) -> Option<[f64; 3]> {
+    if !(radius_m.is_finite() && radius_m > 0.0 && start.is_finite() && goal.is_finite()) {
+        return None;
+    }
+    let rel = start.relative(goal);
+    let inv = 1.0 / radius_m;
+    Some([rel.x * inv, rel.y * inv, rel.theta])
+}
+
+/// `a` mapped to `[0, 2 pi)`.
+#[inline]
+pub(crate) fn mod_two_pi(a: f64) -> f64 {
+    let tau = 2.0 * PI;
+    let r = a.rem_euclid(tau);
+    if r >= tau { 0.0 } else { r }
+}
+
+/// `a` mapped to `(-pi, pi]` (fast for arguments within a few turns).
+#[inline]
+pub(crate) fn mod_pi(a: f64) -> f64 {
+    let tau = 2.0 * PI;
+    let mut r = a;
+    if r > PI {
+        r -= tau;
+        if r > PI {
+            r = normalize_angle(r);
+        }
+    } else if r <= -PI {
+        r += tau;
+        if r <= -PI {
+            r = normalize_angle(r);
+        }
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn left_arc_quarter_turn_ends_at_radius_offset() {
+        let c = Curve::from_signed(2.0, &[Steer::Left], &[PI / 2.0], false);
+        let e = c.local_end_pose();
+        assert!((e.x - 2.0).abs() < 1e-12 && (e.y - 2.0).abs() < 1e-12);
+        assert!((e.theta - PI / 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn reverse_right_arc_moves_backwards_and_turns_left() {
+        // Reversing while steering right: the heading increases.
+        let c = Curve::from_signed(1.0, &[Steer::Right], &[-PI / 2.0], true);
+        assert_eq!(c.word, "Rm");
+        let e = c.local_end_pose();
+        assert!((e.x + 1.0).abs() < 1e-12, "{e:?}");
+        assert!((e.y + 1.0).abs() < 1e-12, "{e:?}");
+        assert!((e.theta - PI / 2.0).abs() < 1e-12, "{e:?}");
+    }
+
+    #[test]
+    fn sample_includes_junctions_and_end() {
+        let c = Curve::from_signed(1.0, &[Steer::Left, Steer::Straight], &[1.0, -2.5], true);
+        let s = c.sample(&Pose2::new(5.0, -3.0, 1.0), 1.0);
+        let ss: Vec<f64> = s.iter().map(|x| x.s_m).collect();
+        assert_eq!(ss, vec![0.0, 1.0, 1.0 + 2.5 / 3.0, 1.0 + 5.0 / 3.0, 3.5]);
+        assert_eq!(s[1].gear, Gear::Reverse);
+        assert_eq!(s[0].kappa_per_m, 1.0);
+        assert_eq!(s[1].kappa_per_m, 0.0);
+        let end = c.end_pose(&Pose2::new(5.0, -3.0, 1.0));
+        assert_eq!(s.last().map(|x| x.pose), Some(end));
+    }
+
+    #[test]
+    fn mod_helpers_stay_in_range() {
+        for a in [-7.0, -PI, -1e-300, 0.0, PI, 2.0 * PI, 1e6] {
+            let m = mod_two_pi(a);
+            assert!((0.0..2.0 * PI).contains(&m), "{a} -> {m}");
+            let p = mod_pi(a);
+            assert!(p > -PI && p <= PI, "{a} -> {p}");
+        }
+    }
+}
