@@ -6,6 +6,7 @@
 
 mod common;
 mod rollout;
+mod steer;
 
 use std::process::ExitCode;
 
@@ -25,11 +26,14 @@ struct Cli {
 enum Command {
     /// Integrate wheel-speed or speed/steering commands into poses (exact arcs or Euler).
     Rollout(rollout::Args),
+    /// The shortest Dubins or Reeds-Shepp curve between two poses (or a JSON Lines batch).
+    Steer(steer::Args),
 }
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Rollout(args) => rollout::run(args),
+        Command::Steer(args) => steer::run(args),
     }
 }
 
