@@ -13,7 +13,7 @@
 
 use std::f64::consts::PI;
 
-use super::{Curve, Steer, mod_two_pi, normalized_goal};
+use super::{Curve, SNAP_RAD, Steer, mod_pi, mod_two_pi, normalized_goal};
 use crate::geom::Pose2;
 
 /// The six Dubins words.
@@ -112,7 +112,11 @@ fn left_words(x: f64, y: f64, phi: f64, sp: f64, cp: f64) -> [Option<[f64; 3]>; 
     let ay = y + cp - 1.0;
     let a2 = ax * ax + ay * ay;
     let a_ang = ay.atan2(ax);
-    let lsl = {
+    let lsl = if y.abs() <= SNAP_RAD && mod_pi(phi).abs() <= SNAP_RAD && x >= 0.0 {
+        // Goal straight ahead up to rounding: the straight line ends within SNAP_RAD radii
+        // of it, where the exact word would loop around (arcs of 2 pi - tiny).
+        [0.0, x, 0.0]
+    } else {
         let t = mod_two_pi(a_ang);
         [t, a2.sqrt(), mod_two_pi(phi - t)]
     };
@@ -185,9 +189,12 @@ pub fn dubins_length_normalized(x: f64, y: f64, phi: f64) -> f64 {
             let ay = yy + cp - 1.0;
             let a2 = ax * ax + ay * ay;
             let phi_s = sgn * phi;
-            let t = mod_two_pi(ay.atan2(ax));
-            let len = t + a2.sqrt() + mod_two_pi(phi_s - t);
-            best = best.min(len);
+            if yy.abs() <= SNAP_RAD && mod_pi(phi).abs() <= SNAP_RAD && x >= 0.0 {
+                best = best.min(x);
+            } else {
+                let t = mod_two_pi(ay.atan2(ax));
+                best = best.min(t + a2.sqrt() + mod_two_pi(phi_s - t));
+            }
             let bx = x + sgn * sp;
             let by = yy - cp - 1.0;
             let b2 = bx * bx + by * by;

@@ -426,12 +426,18 @@ pub(crate) fn normalized_goal(start: &Pose2, goal: &Pose2, radius_m: f64) -> Opt
     Some([rel.x * inv, rel.y * inv, rel.theta])
 }
 
-/// `a` mapped to `[0, 2 pi)`.
+/// Forward arcs this close below a full turn (radians) are taken as zero: the goal then
+/// differs from the curve's end by at most this angle (and `radius * SNAP_RAD` metres),
+/// inside the endpoint tolerance, instead of a needless loop caused by the rounding of a
+/// goal that lies exactly ahead.
+pub(crate) const SNAP_RAD: f64 = 1e-12;
+
+/// `a` mapped to `[0, 2 pi)`, with values within [`SNAP_RAD`] below `2 pi` mapped to 0.
 #[inline]
 pub(crate) fn mod_two_pi(a: f64) -> f64 {
     let tau = 2.0 * PI;
     let r = a.rem_euclid(tau);
-    if r >= tau { 0.0 } else { r }
+    if r >= tau - SNAP_RAD { 0.0 } else { r }
 }
 
 /// `a` mapped to `(-pi, pi]` (fast for arguments within a few turns).
