@@ -5,10 +5,16 @@
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
 //! - [`robot`]: platform models (differential drive, car-like bicycle), footprints, limits,
 //!   robot files, and exact kinematics ([`robot::kinematics`]).
+//! - [`curves`]: Dubins and Reeds-Shepp steering functions: shortest, all words, sampling.
+//! - [`path`]: a path as samples (pose, travelled distance, curvature, motion) and path files.
 //! - [`map`]: occupancy grids (ROS YAML+PGM/PNG, MovingAI), polygon obstacles, TPCAP cases.
 //! - [`collision`]: footprint vs world, exact poses and sound swept motions (parry2d inside).
 //! - [`scenario`]: scenario files (DESIGN §4) and TPCAP cases as planning problems.
 //! - [`search`]: generic deterministic A* with budgets, analytic finishing edges and stats.
+//! - [`lattice`]: motion primitives per platform, costs, heuristics, analytic expansion.
+//! - [`profile`]: the velocity profile, a convex program solved with clarabel.
+//! - [`planner`]: the facade: robot + world + config -> plan or the reason there is none.
+//! - [`evidence`]: the plan record (DESIGN §6).
 //!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,
@@ -16,8 +22,14 @@
 //! y left.
 
 pub mod collision;
+pub mod curves;
+pub mod evidence;
 pub mod geom;
+pub mod lattice;
 pub mod map;
+pub mod path;
+pub mod planner;
+pub mod profile;
 pub mod robot;
 pub mod scenario;
 pub mod search;
