@@ -12,6 +12,8 @@
 //! y left.
 
 pub mod geom;
+pub mod path;
+pub mod profile;
 pub mod robot;
 
 pub use geom::Pose2;
