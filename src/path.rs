@@ -353,8 +353,8 @@ const KNOWN_KEYS: [&str; 7] = [
 /// `{"x_m","y_m","theta_rad"}` objects with optional `"t_s"`. Plan-record sample keys
 /// (`s_m`, `kappa_per_m`, `motion`) are accepted and ignored; other keys are errors.
 pub fn parse_path_json(text: &str) -> Result<Vec<TimedPose>, PathError> {
-    let value: serde_json::Value = serde_json::from_str(text)
-        .map_err(|e| PathError::Json(format!("invalid JSON: {e}")))?;
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| PathError::Json(format!("invalid JSON: {e}")))?;
     let array = match &value {
         serde_json::Value::Array(a) => a,
         serde_json::Value::Object(o) => match o.get("path") {
@@ -444,11 +444,7 @@ pub fn parse_path_csv(text: &str) -> Result<Vec<TimedPose>, PathError> {
         if cells.len() != columns.len() {
             return Err(PathError::Csv {
                 line: idx + 1,
-                message: format!(
-                    "expected {} values, found {}",
-                    columns.len(),
-                    cells.len()
-                ),
+                message: format!("expected {} values, found {}", columns.len(), cells.len()),
             });
         }
         let mut v = [0.0; 4];

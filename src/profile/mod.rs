@@ -225,9 +225,7 @@ pub enum ProfileError {
         reason: &'static str,
     },
     /// A car path contains a rotation in place.
-    #[error(
-        "path sample {index} (s = {s_m} m) rotates in place, which a car cannot drive"
-    )]
+    #[error("path sample {index} (s = {s_m} m) rotates in place, which a car cannot drive")]
     RotationInPlaceForbidden {
         /// Path sample index.
         index: usize,
@@ -235,7 +233,9 @@ pub enum ProfileError {
         s_m: f64,
     },
     /// The path reverses but the robot may not.
-    #[error("path sample {index} (s = {s_m} m) drives in reverse but the robot has reverse = false")]
+    #[error(
+        "path sample {index} (s = {s_m} m) drives in reverse but the robot has reverse = false"
+    )]
     ReverseForbidden {
         /// Path sample index.
         index: usize,
@@ -373,7 +373,11 @@ fn check_options(o: &ProfileOptions) -> Result<(), ProfileError> {
         return bad("jerk_weight", o.jerk_weight, "must be a finite number >= 0");
     }
     if !(o.max_spacing_m.is_finite() && o.max_spacing_m > 0.0) {
-        return bad("max_spacing_m", o.max_spacing_m, "must be a positive length");
+        return bad(
+            "max_spacing_m",
+            o.max_spacing_m,
+            "must be a positive length",
+        );
     }
     if !(o.max_rotation_step_rad.is_finite() && o.max_rotation_step_rad > 0.0) {
         return bad(
@@ -509,7 +513,11 @@ fn segments(robot: &Robot, path: &Path, o: &ProfileOptions) -> Vec<Segment> {
             for (k, &i) in g.iter().enumerate() {
                 let a = samples[i];
                 let kappa = a.kappa_per_m.unwrap_or(0.0);
-                let turn = if motion == Motion::Rotate { turn_of(i) } else { 0.0 };
+                let turn = if motion == Motion::Rotate {
+                    turn_of(i)
+                } else {
+                    0.0
+                };
                 let sigma = motion.sign();
                 for m in 0..pieces[k] {
                     let u = lens[k] * m as f64 / pieces[k] as f64;
@@ -519,7 +527,11 @@ fn segments(robot: &Robot, path: &Path, o: &ProfileOptions) -> Vec<Segment> {
                         }
                         _ => integrate_exact(a.pose, sigma, sigma * kappa, u),
                     };
-                    let s_m = if motion == Motion::Rotate { a.s_m } else { a.s_m + u };
+                    let s_m = if motion == Motion::Rotate {
+                        a.s_m
+                    } else {
+                        a.s_m + u
+                    };
                     nodes.push(Node {
                         pose,
                         s_m,
@@ -653,7 +665,11 @@ fn build_problem(robot: &Robot, seg: &Segment, o: &ProfileOptions) -> SegmentPro
         }
     }
     let b_ref = cap.iter().fold(0.0f64, |m, c| {
-        if c.value.is_finite() { m.max(c.value) } else { m }
+        if c.value.is_finite() {
+            m.max(c.value)
+        } else {
+            m
+        }
     });
     SegmentProblem {
         ds,
@@ -719,7 +735,11 @@ fn diff_drive_translation(
         // difference over dt_i is c_i a_i + dc g / ds_i with g = sdot_{i+1} (sdot_i +
         // sdot_{i+1}) / 2, which lies in [b_{i+1} / 2, (b_i + 3 b_{i+1}) / 4]; the extremes
         // are linear in b and bound it from both sides.
-        let k_next = if i + 1 == n - 1 { k } else { nodes[i + 1].kappa };
+        let k_next = if i + 1 == n - 1 {
+            k
+        } else {
+            nodes[i + 1].kappa
+        };
         let mut a_bound = f64::INFINITY;
         for w in [1.0, -1.0] {
             let c = sigma * (1.0 + w * k * half);
@@ -772,6 +792,33 @@ fn forward_backward(p: &SegmentProblem) -> Vec<f64> {
     g
 }
 
+/// Weights of `(a_{i+1} - a_i)^2` in the objective. The jerk surrogate
+/// `sum (v_ref + v_floor) (a_{i+1} - a_i)^2 / ds_mid` (about `integral jerk^2 dt`) is made
+/// dimensionless with the segment's reference speed `V` (largest cap), acceleration `A`
+/// (largest acceleration bound) and length `V^2 / A`, so that one `jerk_weight` means the
+/// same trade-off for a 0.2 m/s robot and a 3 m/s car; the time term is `sum w b / V^2`.
+fn jerk_weights(p: &SegmentProblem, reference: &[f64], o: &ProfileOptions) -> Vec<f64> {
+    let m = p.ds.len();
+    if o.jerk_weight <= 0.0 || m < 2 {
+        return Vec::new();
+    }
+    let v_ref = (1.0 / p.objective_scale).sqrt();
+    let a_ref = (0..m)
+        .map(|i| p.a_hi[i].value.min(-p.a_lo[i].value))
+        .filter(|a| a.is_finite() && *a > 0.0)
+        .fold(0.0f64, f64::max);
+    if !(v_ref > 0.0 && a_ref > 0.0) {
+        return Vec::new();
+    }
+    let length = v_ref * v_ref / a_ref;
+    (0..m - 1)
+        .map(|i| {
+            let v = (reference[i + 1].max(0.0).sqrt() + o.speed_floor_mps) / v_ref;
+            o.jerk_weight * v * length / (a_ref * a_ref * 0.5 * (p.ds[i] + p.ds[i + 1]))
+        })
+        .collect()
+}
+
 fn interval_time(ds: f64, b0: f64, b1: f64) -> f64 {
     2.0 * ds / (b0.max(0.0).sqrt() + b1.max(0.0).sqrt())
 }
@@ -781,8 +828,7 @@ fn dwell_s(robot: &Robot, from_kappa: f64, to_kappa: f64) -> f64 {
     match &robot.platform {
         Platform::Car(c) => match c.max_steer_rate_radps {
             Some(rate) => {
-                (steer_of(c, to_kappa) - steer_of(c, from_kappa)).abs() / rate
-                    * (1.0 + 1e-9)
+                (steer_of(c, to_kappa) - steer_of(c, from_kappa)).abs() / rate * (1.0 + 1e-9)
             }
             None => 0.0,
         },
@@ -812,7 +858,11 @@ pub fn minimum_time_bound_s(
             .sum::<f64>();
         if k + 1 < segs.len() {
             let next = &segs[k + 1];
-            total += dwell_s(robot, seg.nodes[seg.nodes.len() - 1].kappa, next.nodes[0].kappa);
+            total += dwell_s(
+                robot,
+                seg.nodes[seg.nodes.len() - 1].kappa,
+                next.nodes[0].kappa,
+            );
         }
     }
     Ok(total)
@@ -904,16 +954,7 @@ pub fn profile_path(
         let p = build_problem(robot, seg, options);
         let reference = forward_backward(&p);
         let m = p.ds.len();
-        let jerk: Vec<f64> = if options.jerk_weight > 0.0 && m >= 2 {
-            (0..m - 1)
-                .map(|i| {
-                    let v = reference[i + 1].max(0.0).sqrt() + options.speed_floor_mps;
-                    options.jerk_weight * p.objective_scale * v / (0.5 * (p.ds[i] + p.ds[i + 1]))
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
+        let jerk = jerk_weights(&p, &reference, options);
         let fail = |status| ProfileError::SolverFailed {
             status,
             segment: k,
@@ -1070,7 +1111,10 @@ impl Trajectory {
                     steer_rad: a.steer_rad.unwrap_or(0.0),
                 },
             };
-            out.push(TimedCommand { t_s: a.t_s, command });
+            out.push(TimedCommand {
+                t_s: a.t_s,
+                command,
+            });
         }
         if let Some(last) = self.samples.last() {
             let command = match &robot.platform {

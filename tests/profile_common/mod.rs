@@ -107,7 +107,11 @@ pub fn broken_limits(robot: &Robot, traj: &Trajectory) -> Vec<Broken> {
         // The leaving-interval curvature holds at both ends of the interval: speeds at the
         // next sample with this interval's curvature must also be within limits.
         let next_v = if i + 1 < s.len() { s[i + 1].v_mps } else { 0.0 };
-        let next_w = if i + 1 < s.len() { s[i + 1].omega_radps } else { 0.0 };
+        let next_w = if i + 1 < s.len() {
+            s[i + 1].omega_radps
+        } else {
+            0.0
+        };
         let ends: Vec<(f64, f64)> = match a.kappa_per_m {
             Some(k) => vec![(a.v_mps, k * a.v_mps), (next_v, k * next_v)],
             None => vec![(0.0, a.omega_radps), (0.0, next_w)],
@@ -119,17 +123,34 @@ pub fn broken_limits(robot: &Robot, traj: &Trajectory) -> Vec<Broken> {
                 let r = d.wheel_radius_m;
                 let v = 0.5 * r * (wl + wr);
                 let w = r / d.track_width_m * (wr - wl);
-                assert!((v - a.v_mps).abs() < 1e-9 && (w - a.omega_radps).abs() < 1e-9, "sample {i}: wheels do not match twist");
+                assert!(
+                    (v - a.v_mps).abs() < 1e-9 && (w - a.omega_radps).abs() < 1e-9,
+                    "sample {i}: wheels do not match twist"
+                );
                 for (v, w) in ends {
                     let half = 0.5 * d.track_width_m * w;
                     flag("wheel_speed", i, (v - half) / r, d.max_wheel_speed_radps);
                     flag("wheel_speed", i, (v + half) / r, d.max_wheel_speed_radps);
                     let l = &d.limits;
-                    if v > 0.0 { if let Some(m) = l.max_speed_mps { flag("speed", i, v, m); } }
-                    if v < 0.0 { if let Some(m) = l.max_reverse_speed_mps { flag("reverse_speed", i, v, m); } }
-                    if v < 0.0 && !d.reverse { flag("reverse_forbidden", i, v, 0.0); }
-                    if let Some(m) = l.max_yaw_rate_radps { flag("yaw_rate", i, w, m); }
-                    if let Some(m) = l.max_lateral_accel_mps2 { flag("lateral_accel", i, v * w, m); }
+                    if v > 0.0 {
+                        if let Some(m) = l.max_speed_mps {
+                            flag("speed", i, v, m);
+                        }
+                    }
+                    if v < 0.0 {
+                        if let Some(m) = l.max_reverse_speed_mps {
+                            flag("reverse_speed", i, v, m);
+                        }
+                    }
+                    if v < 0.0 && !d.reverse {
+                        flag("reverse_forbidden", i, v, 0.0);
+                    }
+                    if let Some(m) = l.max_yaw_rate_radps {
+                        flag("yaw_rate", i, w, m);
+                    }
+                    if let Some(m) = l.max_lateral_accel_mps2 {
+                        flag("lateral_accel", i, v * w, m);
+                    }
                 }
                 if i + 1 < s.len() {
                     let b = &s[i + 1];
@@ -140,20 +161,38 @@ pub fn broken_limits(robot: &Robot, traj: &Trajectory) -> Vec<Broken> {
                     flag("wheel_accel", i, al, d.max_wheel_accel_radps2);
                     flag("wheel_accel", i, ar, d.max_wheel_accel_radps2);
                     let dv = (b.v_mps.abs() - a.v_mps.abs()) / dt;
-                    if let Some(m) = d.limits.max_accel_mps2 { if dv > 0.0 { flag("accel", i, dv, m); } }
-                    if let Some(m) = d.limits.max_decel_mps2 { if dv < 0.0 { flag("decel", i, dv, m); } }
+                    if let Some(m) = d.limits.max_accel_mps2 {
+                        if dv > 0.0 {
+                            flag("accel", i, dv, m);
+                        }
+                    }
+                    if let Some(m) = d.limits.max_decel_mps2 {
+                        if dv < 0.0 {
+                            flag("decel", i, dv, m);
+                        }
+                    }
                 }
             }
             Platform::Car(c) => {
                 let steer = a.steer_rad.unwrap();
                 assert!(a.kappa_per_m.is_some(), "car sample {i} rotates in place");
                 let k = a.kappa_per_m.unwrap();
-                assert!((steer.tan() / c.wheelbase_m - k).abs() < 1e-9, "sample {i}: steer does not match kappa");
-                assert!((a.v_mps * steer.tan() / c.wheelbase_m - a.omega_radps).abs() < 1e-9, "sample {i}: yaw rate does not match steer");
+                assert!(
+                    (steer.tan() / c.wheelbase_m - k).abs() < 1e-9,
+                    "sample {i}: steer does not match kappa"
+                );
+                assert!(
+                    (a.v_mps * steer.tan() / c.wheelbase_m - a.omega_radps).abs() < 1e-9,
+                    "sample {i}: yaw rate does not match steer"
+                );
                 flag("steer", i, steer, c.max_steer_rad);
                 for (v, w) in ends {
-                    if v > 0.0 { flag("speed", i, v, c.max_speed_mps); }
-                    if v < 0.0 { flag("reverse_speed", i, v, c.reverse_speed_limit_mps()); }
+                    if v > 0.0 {
+                        flag("speed", i, v, c.max_speed_mps);
+                    }
+                    if v < 0.0 {
+                        flag("reverse_speed", i, v, c.reverse_speed_limit_mps());
+                    }
                     flag("lateral_accel", i, v * w, c.max_lateral_accel_mps2);
                 }
                 if i + 1 < s.len() {
@@ -161,8 +200,14 @@ pub fn broken_limits(robot: &Robot, traj: &Trajectory) -> Vec<Broken> {
                     let dt = b.t_s - a.t_s;
                     assert!(dt > 0.0, "time does not increase at {i}");
                     let dv = (b.v_mps.abs() - a.v_mps.abs()) / dt;
-                    if dv > 0.0 { flag("accel", i, dv, c.max_accel_mps2); } else { flag("decel", i, dv, c.max_decel_mps2); }
-                    if a.v_mps * b.v_mps < 0.0 { flag("gear_change_in_motion", i, 1.0, 0.0); }
+                    if dv > 0.0 {
+                        flag("accel", i, dv, c.max_accel_mps2);
+                    } else {
+                        flag("decel", i, dv, c.max_decel_mps2);
+                    }
+                    if a.v_mps * b.v_mps < 0.0 {
+                        flag("gear_change_in_motion", i, 1.0, 0.0);
+                    }
                     if let Some(m) = c.max_steer_rate_radps {
                         let rate = (b.steer_rad.unwrap() - steer) / dt;
                         flag("steer_rate", i, rate, m);
