@@ -39,7 +39,10 @@ impl PartialOrd for Entry {
 }
 impl Ord for Entry {
     fn cmp(&self, other: &Self) -> Ordering {
-        other.0.total_cmp(&self.0).then_with(|| other.1.cmp(&self.1))
+        other
+            .0
+            .total_cmp(&self.0)
+            .then_with(|| other.1.cmp(&self.1))
     }
 }
 
@@ -177,7 +180,13 @@ mod tests {
 
     #[test]
     fn detours_around_a_wall_and_stays_below_the_true_length() {
-        let h = ObstacleHeuristic::build([0.0, 0.0, 10.0, 10.0], 0.25, [8.0, 1.0], 0.3, wall_clearance);
+        let h = ObstacleHeuristic::build(
+            [0.0, 0.0, 10.0, 10.0],
+            0.25,
+            [8.0, 1.0],
+            0.3,
+            wall_clearance,
+        );
         let from = [2.0, 1.0];
         let lb = h.lower_bound_m(from);
         // True shortest path for a point with clearance 0.3: over the wall end at (5, 8.4).

@@ -29,7 +29,7 @@ use std::f64::consts::TAU;
 use std::hash::{Hash, Hasher};
 
 use crate::collision::Primitive;
-use crate::curves::{self, Curve, Gear, Steer};
+use crate::curves::{self, Curve, Steer};
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 use crate::path::{Motion, PathSample};
 pub use crate::scenario::GoalTolerance;
@@ -114,7 +114,11 @@ pub enum ArrivalGear {
 impl CostModel {
     /// The cost of `primitive` when the robot arrives with `gear`; returns the cost, the new
     /// arrival gear and whether the motion changes gear (a cusp).
-    pub fn motion_cost(&self, primitive: &Primitive, gear: ArrivalGear) -> (f64, ArrivalGear, bool) {
+    pub fn motion_cost(
+        &self,
+        primitive: &Primitive,
+        gear: ArrivalGear,
+    ) -> (f64, ArrivalGear, bool) {
         match *primitive {
             Primitive::Rotate { angle_rad } => (
                 angle_rad.abs() * self.rotation_m_per_rad,
@@ -232,7 +236,13 @@ impl LatticeSpec {
 
     /// A car lattice: `heading_bins` bins, arcs of `min_radius_m` that change the heading by
     /// the fewest bins that carry the robot at least one cell diagonal.
-    pub fn car(anchor: Pose2, cell_m: f64, heading_bins: u32, min_radius_m: f64, reverse: bool) -> Self {
+    pub fn car(
+        anchor: Pose2,
+        cell_m: f64,
+        heading_bins: u32,
+        min_radius_m: f64,
+        reverse: bool,
+    ) -> Self {
         let bin = TAU / heading_bins as f64;
         let arc_bins = ((std::f64::consts::SQRT_2 * cell_m) / (bin * min_radius_m))
             .ceil()
@@ -259,7 +269,8 @@ impl LatticeSpec {
     fn car_heading(&self, k: i32) -> f64 {
         match self.kind {
             LatticeKind::Car { heading_bins, .. } => normalize_angle(
-                self.anchor.theta + k.rem_euclid(heading_bins as i32) as f64 * TAU / heading_bins as f64,
+                self.anchor.theta
+                    + k.rem_euclid(heading_bins as i32) as f64 * TAU / heading_bins as f64,
             ),
             LatticeKind::DiffDrive { .. } => self.anchor.theta,
         }
@@ -287,7 +298,8 @@ pub struct LatticeState {
 
 impl PartialEq for LatticeState {
     fn eq(&self, other: &Self) -> bool {
-        (self.ix, self.iy, self.heading, self.gear) == (other.ix, other.iy, other.heading, other.gear)
+        (self.ix, self.iy, self.heading, self.gear)
+            == (other.ix, other.iy, other.heading, other.gear)
     }
 }
 impl Eq for LatticeState {}
@@ -363,7 +375,10 @@ impl<'a> LatticeProblem<'a> {
         let heading = match self.spec.kind {
             LatticeKind::Car { .. } => 0,
             LatticeKind::DiffDrive { .. } => (0..16)
-                .find(|&d| angle_diff(LatticeSpec::direction_heading(d), self.spec.anchor.theta).abs() < 1e-12)
+                .find(|&d| {
+                    angle_diff(LatticeSpec::direction_heading(d), self.spec.anchor.theta).abs()
+                        < 1e-12
+                })
                 .map_or(16, |d| d as i32),
         };
         LatticeState {
@@ -538,24 +553,25 @@ impl SearchProblem for LatticeProblem<'_> {
                         LatticeSpec::direction_heading(d),
                     )
                 };
-                let mut push = |this: &mut Self, p: Primitive, ix: i32, iy: i32, heading: i32, end: Pose2| {
-                    let (cost, gear, cusp) = this.costs.motion_cost(&p, s.gear);
-                    if !this.check(&s.pose, &p) {
-                        return;
-                    }
-                    out.push((
-                        LatticeState {
-                            ix,
-                            iy,
-                            heading,
-                            gear,
-                            pose: end,
-                            cusps: s.cusps + cusp as u32,
-                        },
-                        cost,
-                        vec![(s.pose, p)],
-                    ));
-                };
+                let mut push =
+                    |this: &mut Self, p: Primitive, ix: i32, iy: i32, heading: i32, end: Pose2| {
+                        let (cost, gear, cusp) = this.costs.motion_cost(&p, s.gear);
+                        if !this.check(&s.pose, &p) {
+                            return;
+                        }
+                        out.push((
+                            LatticeState {
+                                ix,
+                                iy,
+                                heading,
+                                gear,
+                                pose: end,
+                                cusps: s.cusps + cusp as u32,
+                            },
+                            cost,
+                            vec![(s.pose, p)],
+                        ));
+                    };
                 if s.heading == 16 {
                     // The free start heading: rotate onto each lattice direction.
                     for d in 0..16 {
@@ -592,7 +608,14 @@ impl SearchProblem for LatticeProblem<'_> {
                     if k == 8 {
                         a = std::f64::consts::PI; // a half turn, counter-clockwise
                     }
-                    push(self, Primitive::Rotate { angle_rad: a }, s.ix, s.iy, nd as i32, end);
+                    push(
+                        self,
+                        Primitive::Rotate { angle_rad: a },
+                        s.ix,
+                        s.iy,
+                        nd as i32,
+                        end,
+                    );
                 }
             }
         }
@@ -647,22 +670,36 @@ impl SearchProblem for LatticeProblem<'_> {
 /// Samples a chain of motions into path samples at most `step_m` apart in position and
 /// `step_rad` apart in heading through rotations, ending exactly at `end` (the exact goal or
 /// lattice pose, which absorbs rounding).
-pub fn sample_motions(motions: &[(Pose2, Primitive)], end: Pose2, step_m: f64, step_rad: f64) -> Vec<PathSample> {
+pub fn sample_motions(
+    motions: &[(Pose2, Primitive)],
+    end: Pose2,
+    step_m: f64,
+    step_rad: f64,
+) -> Vec<PathSample> {
     let mut out: Vec<PathSample> = Vec::new();
     let mut s_m = 0.0;
     for (start, p) in motions {
         let e = p.signed_extent();
         let (n, kappa) = match *p {
-            Primitive::Straight { length_m } => ((length_m.abs() / step_m).ceil() as usize, Some(0.0)),
+            Primitive::Straight { length_m } => {
+                ((length_m.abs() / step_m).ceil() as usize, Some(0.0))
+            }
             Primitive::Arc {
                 curvature_per_m,
                 length_m,
-            } => ((length_m.abs() / step_m).ceil() as usize, Some(curvature_per_m)),
+            } => (
+                (length_m.abs() / step_m).ceil() as usize,
+                Some(curvature_per_m),
+            ),
             Primitive::Rotate { angle_rad } => ((angle_rad.abs() / step_rad).ceil() as usize, None),
         };
         let n = n.max(1);
         let motion = motion_of(p);
-        let travel = if motion == Motion::Rotate { 0.0 } else { e.abs() };
+        let travel = if motion == Motion::Rotate {
+            0.0
+        } else {
+            e.abs()
+        };
         for k in 0..n {
             let u = e * k as f64 / n as f64;
             out.push(PathSample {

@@ -9,9 +9,9 @@
 //! [`crate::search::astar`] over [`crate::lattice`]; see there for primitives and costs.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
@@ -19,8 +19,8 @@ use serde::{Deserialize, Serialize};
 use crate::collision::{CollisionChecker, CollisionOptions, HitCause, PoseVerdict, Primitive};
 use crate::geom::Pose2;
 use crate::lattice::{
-    CostModel, GoalTolerance, LatticeProblem, LatticeSpec, MotionValidator,
-    ObstacleHeuristic, sample_motions,
+    CostModel, GoalTolerance, LatticeProblem, LatticeSpec, MotionValidator, ObstacleHeuristic,
+    sample_motions,
 };
 use crate::map::World;
 use crate::path::Path;
@@ -98,11 +98,19 @@ impl PlannerConfig {
         };
         if let Some(c) = self.lattice_cell_m {
             if !(c.is_finite() && c > 0.0) {
-                return bad("lattice_cell_m", c.to_string(), "must be a positive number of metres");
+                return bad(
+                    "lattice_cell_m",
+                    c.to_string(),
+                    "must be a positive number of metres",
+                );
             }
         }
         if !(4..=720).contains(&self.heading_bins) {
-            return bad("heading_bins", self.heading_bins.to_string(), "must be between 4 and 720");
+            return bad(
+                "heading_bins",
+                self.heading_bins.to_string(),
+                "must be between 4 and 720",
+            );
         }
         for (field, v) in [
             ("reverse_penalty", self.reverse_penalty),
@@ -132,7 +140,11 @@ impl PlannerConfig {
         }
         if let Some(s) = self.sample_step_m {
             if !(s.is_finite() && s > 0.0) {
-                return bad("sample_step_m", s.to_string(), "must be a positive number of metres");
+                return bad(
+                    "sample_step_m",
+                    s.to_string(),
+                    "must be a positive number of metres",
+                );
             }
         }
         Ok(())
@@ -225,7 +237,9 @@ pub enum PlanError {
     },
     /// No obstacle-free corridor joins start and goal, even for a robot that could move in any
     /// direction: the goal is unreachable in any heading.
-    #[error("the goal is unreachable in any heading: no corridor wide enough for the footprint's inscribed disk joins start and goal")]
+    #[error(
+        "the goal is unreachable in any heading: no corridor wide enough for the footprint's inscribed disk joins start and goal"
+    )]
     GoalUnreachable,
     /// The search expanded every reachable lattice state without reaching the goal.
     #[error("no path: all {expansions} reachable lattice states were expanded without reaching the goal{}", reverse_hint(.reverse_would_help))]
@@ -459,8 +473,10 @@ impl Planner {
                 HitCause::OutOfMap => PoseProblem::OutOfMap { depth_m },
                 HitCause::Unknown => PoseProblem::UnknownSpace,
                 HitCause::Obstacle => PoseProblem::InCollision {
-                    obstacle: polygon_index
-                        .map_or_else(|| "occupied map cells".to_string(), |i| format!("obstacle {i}")),
+                    obstacle: polygon_index.map_or_else(
+                        || "occupied map cells".to_string(),
+                        |i| format!("obstacle {i}"),
+                    ),
                     depth_m,
                 },
             }),
@@ -473,7 +489,12 @@ impl Planner {
             (goal.y / cell_m).floor() as i64,
             cell_m.to_bits(),
         );
-        if let Some(h) = self.heuristics.lock().ok().and_then(|m| m.get(&key).cloned()) {
+        if let Some(h) = self
+            .heuristics
+            .lock()
+            .ok()
+            .and_then(|m| m.get(&key).cloned())
+        {
             return (h, true);
         }
         let bounds = self.world.bounds_m();
@@ -520,10 +541,16 @@ impl Planner {
         let start = start.normalized();
         let goal = goal.normalized();
         if let Some(problem) = self.pose_problem(&start) {
-            return Err(PlanError::StartInvalid { pose: start, problem });
+            return Err(PlanError::StartInvalid {
+                pose: start,
+                problem,
+            });
         }
         if let Some(problem) = self.pose_problem(&goal) {
-            return Err(PlanError::GoalInvalid { pose: goal, problem });
+            return Err(PlanError::GoalInvalid {
+                pose: goal,
+                problem,
+            });
         }
         let reverse = self.robot.platform.allows_reverse();
         let result = self.search(start, goal, tolerance, budget, reverse);
@@ -545,7 +572,13 @@ impl Planner {
         }
     }
 
-    fn reverse_would_help(&self, start: Pose2, goal: Pose2, tol: GoalTolerance, budget: &Budget) -> bool {
+    fn reverse_would_help(
+        &self,
+        start: Pose2,
+        goal: Pose2,
+        tol: GoalTolerance,
+        budget: &Budget,
+    ) -> bool {
         self.search(start, goal, tol, budget, true).is_ok()
     }
 
@@ -577,10 +610,16 @@ impl Planner {
         let validator = CheckerValidator(&self.checker);
         let t1 = Instant::now();
         let own_deadline = t1 + Duration::from_secs_f64(self.config.time_budget_ms / 1e3);
-        let deadline = budget.deadline.map_or(own_deadline, |d| d.min(own_deadline));
+        let deadline = budget
+            .deadline
+            .map_or(own_deadline, |d| d.min(own_deadline));
         let cancelled = AtomicBool::new(false);
         let stop = || {
-            if budget.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+            if budget
+                .cancel
+                .as_ref()
+                .is_some_and(|c| c.load(Ordering::Relaxed))
+            {
                 cancelled.store(true, Ordering::Relaxed);
                 return true;
             }

@@ -5,6 +5,7 @@
 //! negative answer, 2 bad input or usage. Errors are one sentence on stderr.
 
 mod common;
+mod plan;
 mod rollout;
 mod steer;
 
@@ -24,6 +25,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Plan a path for a scenario (or a problem given by flags) and write the plan record.
+    Plan(plan::Args),
     /// Integrate wheel-speed or speed/steering commands into poses (exact arcs or Euler).
     Rollout(rollout::Args),
     /// The shortest Dubins or Reeds-Shepp curve between two poses (or a JSON Lines batch).
@@ -32,6 +35,7 @@ enum Command {
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
+        Command::Plan(args) => plan::run(args),
         Command::Rollout(args) => rollout::run(args),
         Command::Steer(args) => steer::run(args),
     }

@@ -1,0 +1,212 @@
+//! `kinoplan plan`: plan a scenario (or a problem given by flags) and write the plan record.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use kinoplan::evidence::{self, EvidenceRecord, PlanStatus, Sources};
+use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::scenario::Scenario;
+
+use crate::cli_err;
+use crate::common::{CliError, Output, parse_pose, read_text};
+
+/// Arguments of `kinoplan plan`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario file (TOML, DESIGN §4) or a TPCAP case (CaseN.csv, needs --robot).
+    scenario: Option<PathBuf>,
+    /// Map: ROS map_server YAML or MovingAI .map (overrides the scenario's).
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Cell size of a MovingAI map, metres.
+    #[arg(long)]
+    map_resolution_m: Option<f64>,
+    /// Robot file (overrides the scenario's).
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// Start pose `x_m,y_m,theta_rad` (overrides the scenario's).
+    #[arg(long, allow_hyphen_values = true)]
+    start: Option<String>,
+    /// Goal pose `x_m,y_m,theta_rad` (overrides the scenario's).
+    #[arg(long, allow_hyphen_values = true)]
+    goal: Option<String>,
+    /// Expansion budget (overrides the planner settings).
+    #[arg(long)]
+    max_expansions: Option<usize>,
+    /// Wall-time budget of the search, milliseconds (overrides the planner settings).
+    #[arg(long)]
+    time_budget_ms: Option<f64>,
+    /// Write the record here (atomically) instead of stdout.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn absolute(p: &Path) -> Result<String, CliError> {
+    std::path::absolute(p)
+        .map(|a| a.display().to_string())
+        .map_err(|e| cli_err!("cannot resolve path {}: {e}", p.display()))
+}
+
+fn pose_value(flag: &str, text: &str) -> Result<toml::Value, CliError> {
+    let p = parse_pose(flag, text)?;
+    Ok(toml::Value::Array(vec![
+        p.x.into(),
+        p.y.into(),
+        p.theta.into(),
+    ]))
+}
+
+/// Loads the problem: a scenario file with flag overrides, a TPCAP case, or flags alone.
+fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
+    let is_csv = args
+        .scenario
+        .as_ref()
+        .and_then(|p| p.extension())
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    if is_csv {
+        let case = args
+            .scenario
+            .as_ref()
+            .ok_or_else(|| cli_err!("no scenario"))?;
+        let robot = args.robot.as_ref().ok_or_else(|| {
+            cli_err!(
+                "{}: a TPCAP case needs --robot (for example maps/robots/tpcap-car.toml)",
+                case.display()
+            )
+        })?;
+        if args.map.is_some() {
+            return Err(cli_err!(
+                "--map: a TPCAP case carries its own obstacles; --map cannot be combined with {}",
+                case.display()
+            ));
+        }
+        let mut s = Scenario::from_tpcap(case, robot)?;
+        if let Some(t) = &args.start {
+            s.start = parse_pose("--start", t)?.normalized();
+        }
+        if let Some(t) = &args.goal {
+            s.goal = parse_pose("--goal", t)?.normalized();
+        }
+        let sources = Sources {
+            scenario: Some(case.display().to_string()),
+            map: None,
+            robot: Some(robot.display().to_string()),
+        };
+        return Ok((s, sources));
+    }
+    let (mut table, source, base) = match &args.scenario {
+        Some(path) => {
+            let text = read_text(path, "scenario file")?;
+            let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+                cli_err!("{}: {}", path.display(), e.message().trim())
+            })?;
+            let base = path
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .unwrap_or(Path::new("."))
+                .to_path_buf();
+            (table, path.clone(), base)
+        }
+        None => {
+            for (flag, given) in [
+                ("--map", args.map.is_some()),
+                ("--robot", args.robot.is_some()),
+                ("--start", args.start.is_some()),
+                ("--goal", args.goal.is_some()),
+            ] {
+                if !given {
+                    return Err(cli_err!(
+                        "{flag} is required when no scenario file is given"
+                    ));
+                }
+            }
+            (
+                toml::Table::new(),
+                PathBuf::from("<command line>"),
+                PathBuf::from("."),
+            )
+        }
+    };
+    if let Some(m) = &args.map {
+        table.insert("map".into(), absolute(m)?.into());
+        table.remove("bounds_m");
+        table.remove("map_resolution_m");
+    }
+    if let Some(r) = args.map_resolution_m {
+        table.insert("map_resolution_m".into(), r.into());
+    }
+    if let Some(r) = &args.robot {
+        table.insert("robot".into(), absolute(r)?.into());
+    }
+    if let Some(t) = &args.start {
+        table.insert("start".into(), pose_value("--start", t)?);
+    }
+    if let Some(t) = &args.goal {
+        table.insert("goal".into(), pose_value("--goal", t)?);
+    }
+    let text = toml::to_string(&table).map_err(|e| cli_err!("internal: {e}"))?;
+    let scenario = Scenario::from_toml_str(&text, &source, &base)?;
+    let sources = Sources {
+        scenario: args.scenario.as_ref().map(|p| p.display().to_string()),
+        map: scenario.map_path.as_ref().map(|p| p.display().to_string()),
+        robot: Some(scenario.robot_path.display().to_string()),
+    };
+    Ok((scenario, sources))
+}
+
+/// Runs the subcommand: exit 0 planned, 1 no path (with the reason in the record and on
+/// stderr), 2 bad input.
+pub fn run(args: Args) -> Result<ExitCode, CliError> {
+    let t0 = Instant::now();
+    let (scenario, sources) = load_problem(&args)?;
+    let mut inputs: Vec<&Path> = vec![&scenario.robot_path];
+    if let Some(s) = &args.scenario {
+        inputs.push(s);
+    }
+    if let Some(m) = &scenario.map_path {
+        inputs.push(m);
+    }
+    let output = Output::new(args.out.clone(), &inputs)?;
+    let mut config = PlannerConfig::from_toml_table(&scenario.planner)
+        .map_err(|e| cli_err!("{}: {e}", scenario.source.display()))?;
+    if let Some(n) = args.max_expansions {
+        config.max_expansions = n;
+    }
+    if let Some(t) = args.time_budget_ms {
+        config.time_budget_ms = t;
+    }
+    config.validate()?;
+    let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?;
+    let tolerance = scenario.goal_tolerance;
+    let result = planner.plan(scenario.start, scenario.goal, tolerance, &Budget::default());
+    let mut record: EvidenceRecord = match &result {
+        Ok(plan) => evidence::record_plan(&planner, &sources, plan, tolerance),
+        Err(e) => evidence::record_failure(
+            &planner,
+            &sources,
+            scenario.start,
+            scenario.goal,
+            tolerance,
+            e,
+        ),
+    };
+    record.stats.total_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let mut text = serde_json::to_string_pretty(&record)?;
+    text.push('\n');
+    output.write(text.as_bytes())?;
+    if let Some(f) = &record.failure {
+        eprintln!(
+            "kinoplan: {}: {} ({}): {}",
+            scenario.source.display(),
+            f.label,
+            f.kind,
+            f.message
+        );
+    }
+    Ok(match record.status {
+        PlanStatus::Planned => ExitCode::SUCCESS,
+        PlanStatus::NoPath => ExitCode::from(1),
+        PlanStatus::InvalidInput => ExitCode::from(2),
+    })
+}
