@@ -332,10 +332,7 @@ pub fn record_failure(
         trajectory: None,
         metrics: None,
         stats: Stats {
-            plan: PlanStats {
-                expansions: error.expansions().unwrap_or(0),
-                ..Default::default()
-            },
+            plan: error.stats().unwrap_or_default(),
             ..Default::default()
         },
         check: None,

@@ -242,28 +242,28 @@ pub enum PlanError {
     )]
     GoalUnreachable,
     /// The search expanded every reachable lattice state without reaching the goal.
-    #[error("no path: all {expansions} reachable lattice states were expanded without reaching the goal{}", reverse_hint(.reverse_would_help))]
+    #[error("no path: all {} reachable lattice states were expanded without reaching the goal{}", .stats.expansions, reverse_hint(.reverse_would_help))]
     NoPath {
-        /// Expansions performed.
-        expansions: usize,
+        /// Counters and timings of the search.
+        stats: PlanStats,
         /// For a forward-only robot: whether a search that may reverse found a path.
         reverse_would_help: Option<bool>,
     },
     /// The expansion or time budget ran out.
-    #[error("search budget exhausted: {budget} after {expansions} expansions{}", reverse_hint(.reverse_would_help))]
+    #[error("search budget exhausted: {budget} after {} expansions{}", .stats.expansions, reverse_hint(.reverse_would_help))]
     BudgetExhausted {
         /// Which budget: `"max_expansions = N"` or `"time_budget_ms = T"`.
         budget: String,
-        /// Expansions performed.
-        expansions: usize,
+        /// Counters and timings of the search.
+        stats: PlanStats,
         /// For a forward-only robot: whether a search that may reverse found a path.
         reverse_would_help: Option<bool>,
     },
     /// The caller cancelled the search.
-    #[error("cancelled after {expansions} expansions")]
+    #[error("cancelled after {} expansions", .stats.expansions)]
     Cancelled {
-        /// Expansions performed.
-        expansions: usize,
+        /// Counters and timings of the search.
+        stats: PlanStats,
     },
 }
 
@@ -290,12 +290,12 @@ impl PlanError {
         }
     }
 
-    /// Expansions performed before the failure, when a search ran.
-    pub fn expansions(&self) -> Option<usize> {
+    /// Counters and timings of the search, when one ran.
+    pub fn stats(&self) -> Option<PlanStats> {
         match self {
-            PlanError::NoPath { expansions, .. }
-            | PlanError::BudgetExhausted { expansions, .. }
-            | PlanError::Cancelled { expansions } => Some(*expansions),
+            PlanError::NoPath { stats, .. }
+            | PlanError::BudgetExhausted { stats, .. }
+            | PlanError::Cancelled { stats } => Some(*stats),
             _ => None,
         }
     }
@@ -555,17 +555,15 @@ impl Planner {
         let reverse = self.robot.platform.allows_reverse();
         let result = self.search(start, goal, tolerance, budget, reverse);
         match result {
-            Err(PlanError::NoPath { expansions, .. }) if !reverse => Err(PlanError::NoPath {
-                expansions,
+            Err(PlanError::NoPath { stats, .. }) if !reverse => Err(PlanError::NoPath {
+                stats,
                 reverse_would_help: Some(self.reverse_would_help(start, goal, tolerance, budget)),
             }),
             Err(PlanError::BudgetExhausted {
-                budget: b,
-                expansions,
-                ..
+                budget: b, stats, ..
             }) if !reverse => Err(PlanError::BudgetExhausted {
                 budget: b,
-                expansions,
+                stats,
                 reverse_would_help: Some(self.reverse_would_help(start, goal, tolerance, budget)),
             }),
             other => other,
@@ -659,26 +657,24 @@ impl Planner {
             SearchStatus::Found => {}
             SearchStatus::Exhausted => {
                 return Err(PlanError::NoPath {
-                    expansions: stats.expansions,
+                    stats,
                     reverse_would_help: None,
                 });
             }
             SearchStatus::ExpansionBudget => {
                 return Err(PlanError::BudgetExhausted {
                     budget: format!("max_expansions = {}", self.config.max_expansions),
-                    expansions: stats.expansions,
+                    stats,
                     reverse_would_help: None,
                 });
             }
             SearchStatus::Stopped => {
                 if cancelled.load(Ordering::Relaxed) {
-                    return Err(PlanError::Cancelled {
-                        expansions: stats.expansions,
-                    });
+                    return Err(PlanError::Cancelled { stats });
                 }
                 return Err(PlanError::BudgetExhausted {
                     budget: format!("time_budget_ms = {}", self.config.time_budget_ms),
-                    expansions: stats.expansions,
+                    stats,
                     reverse_would_help: None,
                 });
             }
