@@ -16,6 +16,7 @@ use crate::geom::{Pose2, angle_diff};
 use crate::map::World;
 use crate::path::PathSample;
 use crate::planner::{Plan, PlanError, PlanStats, Planner, PlannerConfig};
+use crate::profile::{ProfileError, Trajectory};
 use crate::robot::Robot;
 use crate::scenario::GoalTolerance;
 
@@ -166,8 +167,9 @@ pub struct EvidenceRecord {
     pub units: BTreeMap<&'static str, &'static str>,
     /// Path samples, at most half a map cell apart (empty on failure).
     pub path: Vec<PathSample>,
-    /// The time-parameterised trajectory (null until a velocity profile is attached).
-    pub trajectory: Option<serde_json::Value>,
+    /// The time-parameterised trajectory with the platform commands (null when no path, or
+    /// when no velocity profile could be computed: see `failure`).
+    pub trajectory: Option<Trajectory>,
     /// Path metrics (null on failure).
     pub metrics: Option<Metrics>,
     /// Counters and timings.
@@ -258,12 +260,14 @@ fn config_record(planner: &Planner) -> ConfigRecord {
     }
 }
 
-/// The record of a successful plan.
+/// The record of a plan and its velocity profile. A profile that failed makes the record a
+/// `control_error`: the path exists but no speed along it respects every actuator limit.
 pub fn record_plan(
     planner: &Planner,
     sources: &Sources,
     plan: &Plan,
     tolerance: GoalTolerance,
+    trajectory: Result<Trajectory, ProfileError>,
 ) -> EvidenceRecord {
     let path = &plan.path;
     let last = path.samples.last().map_or(plan.start, |s| s.pose);
@@ -274,7 +278,7 @@ pub fn record_plan(
         .fold(f64::INFINITY, f64::min);
     let metrics = Metrics {
         length_m: path.length_m(),
-        duration_s: None,
+        duration_s: trajectory.as_ref().ok().map(|t| t.duration_s),
         cusps: path.cusps(),
         rotation_rad: path.rotation_rad(),
         min_clearance_m,
@@ -283,16 +287,28 @@ pub fn record_plan(
         goal_heading_error_rad: angle_diff(last.theta, plan.goal.theta).abs(),
         cost: plan.cost,
     };
+    let (status, failure, trajectory) = match trajectory {
+        Ok(t) => (PlanStatus::Planned, None, Some(t)),
+        Err(e) => (
+            PlanStatus::NoPath,
+            Some(Failure {
+                label: "control_error".to_string(),
+                kind: "profile_failed".to_string(),
+                message: format!("the path was found but its velocity profile failed: {e}"),
+            }),
+            None,
+        ),
+    };
     EvidenceRecord {
         schema: SCHEMA,
         version: env!("CARGO_PKG_VERSION"),
-        status: PlanStatus::Planned,
-        failure: None,
+        status,
+        failure,
         inputs: inputs(planner, sources, plan.start, plan.goal, tolerance),
         config: config_record(planner),
         units: units(),
         path: path.samples.clone(),
-        trajectory: None,
+        trajectory,
         metrics: Some(metrics),
         stats: Stats {
             plan: plan.stats,

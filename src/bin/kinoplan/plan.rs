@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use kinoplan::evidence::{self, EvidenceRecord, PlanStatus, Sources};
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::profile::{ProfileOptions, profile_path};
 use kinoplan::scenario::Scenario;
 
 use crate::cli_err;
@@ -180,8 +181,14 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?;
     let tolerance = scenario.goal_tolerance;
     let result = planner.plan(scenario.start, scenario.goal, tolerance, &Budget::default());
+    let mut profile_ms = 0.0;
     let mut record: EvidenceRecord = match &result {
-        Ok(plan) => evidence::record_plan(&planner, &sources, plan, tolerance),
+        Ok(plan) => {
+            let t1 = Instant::now();
+            let trajectory = profile_path(&scenario.robot, &plan.path, &ProfileOptions::default());
+            profile_ms = t1.elapsed().as_secs_f64() * 1e3;
+            evidence::record_plan(&planner, &sources, plan, tolerance, trajectory)
+        }
         Err(e) => evidence::record_failure(
             &planner,
             &sources,
@@ -191,6 +198,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             e,
         ),
     };
+    record.stats.profile_ms = profile_ms;
     record.stats.total_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut text = serde_json::to_string_pretty(&record)?;
     text.push('\n');
