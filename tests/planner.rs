@@ -1,0 +1,377 @@
+//! The lattice planner on worlds built in code: optimality in free space, platform laws of every
+//! returned path, an independent re-check of every motion, failure labels, determinism.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use kinoplan::Pose2;
+use kinoplan::collision::{CollisionChecker, CollisionOptions};
+use kinoplan::curves::{dubins_length, reeds_shepp_length};
+use kinoplan::geom::angle_diff;
+use kinoplan::map::PolygonObstacle;
+use kinoplan::map::World;
+use kinoplan::path::Motion;
+use kinoplan::planner::{Budget, PlanError, Planner, PlannerConfig};
+use kinoplan::robot::load_robot;
+use kinoplan::scenario::GoalTolerance;
+
+fn robot(name: &str) -> kinoplan::Robot {
+    load_robot(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("maps/robots/{name}.toml")),
+    )
+    .unwrap()
+}
+
+fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> PolygonObstacle {
+    PolygonObstacle::new(
+        vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
+        "test",
+        "obstacle",
+    )
+    .unwrap()
+}
+
+fn world(bounds: [f64; 4], obstacles: Vec<PolygonObstacle>) -> World {
+    World::from_polygons(bounds, obstacles).unwrap()
+}
+
+fn tol() -> GoalTolerance {
+    GoalTolerance::default()
+}
+
+/// Re-checks a plan with nothing but the path samples and a fresh collision checker: every
+/// sample free, every step a free motion of the kind it claims, platform laws hold.
+fn recheck(robot: &kinoplan::Robot, world: &World, plan: &kinoplan::planner::Plan) {
+    let checker =
+        CollisionChecker::new(world, &robot.footprint, CollisionOptions::default()).unwrap();
+    let s = &plan.path.samples;
+    assert!(s.len() >= 2);
+    assert_eq!(s[0].pose.distance_m(&plan.start), 0.0);
+    let last = s.last().unwrap().pose;
+    assert!(last.distance_m(&plan.goal) <= tol().position_m + 1e-9);
+    assert!(angle_diff(last.theta, plan.goal.theta).abs() <= tol().heading_rad + 1e-9);
+    let k_max = robot.platform.max_curvature_per_m();
+    for (i, w) in s.windows(2).enumerate() {
+        let (a, b) = (w[0], w[1]);
+        assert!(checker.is_pose_free(&a.pose), "sample {i} collides");
+        match a.motion {
+            Motion::Rotate => {
+                assert!(
+                    robot.platform.can_rotate_in_place(),
+                    "a car rotated in place at {i}"
+                );
+                assert!(a.pose.distance_m(&b.pose) < 1e-9);
+                let prim = kinoplan::collision::Primitive::Rotate {
+                    angle_rad: angle_diff(b.pose.theta, a.pose.theta),
+                };
+                assert!(
+                    checker.check_motion(&a.pose, &prim).is_free(),
+                    "rotation {i} collides"
+                );
+            }
+            Motion::Forward | Motion::Reverse => {
+                if a.motion == Motion::Reverse {
+                    assert!(
+                        robot.platform.allows_reverse(),
+                        "reverse at {i} for a forward-only robot"
+                    );
+                }
+                let kappa = a.kappa_per_m.unwrap();
+                assert!(
+                    kappa.abs() <= k_max * (1.0 + 1e-9),
+                    "curvature {kappa} at {i}"
+                );
+                let ds = b.s_m - a.s_m;
+                assert!(ds > 0.0 && ds <= 0.05 + 1e-9, "step {ds} at {i}");
+                let signed = ds * a.motion.sign();
+                let prim = kinoplan::collision::Primitive::Arc {
+                    curvature_per_m: kappa,
+                    length_m: signed,
+                };
+                let end = prim.end_pose(&a.pose);
+                assert!(
+                    end.distance_m(&b.pose) < 1e-6,
+                    "sample {} is not where the motion ends: {}",
+                    i + 1,
+                    end.distance_m(&b.pose)
+                );
+                assert!(angle_diff(end.theta, b.pose.theta).abs() < 1e-6);
+                assert!(
+                    checker.check_motion(&a.pose, &prim).is_free(),
+                    "motion {i} collides"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn free_space_car_paths_are_the_reeds_shepp_optimum() {
+    let car = robot("compact-car");
+    let w = world([-30.0, -30.0, 30.0, 30.0], vec![]);
+    let planner = Planner::new(car.clone(), w.clone(), PlannerConfig::default()).unwrap();
+    let r = car.min_turn_radius_m();
+    let goals = [
+        Pose2::new(10.0, 0.0, 0.0),
+        Pose2::new(0.0, 8.0, PI),
+        Pose2::new(-6.0, 3.0, FRAC_PI_2),
+        Pose2::new(5.0, -5.0, -2.0),
+        Pose2::new(1.0, 2.0, 3.0),
+    ];
+    for goal in goals {
+        let start = Pose2::new(0.0, 0.0, 0.3);
+        let plan = planner
+            .plan(start, goal, tol(), &Budget::default())
+            .unwrap();
+        let optimum = reeds_shepp_length(&start, &goal, r);
+        let length = plan.path.length_m();
+        assert!(
+            length >= optimum - 1e-6,
+            "{length} below the optimum {optimum}"
+        );
+        assert!(
+            length <= 1.05 * optimum,
+            "{length} is more than 5 % above {optimum}"
+        );
+        recheck(&car, &w, &plan);
+    }
+}
+
+#[test]
+fn forward_only_car_never_reverses_and_matches_dubins() {
+    let mut car = robot("compact-car");
+    if let kinoplan::Platform::Car(c) = &mut car.platform {
+        c.reverse = false;
+    }
+    let w = world([-30.0, -30.0, 30.0, 30.0], vec![]);
+    let planner = Planner::new(car.clone(), w.clone(), PlannerConfig::default()).unwrap();
+    let (start, goal) = (Pose2::new(0.0, 0.0, 0.0), Pose2::new(0.0, 3.0, PI));
+    let plan = planner
+        .plan(start, goal, tol(), &Budget::default())
+        .unwrap();
+    assert!(
+        plan.path
+            .samples
+            .iter()
+            .all(|s| s.motion == Motion::Forward)
+    );
+    let optimum = dubins_length(&start, &goal, car.min_turn_radius_m());
+    assert!((plan.path.length_m() - optimum).abs() <= 0.05 * optimum);
+    recheck(&car, &w, &plan);
+}
+
+#[test]
+fn car_detours_around_a_wall() {
+    let car = robot("compact-car");
+    // A wall across the direct route with a gap at the top.
+    let w = world(
+        [-5.0, -10.0, 40.0, 20.0],
+        vec![rect(14.0, -10.0, 15.0, 10.0)],
+    );
+    let planner = Planner::new(car.clone(), w.clone(), PlannerConfig::default()).unwrap();
+    let plan = planner
+        .plan(
+            Pose2::new(2.0, 0.0, 0.0),
+            Pose2::new(28.0, 0.0, 0.0),
+            tol(),
+            &Budget::default(),
+        )
+        .unwrap();
+    assert!(
+        plan.path.samples.iter().any(|s| s.pose.y > 10.0),
+        "must pass the gap above y = 10"
+    );
+    recheck(&car, &w, &plan);
+}
+
+#[test]
+fn diff_drive_rotates_and_drives_straight_only() {
+    let amr = robot("warehouse-amr");
+    let w = world([-1.0, -1.0, 12.0, 8.0], vec![rect(4.0, -1.0, 5.0, 5.0)]);
+    let planner = Planner::new(amr.clone(), w.clone(), PlannerConfig::default()).unwrap();
+    let plan = planner
+        .plan(
+            Pose2::new(1.0, 1.0, 0.0),
+            Pose2::new(9.0, 1.0, -FRAC_PI_2),
+            tol(),
+            &Budget::default(),
+        )
+        .unwrap();
+    for s in &plan.path.samples {
+        match s.motion {
+            Motion::Rotate => assert!(s.kappa_per_m.is_none()),
+            _ => assert_eq!(s.kappa_per_m, Some(0.0)),
+        }
+    }
+    assert!(plan.path.rotation_rad() > PI / 2.0);
+    recheck(&amr, &w, &plan);
+}
+
+#[test]
+fn failures_carry_the_right_label() {
+    let car = robot("compact-car");
+    let w = world(
+        [-5.0, -10.0, 40.0, 20.0],
+        vec![rect(14.0, -10.0, 15.0, 20.0)],
+    );
+    let planner = Planner::new(car.clone(), w, PlannerConfig::default()).unwrap();
+    let start = Pose2::new(2.0, 0.0, 0.0);
+    let cases: Vec<(Pose2, Pose2, &str, &str)> = vec![
+        (
+            start,
+            Pose2::new(14.5, 0.0, 0.0),
+            "state_error",
+            "goal_in_collision",
+        ),
+        (
+            Pose2::new(14.2, 0.0, 0.0),
+            start,
+            "state_error",
+            "start_in_collision",
+        ),
+        (
+            start,
+            Pose2::new(60.0, 0.0, 0.0),
+            "state_error",
+            "goal_out_of_map",
+        ),
+        (
+            start,
+            Pose2::new(30.0, 0.0, 0.0),
+            "planning_error",
+            "goal_unreachable",
+        ),
+        (
+            Pose2::new(f64::NAN, 0.0, 0.0),
+            start,
+            "state_error",
+            "start_not_finite",
+        ),
+    ];
+    for (s, g, label, kind) in cases {
+        let e = planner.plan(s, g, tol(), &Budget::default()).unwrap_err();
+        assert_eq!((e.label(), e.kind().as_str()), (label, kind), "{e}");
+    }
+    let e = planner
+        .plan(start, Pose2::new(14.5, 0.0, 0.0), tol(), &Budget::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("obstacle 0"), "{e}");
+}
+
+#[test]
+fn budgets_are_enforced_and_reported() {
+    let car = robot("compact-car");
+    let w = world(
+        [-5.0, -10.0, 40.0, 20.0],
+        vec![rect(14.0, -10.0, 15.0, 10.0)],
+    );
+    let config = PlannerConfig {
+        max_expansions: 5,
+        ..Default::default()
+    };
+    let planner = Planner::new(car, w, config).unwrap();
+    let e = planner
+        .plan(
+            Pose2::new(2.0, 0.0, 0.0),
+            Pose2::new(28.0, 0.0, 0.0),
+            tol(),
+            &Budget::default(),
+        )
+        .unwrap_err();
+    assert_eq!(e.kind(), "budget_exhausted");
+    assert_eq!(e.stats().unwrap().expansions, 5);
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+    let planner = Planner::new(
+        robot("compact-car"),
+        world(
+            [-5.0, -10.0, 40.0, 20.0],
+            vec![rect(14.0, -10.0, 15.0, 10.0)],
+        ),
+        PlannerConfig::default(),
+    )
+    .unwrap();
+    let e = planner
+        .plan(
+            Pose2::new(2.0, 0.0, 0.0),
+            Pose2::new(28.0, 0.0, 0.0),
+            tol(),
+            &Budget {
+                cancel: Some(cancel),
+                ..Default::default()
+            },
+        )
+        .unwrap_err();
+    assert!(matches!(e, PlanError::Cancelled { .. }), "{e}");
+}
+
+#[test]
+fn forward_only_failure_says_whether_reverse_would_help() {
+    // A dead-end corridor just wider than the car: the goal faces out of it, behind the start.
+    let mut car = robot("compact-car");
+    if let kinoplan::Platform::Car(c) = &mut car.platform {
+        c.reverse = false;
+    }
+    let w = world([0.0, 0.0, 20.0, 3.0], vec![]);
+    let planner = Planner::new(
+        car,
+        w,
+        PlannerConfig {
+            max_expansions: 20_000,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let e = planner
+        .plan(
+            Pose2::new(10.0, 1.5, 0.0),
+            Pose2::new(5.0, 1.5, 0.0),
+            tol(),
+            &Budget::default(),
+        )
+        .unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("allowing reverse would have found a path"),
+        "{text}"
+    );
+}
+
+#[test]
+fn same_input_same_path_bytes() {
+    let car = robot("compact-car");
+    let w = world(
+        [-5.0, -10.0, 40.0, 20.0],
+        vec![rect(14.0, -10.0, 15.0, 10.0)],
+    );
+    let run = || {
+        let planner = Planner::new(car.clone(), w.clone(), PlannerConfig::default()).unwrap();
+        let plan = planner
+            .plan(
+                Pose2::new(2.0, 0.0, 0.0),
+                Pose2::new(28.0, 0.0, 0.0),
+                tol(),
+                &Budget::default(),
+            )
+            .unwrap();
+        serde_json::to_string(&plan.path.samples).unwrap()
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn replanning_reuses_the_heuristic_table() {
+    let car = robot("compact-car");
+    let w = world(
+        [-5.0, -10.0, 40.0, 20.0],
+        vec![rect(14.0, -10.0, 15.0, 10.0)],
+    );
+    let planner = Planner::new(car, w, PlannerConfig::default()).unwrap();
+    let goal = Pose2::new(28.0, 0.0, 0.0);
+    let a = planner
+        .plan(Pose2::new(2.0, 0.0, 0.0), goal, tol(), &Budget::default())
+        .unwrap();
+    let b = planner
+        .plan(Pose2::new(3.0, 1.0, 0.2), goal, tol(), &Budget::default())
+        .unwrap();
+    assert!(!a.stats.heuristic_cached);
+    assert!(b.stats.heuristic_cached);
+}
