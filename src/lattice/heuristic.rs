@@ -7,17 +7,20 @@
 //! open cell, and two poses joined by a free motion lie in 8-connected open cells, so an
 //! unreachable cell proves that no path exists from it.
 //!
-//! The 8-connected distance `D` overestimates Euclidean lengths by at most
-//! `1 / cos(pi/8) = 1.0824`; the bound used is `D / 1.0824 - 2 cell`, which is a lower bound on the
-//! length of any path of the reference point up to how a path crosses cell corners.
+//! The grid is 16-connected (the 8 neighbours and the 8 knight moves, with their exact
+//! lengths), whose distance `D` overestimates Euclidean lengths by at most
+//! `1 / cos(atan(1/2) / 2) = 1.0275`; the bound used is `D / 1.0275 - 2 cell`, a lower bound on
+//! the length of any path of the reference point up to how a path crosses cell corners. A
+//! knight move needs its two crossed cells open too.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use rayon::prelude::*;
 
-/// Octile-to-Euclidean worst-case ratio, `1 / cos(pi / 8)`.
-const OCTILE_RATIO: f64 = 1.082_392_200_292_394;
+/// Worst-case ratio of the 16-connected grid distance to the Euclidean distance:
+/// `1 / cos(atan(1/2) / 2)`.
+const GRID_RATIO: f64 = 1.027_676_857_684_744;
 
 /// A distance-to-goal table over a coarse grid.
 #[derive(Debug, Clone)]
@@ -85,33 +88,62 @@ impl ObstacleHeuristic {
             let mut heap = BinaryHeap::new();
             dist_m[g] = 0.0;
             heap.push(Entry(0.0, g as u32));
-            let diag = (cell_m * std::f64::consts::SQRT_2) as f32;
-            let straight = cell_m as f32;
+            // (dx, dy, length, crossed cells that must be open for a knight move)
+            let moves: Vec<(i64, i64, f32)> = [
+                (1i64, 0i64),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+                (2, 1),
+                (1, 2),
+                (-1, 2),
+                (-2, 1),
+                (-2, -1),
+                (-1, -2),
+                (1, -2),
+                (2, -1),
+            ]
+            .into_iter()
+            .map(|(dx, dy)| {
+                (
+                    dx,
+                    dy,
+                    (cell_m * ((dx * dx + dy * dy) as f64).sqrt()) as f32,
+                )
+            })
+            .collect();
+            let is_open = |x: i64, y: i64| {
+                x >= 0
+                    && y >= 0
+                    && x < width as i64
+                    && y < height as i64
+                    && open[y as usize * width + x as usize]
+            };
             while let Some(Entry(d, k)) = heap.pop() {
                 let k = k as usize;
                 if d > dist_m[k] {
                     continue;
                 }
                 let (cx, cy) = ((k % width) as i64, (k / width) as i64);
-                for (dx, dy) in [
-                    (1, 0),
-                    (-1, 0),
-                    (0, 1),
-                    (0, -1),
-                    (1, 1),
-                    (1, -1),
-                    (-1, 1),
-                    (-1, -1),
-                ] {
+                for &(dx, dy, len) in &moves {
                     let (nx, ny) = (cx + dx, cy + dy);
-                    if nx < 0 || ny < 0 || nx >= width as i64 || ny >= height as i64 {
+                    if !is_open(nx, ny) {
+                        continue;
+                    }
+                    if dx.abs() == 2 && !(is_open(cx + dx / 2, cy) && is_open(cx + dx / 2, cy + dy))
+                    {
+                        continue;
+                    }
+                    if dy.abs() == 2 && !(is_open(cx, cy + dy / 2) && is_open(cx + dx, cy + dy / 2))
+                    {
                         continue;
                     }
                     let n = ny as usize * width + nx as usize;
-                    if !open[n] {
-                        continue;
-                    }
-                    let nd = d + if dx != 0 && dy != 0 { diag } else { straight };
+                    let nd = d + len;
                     if nd < dist_m[n] {
                         dist_m[n] = nd;
                         heap.push(Entry(nd, n as u32));
@@ -137,7 +169,7 @@ impl ObstacleHeuristic {
             Some(k) => {
                 let d = self.dist_m[k] as f64;
                 if d.is_finite() {
-                    (d / OCTILE_RATIO - 2.0 * self.cell_m).max(0.0)
+                    (d / GRID_RATIO - 2.0 * self.cell_m).max(0.0)
                 } else {
                     f64::INFINITY
                 }

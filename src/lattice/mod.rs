@@ -290,6 +290,10 @@ pub struct LatticeState {
     pub heading: i32,
     /// How the robot arrived.
     pub gear: ArrivalGear,
+    /// The gear as part of the key: the arrival gear for a car (a cusp costs, so arriving
+    /// forward and in reverse are different states); always `None` for a differential drive,
+    /// which stops and pivots anyway (its gear changes are still charged along the path).
+    pub key_gear: ArrivalGear,
     /// The exact pose.
     pub pose: Pose2,
     /// Gear changes so far.
@@ -305,7 +309,7 @@ impl PartialEq for LatticeState {
 impl Eq for LatticeState {}
 impl Hash for LatticeState {
     fn hash<H: Hasher>(&self, state: &mut H) {
-        (self.ix, self.iy, self.heading, self.gear).hash(state)
+        (self.ix, self.iy, self.heading, self.key_gear).hash(state)
     }
 }
 
@@ -330,6 +334,8 @@ pub struct LatticeProblem<'a> {
     pub max_gear_changes: Option<u32>,
     /// Try analytic expansion at all.
     pub analytic: bool,
+    /// Weight on the heuristic (>= 1; 1 keeps it admissible). Set after construction.
+    pub heuristic_weight: f64,
     /// Returns true to stop (time budget, cancellation).
     pub stop: &'a dyn Fn() -> bool,
     /// Motion checks performed.
@@ -363,6 +369,7 @@ impl<'a> LatticeProblem<'a> {
             tolerance,
             max_gear_changes,
             analytic,
+            heuristic_weight: 1.0,
             stop,
             motion_checks: 0,
             shots_tried: 0,
@@ -386,6 +393,7 @@ impl<'a> LatticeProblem<'a> {
             iy: 0,
             heading,
             gear: ArrivalGear::None,
+            key_gear: ArrivalGear::None,
             pose: self.spec.anchor,
             cusps: 0,
         }
@@ -532,6 +540,7 @@ impl SearchProblem for LatticeProblem<'_> {
                                 iy,
                                 heading,
                                 gear,
+                                key_gear: gear,
                                 pose: end,
                                 cusps,
                             },
@@ -565,6 +574,7 @@ impl SearchProblem for LatticeProblem<'_> {
                                 iy,
                                 heading,
                                 gear,
+                                key_gear: ArrivalGear::None,
                                 pose: end,
                                 cusps: s.cusps + cusp as u32,
                             },
@@ -624,7 +634,7 @@ impl SearchProblem for LatticeProblem<'_> {
     fn heuristic(&mut self, s: &LatticeState) -> f64 {
         let geometric = self.geometric_bound(&s.pose);
         let h2d = self.heuristic2d.lower_bound_m([s.pose.x, s.pose.y]);
-        geometric.max(h2d)
+        self.heuristic_weight * geometric.max(h2d)
     }
 
     fn is_goal(&mut self, s: &LatticeState) -> bool {
@@ -644,6 +654,11 @@ impl SearchProblem for LatticeProblem<'_> {
             return None;
         }
         self.since_shot = 0;
+        // Sound pruning: a free shot of length L would make every free path at least as short
+        // as L, so a 2D lower bound above L proves the shot collides.
+        if self.heuristic2d.lower_bound_m([s.pose.x, s.pose.y]) > h + 1e-9 {
+            return None;
+        }
         self.shots_tried += 1;
         let chain = self.shot(s)?;
         let (cost, _, cusps) = self.costs.chain_cost(&chain, s.gear);

@@ -47,6 +47,10 @@ pub struct PlannerConfig {
     /// Weight of the time cost of in-place rotations (>= 0). A rotation of `a` radians costs
     /// `weight * a / max_yaw_rate * max_speed` metres. Default 1.0.
     pub rotation_penalty: f64,
+    /// Weight on the heuristic (>= 1). 1 keeps the search optimal on its lattice; a weight
+    /// `w` bounds the cost of the path found by `w` times the lattice optimum and usually
+    /// expands far fewer states. Default 1.0.
+    pub heuristic_weight: f64,
     /// Maximum number of gear changes; `None` = unlimited.
     pub max_gear_changes: Option<u32>,
     /// Expansion budget. Default 200,000.
@@ -75,6 +79,7 @@ impl Default for PlannerConfig {
             turn_penalty: 1.05,
             gear_change_penalty_m: 2.0,
             rotation_penalty: 1.0,
+            heuristic_weight: 1.0,
             max_gear_changes: None,
             max_expansions: 200_000,
             time_budget_ms: 10_000.0,
@@ -115,6 +120,7 @@ impl PlannerConfig {
         for (field, v) in [
             ("reverse_penalty", self.reverse_penalty),
             ("turn_penalty", self.turn_penalty),
+            ("heuristic_weight", self.heuristic_weight),
         ] {
             if !(v.is_finite() && v >= 1.0) {
                 return bad(field, v.to_string(), "must be a finite number >= 1");
@@ -635,6 +641,7 @@ impl Planner {
             self.config.analytic_expansion,
             &stop,
         );
+        problem.heuristic_weight = self.config.heuristic_weight;
         let start_state = problem.start_state();
         let options = SearchOptions {
             max_expansions: self.config.max_expansions,

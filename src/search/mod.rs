@@ -12,13 +12,14 @@
 //! [`SearchOptions::accept_first_finish`] is set).
 //!
 //! Determinism: costs compare with `total_cmp`; ties in `f` go to the larger `g` (the deeper
-//! node), then to the earlier insertion. States are looked up in a hash map but the map is never
-//! iterated, so results do not depend on hashing.
+//! node), then to the earlier insertion. States are looked up in a hash map (Fx hashing: fast,
+//! and the map is never iterated, so results do not depend on hashing).
 
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 use std::hash::Hash;
 
+use rustc_hash::FxHashMap;
 use serde::Serialize;
 
 /// The caller's side of a search.
@@ -169,7 +170,7 @@ pub fn astar<P: SearchProblem>(
     options: &SearchOptions,
 ) -> SearchOutcome<P::State, P::Edge> {
     let mut nodes: Vec<Node<P::State, P::Edge>> = Vec::new();
-    let mut index: HashMap<P::State, u32> = HashMap::new();
+    let mut index: FxHashMap<P::State, u32> = FxHashMap::default();
     let mut finishes: Vec<(u32, P::Edge)> = Vec::new();
     let mut open = BinaryHeap::new();
     let mut stats = SearchStats::default();
