@@ -9,6 +9,7 @@
 //! - [`World`]: an optional grid plus [`PolygonObstacle`]s inside rectangular bounds, and the
 //!   policy for unknown space ([`World::allow_unknown`]).
 //! - [`write_ros_map`]: writes a grid as ROS YAML + binary PGM (used by the map generator).
+//! - [`synthetic`]: seeded synthetic grids (the design study's benchmark map).
 //!
 //! Frames (DESIGN §3): the world frame is the map frame of the files (x east, y north). Map
 //! origins may be large (UTM-style, ~1e6..1e9 m); every grid keeps its lower-left corner as a
@@ -24,6 +25,7 @@ use std::path::{Path, PathBuf};
 mod movingai;
 pub(crate) mod polygon;
 mod ros;
+pub mod synthetic;
 mod tpcap;
 
 pub use movingai::{load_movingai, parse_movingai};
