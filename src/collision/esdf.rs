@@ -121,7 +121,8 @@ impl DistanceField {
         let cx = (col as f64 + 0.5) * self.h_m;
         let cy = (row as f64 + 0.5) * self.h_m;
         let d = self.dist_m[row * self.width + col] as f64;
-        (d, (p[0] - cx).hypot(p[1] - cy))
+        let (dx, dy) = (p[0] - cx, p[1] - cy);
+        (d, (dx * dx + dy * dy).sqrt())
     }
 
     /// A lower bound on the distance from `p` to the union of blocked cell squares:

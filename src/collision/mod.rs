@@ -64,6 +64,10 @@ pub struct CollisionOptions {
     /// The largest distance field built for a polygon-only world, cells; the resolution is
     /// doubled until the field fits. Default 4,000,000.
     pub max_polygon_field_cells: usize,
+    /// Each map cell is split into `k x k` distance-field cells (1..=4), which shrinks the
+    /// slack of the distance lower bound (`h/k * sqrt(2)` at most). Default 2. Lowered
+    /// automatically so that the field has at most 16 million cells.
+    pub field_subdivision: usize,
 }
 
 impl Default for CollisionOptions {
@@ -72,6 +76,7 @@ impl Default for CollisionOptions {
             tolerance_m: 1e-3,
             polygon_field_resolution_m: 0.05,
             max_polygon_field_cells: 4_000_000,
+            field_subdivision: 2,
         }
     }
 }
@@ -181,8 +186,11 @@ impl Primitive {
             Primitive::Arc {
                 curvature_per_m: k,
                 ..
-            } => (1.0 - k * q[1]).hypot(k * q[0]),
-            Primitive::Rotate { .. } => q[0].hypot(q[1]),
+            } => {
+                let (a, b) = (1.0 - k * q[1], k * q[0]);
+                (a * a + b * b).sqrt()
+            }
+            Primitive::Rotate { .. } => (q[0] * q[0] + q[1] * q[1]).sqrt(),
         }
     }
 
@@ -270,6 +278,9 @@ pub struct CollisionStats {
     pub exact_motion_steps: u64,
 }
 
+/// The most disks in a footprint's cover.
+const MAX_COVER: usize = 8;
+
 #[derive(Debug, Clone, Copy)]
 struct Disk {
     c: [f64; 2],
@@ -320,7 +331,7 @@ impl FootprintModel {
                     .fold(0.0, f64::max);
                 let (lx, ly) = (b[2] - b[0], b[3] - b[1]);
                 let (long, short) = (lx.max(ly), lx.min(ly));
-                let k = ((long / short).round() as usize + 1).clamp(1, 6);
+                let k = ((long / short).round() as usize + 1).clamp(1, MAX_COVER);
                 let seg = long / k as f64;
                 let r = (seg / 2.0).hypot(short / 2.0);
                 let cover = (0..k)
@@ -440,6 +451,13 @@ impl CollisionChecker {
                 reason: "must be a finite positive number of metres",
             });
         }
+        if !(1..=4).contains(&options.field_subdivision) {
+            return Err(CollisionError::InvalidOption {
+                field: "field_subdivision",
+                value: options.field_subdivision as f64,
+                reason: "must be 1, 2, 3 or 4",
+            });
+        }
         if options.max_polygon_field_cells == 0 {
             return Err(CollisionError::InvalidOption {
                 field: "max_polygon_field_cells",
@@ -515,6 +533,24 @@ impl CollisionChecker {
                 let h = ((size[1] / res).ceil() as usize).max(1);
                 (w, h, res, vec![false; w * h])
             }
+        };
+        // Refine the field: k x k field cells per map cell.
+        let mut k = options.field_subdivision;
+        while k > 1 && w * h * k * k > 16_000_000 {
+            k -= 1;
+        }
+        let (w, h, res) = if k > 1 {
+            let (fw, fh) = (w * k, h * k);
+            let mut fine = vec![false; fw * fh];
+            for row in 0..fh {
+                for col in 0..fw {
+                    fine[row * fw + col] = blocked[(row / k) * w + col / k];
+                }
+            }
+            blocked = fine;
+            (fw, fh, res / k as f64)
+        } else {
+            (w, h, res)
         };
         let cells_only = blocked.clone();
         let any_cells = cells_only.iter().any(|&b| b);
@@ -780,15 +816,13 @@ impl CollisionChecker {
         let (x0, y0, th0) = self.local(start);
         let local_start = Pose2::new(x0, y0, th0);
         let v_max = self.fp.max_speed(primitive);
-        let disk_speeds: Vec<f64> = self
-            .fp
-            .cover
-            .iter()
-            .map(|d| primitive.point_speed(d.c))
-            .collect();
+        let mut disk_speeds = [0.0; MAX_COVER];
+        for (v, d) in disk_speeds.iter_mut().zip(&self.fp.cover) {
+            *v = primitive.point_speed(d.c);
+        }
         let circ_speed = primitive.point_speed(self.fp.circ.c);
         let tol = self.options.tolerance_m;
-        let switch_m = 0.5 * self.field.h_m;
+        let switch_m = 0.25 * self.field.h_m;
         let search_m = 3.0 * self.field.h_m;
         let step_of = |gap: f64, speed: f64| {
             if speed > 0.0 {

@@ -235,7 +235,14 @@ impl Obstacles {
         let aabb = Self::query_box(fp, &iso, radius_m);
         for i in bvh.intersect_aabb(&aabb) {
             let part = &self.parts[i as usize];
-            if Self::intersects(part, fp, &iso) {
+            // parry's distance is 0 for intersecting shapes; a non-finite or unsupported
+            // answer is treated as contact, so it can never lengthen a step.
+            let d = query::distance(&part.iso, part.dyn_shape(), &iso, fp.dyn_shape())
+                .ok()
+                .filter(|d| d.is_finite())
+                .unwrap_or(0.0)
+                .max(0.0);
+            if d <= 0.0 {
                 out.distance_m = 0.0;
                 if out.hit.is_none() || part.tag != PartTag::Unknown {
                     out.hit = Some(part.tag);
@@ -245,9 +252,6 @@ impl Obstacles {
                 }
                 continue;
             }
-            let d = query::distance(&part.iso, part.dyn_shape(), &iso, fp.dyn_shape()).unwrap_or(0.0);
-            // Guard against non-finite answers: never let them lengthen a step.
-            let d = if d.is_finite() { d.max(0.0) } else { 0.0 };
             out.distance_m = out.distance_m.min(d);
         }
         out
