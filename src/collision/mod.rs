@@ -638,6 +638,27 @@ impl CollisionChecker {
         self.lb([p_m[0] - self.origin[0], p_m[1] - self.origin[1]])
     }
 
+    /// An upper bound on the distance from a world point to the nearest obstacle or to the
+    /// world's boundary, metres (zero outside the bounds): the distance to the nearest blocked
+    /// distance-field cell centre, plus half a field cell's diagonal when polygons are present
+    /// (a polygon cell is blocked when the polygon comes within that of its centre). Used to
+    /// block heuristic cells soundly.
+    pub fn obstacle_distance_upper_bound_m(&self, p_m: [f64; 2]) -> f64 {
+        let p = [p_m[0] - self.origin[0], p_m[1] - self.origin[1]];
+        let bd = p[0]
+            .min(p[1])
+            .min(self.size[0] - p[0])
+            .min(self.size[1] - p[1]);
+        if bd <= 0.0 {
+            return 0.0;
+        }
+        let polygon_slack = match self.reject_field {
+            RejectField::Same => 0.0,
+            _ => self.field.h_m * FRAC_1_SQRT_2,
+        };
+        (self.field.upper_bound_to_center_m(p) + polygon_slack).min(bd)
+    }
+
     /// Local-frame lower bound on the distance to obstacles and the bounds.
     #[inline]
     fn lb(&self, p: [f64; 2]) -> f64 {

@@ -51,8 +51,9 @@ impl Ord for Entry {
 
 impl ObstacleHeuristic {
     /// Builds the table over `bounds_m = [min_x, min_y, max_x, max_y]` with cells of `cell_m`,
-    /// from `goal_m`. `clearance_m(p)` is the distance from point `p` to the nearest obstacle
-    /// (evaluated in parallel, so it must be `Sync`); `inscribed_m` the footprint's inscribed
+    /// from `goal_m`. `clearance_m(p)` is an upper bound on the distance from point `p` to the
+    /// nearest obstacle (an upper bound keeps the blocking sound; evaluated in parallel, so it
+    /// must be `Sync`); `inscribed_m` the footprint's inscribed
     /// radius about the reference point (0 when unknown: then only occupied centres block).
     pub fn build(
         bounds_m: [f64; 4],

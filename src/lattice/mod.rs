@@ -430,6 +430,17 @@ impl<'a> LatticeProblem<'a> {
         }
     }
 
+    /// A lower bound on the rotation cost still to pay: straights keep the heading, so a
+    /// differential drive must still rotate at least by the heading error at the goal.
+    fn rotation_bound(&self, pose: &Pose2) -> f64 {
+        match self.spec.kind {
+            LatticeKind::DiffDrive { .. } => {
+                self.costs.rotation_m_per_rad * angle_diff(self.goal.theta, pose.theta).abs()
+            }
+            LatticeKind::Car { .. } => 0.0,
+        }
+    }
+
     /// The analytic shot from `state` to the exact goal, as primitives.
     fn shot(&self, state: &LatticeState) -> Option<Vec<Primitive>> {
         let pose = state.pose;
@@ -634,7 +645,7 @@ impl SearchProblem for LatticeProblem<'_> {
     fn heuristic(&mut self, s: &LatticeState) -> f64 {
         let geometric = self.geometric_bound(&s.pose);
         let h2d = self.heuristic2d.lower_bound_m([s.pose.x, s.pose.y]);
-        self.heuristic_weight * geometric.max(h2d)
+        self.heuristic_weight * (geometric.max(h2d) + self.rotation_bound(&s.pose))
     }
 
     fn is_goal(&mut self, s: &LatticeState) -> bool {

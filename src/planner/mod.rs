@@ -47,9 +47,11 @@ pub struct PlannerConfig {
     /// Weight of the time cost of in-place rotations (>= 0). A rotation of `a` radians costs
     /// `weight * a / max_yaw_rate * max_speed` metres. Default 1.0.
     pub rotation_penalty: f64,
-    /// Weight on the heuristic (>= 1). 1 keeps the search optimal on its lattice; a weight
-    /// `w` bounds the cost of the path found by `w` times the lattice optimum and usually
-    /// expands far fewer states. Default 1.0.
+    /// Weight on the (admissible) heuristic, >= 1: weighted A*. With
+    /// `accept_first_solution = false` the path found costs at most `w` times the optimum over
+    /// the lattice and its analytic shots; `w = 1` is plain A*. A small weight expands far
+    /// fewer states on long routes (the lattice's 16 directions and the rotations make the
+    /// 2D bound a few per cent short). Default 1.05.
     pub heuristic_weight: f64,
     /// Maximum number of gear changes; `None` = unlimited.
     pub max_gear_changes: Option<u32>,
@@ -79,7 +81,7 @@ impl Default for PlannerConfig {
             turn_penalty: 1.05,
             gear_change_penalty_m: 2.0,
             rotation_penalty: 1.0,
-            heuristic_weight: 1.0,
+            heuristic_weight: 1.05,
             max_gear_changes: None,
             max_expansions: 200_000,
             time_budget_ms: 10_000.0,
@@ -505,16 +507,13 @@ impl Planner {
         }
         let bounds = self.world.bounds_m();
         let inscribed = self.robot.footprint.inscribed_radius_m();
-        // The distance field's lower bound is at most ~2.2 map cells below the true distance;
-        // adding that slack keeps the blocking sound (a blocked cell holds no free pose).
-        let slack = 2.25 * self.world.grid().map_or(0.05, |g| g.resolution_m());
         let checker = &self.checker;
         let table = Arc::new(ObstacleHeuristic::build(
             bounds,
             cell_m,
             [goal.x, goal.y],
             inscribed,
-            |p| checker.obstacle_distance_lower_bound_m(p) + slack,
+            |p| checker.obstacle_distance_upper_bound_m(p),
         ));
         if let Ok(mut m) = self.heuristics.lock() {
             m.insert(key, table.clone());
