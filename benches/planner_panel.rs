@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use kinoplan::Pose2;
-use kinoplan::map::{World, load_movingai, load_ros_map};
+use kinoplan::map::{Cell, OccupancyGrid, World, load_movingai, load_ros_map};
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
 use kinoplan::robot::load_robot;
 use kinoplan::scenario::{GoalTolerance, Scenario};
@@ -159,10 +159,61 @@ fn panel(name: &str, world: World, robot: &str, pairs: usize, min_dist_m: f64, s
     print_row(&mut row);
 }
 
+/// A 100 m x 100 m office floor at 5 cm (2000 x 2000 cells): rooms 10 m square with 0.2 m
+/// walls and a 1.6 m doorway in the middle of every wall.
+fn office_2000() -> World {
+    let mut g = OccupancyGrid::new(2000, 2000, 0.05, [0.0, 0.0], Cell::Free).expect("grid");
+    for k in 0..=10 {
+        let c = k as f64 * 10.0;
+        g.fill_rect_m(c - 0.1, 0.0, c + 0.1, 100.0, Cell::Occupied);
+        g.fill_rect_m(0.0, c - 0.1, 100.0, c + 0.1, Cell::Occupied);
+    }
+    for i in 0..10 {
+        for k in 1..10 {
+            let mid = i as f64 * 10.0 + 5.0;
+            let c = k as f64 * 10.0;
+            g.fill_rect_m(c - 0.2, mid - 0.8, c + 0.2, mid + 0.8, Cell::Free);
+            g.fill_rect_m(mid - 0.8, c - 0.2, mid + 0.8, c + 0.2, Cell::Free);
+        }
+    }
+    World::from_grid(g)
+}
+
+fn route_75m() {
+    let robot = load_robot(&Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/warehouse-amr.toml"))
+        .expect("robot loads");
+    let planner = Planner::new(robot, office_2000(), PlannerConfig::default()).expect("planner builds");
+    let (start, goal) = (Pose2::new(5.0, 5.0, 0.0), Pose2::new(55.0, 55.0, 1.0));
+    let mut row = Row {
+        name: "75 m office route, 2000 x 2000 cells (5 cm) / warehouse-amr".into(),
+        times_ms: vec![],
+        expansions: vec![],
+        lengths: vec![],
+        cusps: vec![],
+        attempts: 0,
+        failures: vec![],
+    };
+    // The first query builds the heuristic table; repeat to show the cached replan too.
+    run_query(&planner, start, goal, &mut row);
+    let first = row.times_ms.first().copied().unwrap_or(f64::NAN);
+    for _ in 0..4 {
+        run_query(&planner, start, goal, &mut row);
+    }
+    print_row(&mut row);
+    println!("(first query {first:.1} ms including the 2D heuristic table; the rest reuse it)");
+}
+
 fn main() {
     let shared: PathBuf = std::env::var_os("KINOPLAN_SHARED_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared"));
+    if std::env::args().any(|a| a == "--list" || a == "--test") {
+        return; // cargo test --benches / listing: nothing to do
+    }
+    if std::env::args().any(|a| a == "route") {
+        route_75m();
+        return;
+    }
     let maps = shared.join("maps");
     if !maps.is_dir() {
         println!(
@@ -170,9 +221,6 @@ fn main() {
             maps.display()
         );
         return;
-    }
-    if std::env::args().any(|a| a == "--list" || a == "--test") {
-        return; // cargo test --benches / criterion-style listing: nothing to do
     }
     let pairs: usize = std::env::var("PANEL_PAIRS")
         .ok()
@@ -248,6 +296,7 @@ fn main() {
         5.0,
         5,
     );
+    route_75m();
     let berlin = World::from_grid(
         load_movingai(&maps.join("movingai/Berlin_1_256.map"), 1.0).expect("map loads"),
     );

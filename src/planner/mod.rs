@@ -382,11 +382,18 @@ pub struct Plan {
     pub lattice_cell_m: f64,
 }
 
-struct CheckerValidator<'a>(&'a CollisionChecker);
+struct CheckerValidator<'a> {
+    checker: &'a CollisionChecker,
+    /// The footprint is a disk about the reference point: rotating in place sweeps nothing.
+    round: bool,
+}
 
 impl MotionValidator for CheckerValidator<'_> {
     fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
-        self.0.check_motion(start, primitive).is_free()
+        if self.round && matches!(primitive, Primitive::Rotate { .. }) {
+            return self.checker.is_pose_free(start);
+        }
+        self.checker.check_motion(start, primitive).is_free()
     }
 }
 
@@ -610,7 +617,10 @@ impl Planner {
             ),
             Platform::DiffDrive(_) => LatticeSpec::diff_drive(start, cell_m, reverse),
         };
-        let validator = CheckerValidator(&self.checker);
+        let validator = CheckerValidator {
+            checker: &self.checker,
+            round: matches!(self.robot.footprint, crate::robot::Footprint::Circle { .. }),
+        };
         let t1 = Instant::now();
         let own_deadline = t1 + Duration::from_secs_f64(self.config.time_budget_ms / 1e3);
         let deadline = budget
