@@ -180,9 +180,11 @@ fn office_2000() -> World {
 }
 
 fn route_75m() {
-    let robot = load_robot(&Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/warehouse-amr.toml"))
-        .expect("robot loads");
-    let planner = Planner::new(robot, office_2000(), PlannerConfig::default()).expect("planner builds");
+    let robot =
+        load_robot(&Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/warehouse-amr.toml"))
+            .expect("robot loads");
+    let planner =
+        Planner::new(robot, office_2000(), PlannerConfig::default()).expect("planner builds");
     let (start, goal) = (Pose2::new(5.0, 5.0, 0.0), Pose2::new(55.0, 55.0, 1.0));
     let mut row = Row {
         name: "75 m office route, 2000 x 2000 cells (5 cm) / warehouse-amr".into(),

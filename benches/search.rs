@@ -120,10 +120,21 @@ fn bench(c: &mut Criterion) {
     assert_eq!(ours.status, SearchStatus::Found);
     let graph = build_graph(&blocked);
     let theirs = petgraph_cost(&graph).expect("petgraph finds the path");
-    assert!((ours.cost - theirs).abs() < 1e-9, "{} vs {theirs}", ours.cost);
+    assert!(
+        (ours.cost - theirs).abs() < 1e-9,
+        "{} vs {theirs}",
+        ours.cost
+    );
 
     c.bench_function("kinoplan_astar_implicit_300x300", |b| {
-        b.iter(|| astar(&mut Grid(black_box(&blocked)), (0, 0), &SearchOptions::default()).cost)
+        b.iter(|| {
+            astar(
+                &mut Grid(black_box(&blocked)),
+                (0, 0),
+                &SearchOptions::default(),
+            )
+            .cost
+        })
     });
     c.bench_function("petgraph_astar_prebuilt_300x300", |b| {
         b.iter(|| petgraph_cost(black_box(&graph)))

@@ -103,14 +103,14 @@ impl PlannerConfig {
                 reason,
             })
         };
-        if let Some(c) = self.lattice_cell_m {
-            if !(c.is_finite() && c > 0.0) {
-                return bad(
-                    "lattice_cell_m",
-                    c.to_string(),
-                    "must be a positive number of metres",
-                );
-            }
+        if let Some(c) = self.lattice_cell_m
+            && !(c.is_finite() && c > 0.0)
+        {
+            return bad(
+                "lattice_cell_m",
+                c.to_string(),
+                "must be a positive number of metres",
+            );
         }
         if !(4..=720).contains(&self.heading_bins) {
             return bad(
@@ -146,14 +146,14 @@ impl PlannerConfig {
                 "must be a positive number of milliseconds",
             );
         }
-        if let Some(s) = self.sample_step_m {
-            if !(s.is_finite() && s > 0.0) {
-                return bad(
-                    "sample_step_m",
-                    s.to_string(),
-                    "must be a positive number of metres",
-                );
-            }
+        if let Some(s) = self.sample_step_m
+            && !(s.is_finite() && s > 0.0)
+        {
+            return bad(
+                "sample_step_m",
+                s.to_string(),
+                "must be a positive number of metres",
+            );
         }
         Ok(())
     }
@@ -602,7 +602,7 @@ impl Planner {
     ) -> Result<Plan, PlanError> {
         let cell_m = self.lattice_cell_m();
         let t0 = Instant::now();
-        let (h2d, cached) = self.heuristic_for(&goal, cell_m.max(0.1).min(0.5));
+        let (h2d, cached) = self.heuristic_for(&goal, cell_m.clamp(0.1, 0.5));
         let heuristic_ms = t0.elapsed().as_secs_f64() * 1e3;
         if !h2d.is_reachable([start.x, start.y]) {
             return Err(PlanError::GoalUnreachable);
