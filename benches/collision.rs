@@ -24,7 +24,13 @@ fn setup() -> CollisionChecker {
 fn poses(n: usize) -> Vec<Pose2> {
     let mut rng = SplitMix64::new(1);
     (0..n)
-        .map(|_| Pose2::new(rng.range(0.0, 20.0), rng.range(0.0, 20.0), rng.range(-PI, PI)))
+        .map(|_| {
+            Pose2::new(
+                rng.range(0.0, 20.0),
+                rng.range(0.0, 20.0),
+                rng.range(-PI, PI),
+            )
+        })
         .collect()
 }
 
@@ -34,13 +40,19 @@ fn motions(cc: &CollisionChecker, n: usize) -> Vec<(Pose2, Primitive)> {
     let mut rng = SplitMix64::new(2);
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
-        let p = Pose2::new(rng.range(0.0, 20.0), rng.range(0.0, 20.0), rng.range(-PI, PI));
+        let p = Pose2::new(
+            rng.range(0.0, 20.0),
+            rng.range(0.0, 20.0),
+            rng.range(-PI, PI),
+        );
         if !cc.is_pose_free_exact(&p) {
             continue;
         }
         let dir = if rng.next_f64() < 0.25 { -1.0 } else { 1.0 };
         let prim = if rng.next_f64() < 0.1 {
-            Primitive::Rotate { angle_rad: rng.range(-PI, PI) }
+            Primitive::Rotate {
+                angle_rad: rng.range(-PI, PI),
+            }
         } else {
             Primitive::Arc {
                 curvature_per_m: rng.range(-1.5, 1.5),
@@ -59,20 +71,30 @@ fn bench(c: &mut Criterion) {
     let exact: Vec<bool> = ps.iter().map(|p| cc.is_pose_free_exact(p)).collect();
     assert_eq!(fast, exact, "fast path disagrees with the exact queries");
     let colliding = fast.iter().filter(|f| !**f).count();
-    assert!(colliding > 500 && colliding < 5_000, "colliding {colliding}");
+    assert!(
+        colliding > 500 && colliding < 5_000,
+        "colliding {colliding}"
+    );
 
     let ms = motions(&cc, 2_000);
     // Soundness spot check outside the timed loop: dense 2 mm reference on 200 motions.
     for (p, m) in ms.iter().take(200) {
         let e = m.signed_extent();
         let n = (e.abs() * 3.0 / 0.002).ceil() as usize;
-        let dense_hit = (0..=n).any(|i| !cc.is_pose_free_exact(&m.pose_at(p, e * i as f64 / n as f64)));
+        let dense_hit =
+            (0..=n).any(|i| !cc.is_pose_free_exact(&m.pose_at(p, e * i as f64 / n as f64)));
         if dense_hit {
             assert!(!cc.check_motion(p, m).is_free(), "missed {p:?} {m:?}");
         }
     }
-    let free_motions = ms.iter().filter(|(p, m)| cc.check_motion(p, m).is_free()).count();
-    assert!(free_motions > 200 && free_motions < 1_900, "free motions {free_motions}");
+    let free_motions = ms
+        .iter()
+        .filter(|(p, m)| cc.check_motion(p, m).is_free())
+        .count();
+    assert!(
+        free_motions > 200 && free_motions < 1_900,
+        "free motions {free_motions}"
+    );
 
     let mut g = c.benchmark_group("collision");
     g.throughput(Throughput::Elements(ps.len() as u64));
@@ -80,13 +102,19 @@ fn bench(c: &mut Criterion) {
         b.iter(|| ps.iter().filter(|p| cc.is_pose_free(black_box(p))).count())
     });
     g.bench_function("pose_exact_parry_10k", |b| {
-        b.iter(|| ps.iter().filter(|p| cc.is_pose_free_exact(black_box(p))).count())
+        b.iter(|| {
+            ps.iter()
+                .filter(|p| cc.is_pose_free_exact(black_box(p)))
+                .count()
+        })
     });
     g.throughput(Throughput::Elements(ms.len() as u64));
     g.bench_function("swept_2k", |b| {
         b.iter(|| {
             ms.iter()
-                .filter(|(p, m)| matches!(cc.check_motion(black_box(p), m), MotionVerdict::Free { .. }))
+                .filter(|(p, m)| {
+                    matches!(cc.check_motion(black_box(p), m), MotionVerdict::Free { .. })
+                })
                 .count()
         })
     });

@@ -61,7 +61,13 @@ pub fn parking_lot() -> OccupancyGrid {
     }
     wall(&mut g, 8.0, 12.25, 34.0, 17.75); // planter island
     wall(&mut g, 0.0, 27.25, 40.0, 30.0); // curb and building along the top
-    for (x0, x1) in [(3.0, 7.5), (14.5, 19.0), (19.5, 24.0), (28.9, 33.4), (34.0, 38.5)] {
+    for (x0, x1) in [
+        (3.0, 7.5),
+        (14.5, 19.0),
+        (19.5, 24.0),
+        (28.9, 33.4),
+        (34.0, 38.5),
+    ] {
         parked_car(&mut g, (x0 + x1) / 2.0, 26.1, true);
     }
     g
@@ -281,8 +287,12 @@ pub fn maps() -> Vec<(&'static str, OccupancyGrid)> {
 pub fn write_all(dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir.join("scenarios")).map_err(|e| e.to_string())?;
     for (name, grid) in maps() {
-        write_ros_map(&grid, &dir.join(format!("{name}.yaml")), &format!("{name}.pgm"))
-            .map_err(|e| e.to_string())?;
+        write_ros_map(
+            &grid,
+            &dir.join(format!("{name}.yaml")),
+            &format!("{name}.pgm"),
+        )
+        .map_err(|e| e.to_string())?;
     }
     for s in scenarios() {
         std::fs::write(dir.join("scenarios").join(s.file), s.text).map_err(|e| e.to_string())?;

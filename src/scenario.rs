@@ -27,9 +27,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::geom::Pose2;
-use crate::map::{
-    MapError, PolygonObstacle, World, load_movingai, load_ros_map, load_tpcap_case,
-};
+use crate::map::{MapError, PolygonObstacle, World, load_movingai, load_ros_map, load_tpcap_case};
 use crate::robot::{Robot, RobotError, load_robot};
 
 /// Default goal position tolerance, metres.
@@ -162,7 +160,12 @@ fn invalid(file: &str, field: &str, value: impl std::fmt::Display, reason: &str)
 
 fn pose(file: &str, field: &str, v: [f64; 3]) -> Result<Pose2, ScenarioError> {
     if !v.iter().all(|x| x.is_finite()) {
-        return Err(invalid(file, field, format!("{v:?}"), "pose values must be finite"));
+        return Err(invalid(
+            file,
+            field,
+            format!("{v:?}"),
+            "pose values must be finite",
+        ));
     }
     Ok(Pose2::new(v[0], v[1], v[2]).normalized())
 }

@@ -98,7 +98,11 @@ fn fast_pose_path_agrees_with_plain_parry_on_random_poses() {
     let mut colliding = 0;
     let n = 4000;
     for _ in 0..n {
-        let p = Pose2::new(rng.range(-0.3, 20.3), rng.range(-0.3, 20.3), rng.range(-PI, PI));
+        let p = Pose2::new(
+            rng.range(-0.3, 20.3),
+            rng.range(-0.3, 20.3),
+            rng.range(-PI, PI),
+        );
         let fast = cc.is_pose_free(&p);
         assert_eq!(fast, reference.is_free(&p), "pose {p:?}");
         assert_eq!(fast, cc.is_pose_free_exact(&p), "pose {p:?}");
@@ -108,12 +112,18 @@ fn fast_pose_path_agrees_with_plain_parry_on_random_poses() {
         }
     }
     // Both outcomes are exercised (the study's map has ~18 % colliding poses plus the rim).
-    assert!(colliding > n / 20 && colliding < n / 2, "colliding {colliding}");
+    assert!(
+        colliding > n / 20 && colliding < n / 2,
+        "colliding {colliding}"
+    );
     let stats = cc.stats();
     // n fast checks plus n `check_pose` calls (always exact); most fast checks are decided
     // by the distance field.
     assert_eq!(stats.pose_checks, 2 * n as u64);
-    assert!(stats.exact_pose_checks - (n as u64) < n as u64 / 2, "{stats:?}");
+    assert!(
+        stats.exact_pose_checks - (n as u64) < n as u64 / 2,
+        "{stats:?}"
+    );
 }
 
 #[test]
@@ -121,7 +131,14 @@ fn non_convex_and_circle_footprints_agree_with_exact_queries() {
     let grid = structured_map(11);
     let world = World::from_grid(grid).with_polygon(
         PolygonObstacle::new(
-            vec![[3.0, 3.0], [6.0, 3.0], [6.0, 4.0], [4.0, 4.0], [4.0, 6.0], [3.0, 6.0]],
+            vec![
+                [3.0, 3.0],
+                [6.0, 3.0],
+                [6.0, 4.0],
+                [4.0, 4.0],
+                [4.0, 6.0],
+                [3.0, 6.0],
+            ],
             "test",
             "l",
         )
@@ -142,7 +159,11 @@ fn non_convex_and_circle_footprints_agree_with_exact_queries() {
         let mut rng = SplitMix64::new(5);
         let mut both = [0, 0];
         for _ in 0..2500 {
-            let p = Pose2::new(rng.range(0.0, 20.0), rng.range(0.0, 20.0), rng.range(-PI, PI));
+            let p = Pose2::new(
+                rng.range(0.0, 20.0),
+                rng.range(0.0, 20.0),
+                rng.range(-PI, PI),
+            );
             let fast = cc.is_pose_free(&p);
             assert_eq!(fast, cc.is_pose_free_exact(&p), "{fp:?} at {p:?}");
             both[fast as usize] += 1;
@@ -152,7 +173,12 @@ fn non_convex_and_circle_footprints_agree_with_exact_queries() {
 }
 
 /// Dense reference for a motion: exact pose checks every `step_m` of point motion.
-fn dense_first_hit(cc: &CollisionChecker, start: &Pose2, prim: &Primitive, v_max: f64) -> Option<f64> {
+fn dense_first_hit(
+    cc: &CollisionChecker,
+    start: &Pose2,
+    prim: &Primitive,
+    v_max: f64,
+) -> Option<f64> {
     let total = prim.signed_extent().abs();
     let sign = prim.signed_extent().signum();
     let n = ((total * v_max) / 0.002).ceil().max(1.0) as usize;
@@ -171,7 +197,11 @@ fn swept_checks_never_miss_a_dense_reference_hit() {
     let (mut hits, mut frees) = (0, 0);
     for i in 0..200 {
         let start = loop {
-            let p = Pose2::new(rng.range(1.0, 19.0), rng.range(1.0, 19.0), rng.range(-PI, PI));
+            let p = Pose2::new(
+                rng.range(1.0, 19.0),
+                rng.range(1.0, 19.0),
+                rng.range(-PI, PI),
+            );
             if cc.is_pose_free(&p) {
                 break p;
             }
@@ -199,14 +229,20 @@ fn swept_checks_never_miss_a_dense_reference_hit() {
         let dense = dense_first_hit(&cc, &start, &prim, v_max);
         match cc.check_motion(&start, &prim) {
             MotionVerdict::Free { min_clearance_m } => {
-                assert!(dense.is_none(), "missed hit at {dense:?}: {start:?} {prim:?}");
+                assert!(
+                    dense.is_none(),
+                    "missed hit at {dense:?}: {start:?} {prim:?}"
+                );
                 assert!(min_clearance_m >= 0.0);
                 frees += 1;
             }
             MotionVerdict::Hit { at, pose, cause } => {
                 assert_ne!(cause, HitCause::Unknown);
                 // A reported hit is a real contact at the reported pose.
-                assert!(!cc.is_pose_free_exact(&pose), "false hit {start:?} {prim:?} at {at}");
+                assert!(
+                    !cc.is_pose_free_exact(&pose),
+                    "false hit {start:?} {prim:?} at {at}"
+                );
                 assert!(at.abs() <= prim.signed_extent().abs() + 1e-12);
                 assert!(at * prim.signed_extent() >= 0.0);
                 if let Some(u) = dense {
@@ -238,7 +274,10 @@ fn one_cell_wall_between_two_samples_is_hit() {
     let cc = checker(&world, &fp);
     let start = Pose2::new(4.065, 2.5, 0.0);
     let prim = Primitive::Straight { length_m: 2.0 };
-    assert!(sampled_free(&cc, &start, &prim, 20), "the 10 cm sampling should miss the wall");
+    assert!(
+        sampled_free(&cc, &start, &prim, 20),
+        "the 10 cm sampling should miss the wall"
+    );
     match cc.check_motion(&start, &prim) {
         MotionVerdict::Hit { at, cause, .. } => {
             assert_eq!(cause, HitCause::Obstacle);
@@ -278,7 +317,10 @@ fn long_car_rotating_past_a_corner_is_hit_although_both_ends_are_free() {
     };
     assert!(cc.is_pose_free(&pivot));
     assert!(cc.is_pose_free(&prim.end_pose(&pivot)));
-    assert!(sampled_free(&cc, &pivot, &prim, 18), "5-degree sampling should miss the corner");
+    assert!(
+        sampled_free(&cc, &pivot, &prim, 18),
+        "5-degree sampling should miss the corner"
+    );
     match cc.check_motion(&pivot, &prim) {
         MotionVerdict::Hit { at, pose, cause } => {
             assert_eq!(cause, HitCause::Obstacle);
@@ -289,7 +331,12 @@ fn long_car_rotating_past_a_corner_is_hit_although_both_ends_are_free() {
     }
     // Clockwise from 90 degrees back to 0 meets the other side of the window first.
     let back = Pose2::new(pivot.x, pivot.y, FRAC_PI_2);
-    match cc.check_motion(&back, &Primitive::Rotate { angle_rad: -FRAC_PI_2 }) {
+    match cc.check_motion(
+        &back,
+        &Primitive::Rotate {
+            angle_rad: -FRAC_PI_2,
+        },
+    ) {
         MotionVerdict::Hit { at, .. } => assert!(at < -0.45 && at > -0.62, "at {at}"),
         v => panic!("corner missed clockwise: {v:?}"),
     }
@@ -307,9 +354,16 @@ fn thin_diagonal_wall_stops_a_crossing_motion() {
     // Cross the diagonal at 45 degrees to it, through a corner-to-corner joint.
     // The motion crosses the line x = y at (5, 5) after 1.5 m; samples every 0.2 m land
     // 0.1 m either side of it.
-    let start = Pose2::new(5.0 + 1.5 / 2f64.sqrt(), 5.0 - 1.5 / 2f64.sqrt(), 3.0 * PI / 4.0);
+    let start = Pose2::new(
+        5.0 + 1.5 / 2f64.sqrt(),
+        5.0 - 1.5 / 2f64.sqrt(),
+        3.0 * PI / 4.0,
+    );
     let prim = Primitive::Straight { length_m: 2.0 };
-    assert!(sampled_free(&cc, &start, &prim, 10), "20 cm sampling should jump the wall");
+    assert!(
+        sampled_free(&cc, &start, &prim, 10),
+        "20 cm sampling should jump the wall"
+    );
     assert!(matches!(
         cc.check_motion(&start, &prim),
         MotionVerdict::Hit {
@@ -319,7 +373,10 @@ fn thin_diagonal_wall_stops_a_crossing_motion() {
     ));
     // Along the wall, parallel and 0.3 m away, it is free.
     let along = Pose2::new(6.0 + 0.3 / 2f64.sqrt(), 6.0 - 0.3 / 2f64.sqrt(), PI / 4.0);
-    assert!(cc.check_motion(&along, &Primitive::Straight { length_m: 2.0 }).is_free());
+    assert!(
+        cc.check_motion(&along, &Primitive::Straight { length_m: 2.0 })
+            .is_free()
+    );
 }
 
 #[test]
@@ -334,7 +391,10 @@ fn footprint_fitting_within_one_centimetre_passes_and_a_wider_one_does_not() {
     let start = Pose2::new(1.0, 1.25, 0.0);
     match cc.check_motion(&start, &Primitive::Straight { length_m: 7.0 }) {
         MotionVerdict::Free { min_clearance_m } => {
-            assert!(min_clearance_m <= 0.0101 && min_clearance_m > 0.0, "{min_clearance_m}");
+            assert!(
+                min_clearance_m <= 0.0101 && min_clearance_m > 0.0,
+                "{min_clearance_m}"
+            );
         }
         v => panic!("1 cm fit rejected: {v:?}"),
     }
@@ -351,7 +411,10 @@ fn footprint_fitting_within_one_centimetre_passes_and_a_wider_one_does_not() {
     let wide = Footprint::rectangle(0.3, 0.3, 0.255, 0.255).expect("0.51 m wide");
     let cw = checker(&world, &wide);
     assert!(!cw.is_pose_free(&start));
-    assert!(!cw.check_motion(&start, &Primitive::Straight { length_m: 1.0 }).is_free());
+    assert!(
+        !cw.check_motion(&start, &Primitive::Straight { length_m: 1.0 })
+            .is_free()
+    );
 }
 
 #[test]
@@ -365,11 +428,22 @@ fn in_place_rotation_in_a_closet_fits_within_one_centimetre() {
     let amr = Footprint::rectangle(0.445, 0.445, 0.29, 0.29).expect("amr");
     let cc = checker(&world, &amr);
     let centre = Pose2::new(1.55, 1.55, 0.0);
-    assert!(cc.check_motion(&centre, &Primitive::Rotate { angle_rad: 2.0 * PI }).is_free());
+    assert!(
+        cc.check_motion(
+            &centre,
+            &Primitive::Rotate {
+                angle_rad: 2.0 * PI
+            }
+        )
+        .is_free()
+    );
     // 2 cm off-centre, the corners sweep into the wall.
     let off = Pose2::new(1.575, 1.55, 0.0);
     assert!(cc.is_pose_free(&off));
-    assert!(!cc.check_motion(&off, &Primitive::Rotate { angle_rad: PI }).is_free());
+    assert!(
+        !cc.check_motion(&off, &Primitive::Rotate { angle_rad: PI })
+            .is_free()
+    );
 }
 
 #[test]
@@ -400,7 +474,10 @@ fn map_edges_and_edge_cells() {
         }
     ));
     // Driving off the right edge.
-    match cc.check_motion(&Pose2::new(4.0, 2.0, 0.0), &Primitive::Straight { length_m: 2.0 }) {
+    match cc.check_motion(
+        &Pose2::new(4.0, 2.0, 0.0),
+        &Primitive::Straight { length_m: 2.0 },
+    ) {
         MotionVerdict::Hit { at, cause, .. } => {
             assert_eq!(cause, HitCause::OutOfMap);
             assert!((at - 0.9).abs() < 1.5e-3, "at {at}");
@@ -408,7 +485,10 @@ fn map_edges_and_edge_cells() {
         v => panic!("{v:?}"),
     }
     // Sliding down into the edge row.
-    match cc.check_motion(&Pose2::new(2.0, 1.0, -FRAC_PI_2), &Primitive::Straight { length_m: 2.0 }) {
+    match cc.check_motion(
+        &Pose2::new(2.0, 1.0, -FRAC_PI_2),
+        &Primitive::Straight { length_m: 2.0 },
+    ) {
         MotionVerdict::Hit { at, cause, .. } => {
             assert_eq!(cause, HitCause::Obstacle);
             assert!((at - 0.85).abs() < 1.5e-3, "at {at}");
@@ -422,10 +502,16 @@ fn causes_polygon_index_depth_and_unknown_policy() {
     let mut grid = empty_grid(100, 100);
     grid.fill_rect_m(1.0, 1.0, 1.5, 1.5, Cell::Unknown);
     let square = |x: f64, y: f64| {
-        PolygonObstacle::new(vec![[x, y], [x + 1.0, y], [x + 1.0, y + 1.0], [x, y + 1.0]], "t", "p")
-            .expect("square")
+        PolygonObstacle::new(
+            vec![[x, y], [x + 1.0, y], [x + 1.0, y + 1.0], [x, y + 1.0]],
+            "t",
+            "p",
+        )
+        .expect("square")
     };
-    let world = World::from_grid(grid).with_polygon(square(3.0, 3.0)).with_polygon(square(3.0, 1.0));
+    let world = World::from_grid(grid)
+        .with_polygon(square(3.0, 3.0))
+        .with_polygon(square(3.0, 1.0));
     let fp = Footprint::rectangle(0.2, 0.2, 0.2, 0.2).expect("square");
     let cc = checker(&world, &fp);
     match cc.check_pose(&Pose2::new(3.1, 1.5, 0.0)) {
@@ -447,7 +533,10 @@ fn causes_polygon_index_depth_and_unknown_policy() {
         PoseVerdict::Collision { cause, .. } => assert_eq!(cause, HitCause::Unknown),
         v => panic!("{v:?}"),
     }
-    match cc.check_motion(&Pose2::new(0.3, 1.25, 0.0), &Primitive::Straight { length_m: 2.0 }) {
+    match cc.check_motion(
+        &Pose2::new(0.3, 1.25, 0.0),
+        &Primitive::Straight { length_m: 2.0 },
+    ) {
         MotionVerdict::Hit { cause, at, .. } => {
             assert_eq!(cause, HitCause::Unknown);
             assert!((at - 0.5).abs() < 1.5e-3, "at {at}");
@@ -456,9 +545,14 @@ fn causes_polygon_index_depth_and_unknown_policy() {
     }
     let relaxed = checker(&world.clone().with_allow_unknown(true), &fp);
     assert!(relaxed.is_pose_free(&Pose2::new(1.25, 1.25, 0.3)));
-    assert!(relaxed
-        .check_motion(&Pose2::new(0.3, 1.25, 0.0), &Primitive::Straight { length_m: 2.0 })
-        .is_free());
+    assert!(
+        relaxed
+            .check_motion(
+                &Pose2::new(0.3, 1.25, 0.0),
+                &Primitive::Straight { length_m: 2.0 }
+            )
+            .is_free()
+    );
 }
 
 #[test]
@@ -483,12 +577,17 @@ fn far_origin_gives_the_same_answers_as_a_near_one() {
             curvature_per_m: 0.7,
             length_m: 1.0,
         };
-        assert_eq!(cn.check_motion(&p, &prim).is_free(), cf.check_motion(&q, &prim).is_free());
+        assert_eq!(
+            cn.check_motion(&p, &prim).is_free(),
+            cf.check_motion(&q, &prim).is_free()
+        );
     }
-    assert!((cf.clearance_m(&Pose2::new(far_origin[0] + 10.0, far_origin[1] + 10.0, 0.0))
-        - cn.clearance_m(&Pose2::new(10.0, 10.0, 0.0)))
-    .abs()
-        < 1e-6);
+    assert!(
+        (cf.clearance_m(&Pose2::new(far_origin[0] + 10.0, far_origin[1] + 10.0, 0.0))
+            - cn.clearance_m(&Pose2::new(10.0, 10.0, 0.0)))
+        .abs()
+            < 1e-6
+    );
 }
 
 #[test]
@@ -500,7 +599,12 @@ fn non_finite_input_and_bad_options_are_rejected_without_panics() {
     assert!(!cc.is_pose_free(&nan));
     assert!(cc.clearance_m(&nan) == f64::NEG_INFINITY);
     assert!(matches!(
-        cc.check_motion(&Pose2::new(0.25, 0.25, 0.0), &Primitive::Straight { length_m: f64::INFINITY }),
+        cc.check_motion(
+            &Pose2::new(0.25, 0.25, 0.0),
+            &Primitive::Straight {
+                length_m: f64::INFINITY
+            }
+        ),
         MotionVerdict::Hit {
             cause: HitCause::OutOfMap,
             ..
@@ -510,7 +614,9 @@ fn non_finite_input_and_bad_options_are_rejected_without_panics() {
         tolerance_m: 0.0,
         ..CollisionOptions::default()
     };
-    let err = CollisionChecker::new(&world, &fp, bad).err().expect("rejected");
+    let err = CollisionChecker::new(&world, &fp, bad)
+        .err()
+        .expect("rejected");
     assert!(err.to_string().contains("tolerance_m"), "{err}");
 }
 
@@ -536,12 +642,18 @@ fn polygon_world_one_centimetre_gap_and_tpcap_like_slot() {
         PolygonObstacle::new(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]], "t", "p").expect("box")
     };
     // Two parked boxes 2.0 m apart; a 1.98 m wide robot fits with 1 cm each side.
-    let world = World::from_polygons([-10.0, -10.0, 20.0, 10.0], vec![b(0.0, -3.0, 6.0, -1.0), b(0.0, 1.0, 6.0, 3.0)])
-        .expect("world");
+    let world = World::from_polygons(
+        [-10.0, -10.0, 20.0, 10.0],
+        vec![b(0.0, -3.0, 6.0, -1.0), b(0.0, 1.0, 6.0, 3.0)],
+    )
+    .expect("world");
     let fp = Footprint::rectangle(0.9, 3.1, 0.99, 0.99).expect("car-like box");
     let cc = checker(&world, &fp);
     let start = Pose2::new(-6.0, 0.0, 0.0);
-    assert!(cc.check_motion(&start, &Primitive::Straight { length_m: 14.0 }).is_free());
+    assert!(
+        cc.check_motion(&start, &Primitive::Straight { length_m: 14.0 })
+            .is_free()
+    );
     let wide = Footprint::rectangle(0.9, 3.1, 1.005, 1.005).expect("wider");
     let cw = checker(&world, &wide);
     match cw.check_motion(&start, &Primitive::Straight { length_m: 14.0 }) {

@@ -77,17 +77,38 @@ fn p5_p2_png_load_the_same_asymmetric_map() {
     write(&d, "a.pgm", &p5(3, 2, &ASYM));
     let p2 = "P2\n3 2\n# comment inside\n255\n0 254 205\n254 254 254\n";
     write(&d, "b.pgm", p2.as_bytes());
-    write(&d, "c.png", &png_bytes(3, 2, png::ColorType::Grayscale, png::BitDepth::Eight, &ASYM));
+    write(
+        &d,
+        "c.png",
+        &png_bytes(3, 2, png::ColorType::Grayscale, png::BitDepth::Eight, &ASYM),
+    );
     let rgb: Vec<u8> = ASYM.iter().flat_map(|&v| [v, v, v]).collect();
-    write(&d, "d.png", &png_bytes(3, 2, png::ColorType::Rgb, png::BitDepth::Eight, &rgb));
+    write(
+        &d,
+        "d.png",
+        &png_bytes(3, 2, png::ColorType::Rgb, png::BitDepth::Eight, &rgb),
+    );
     // 16 bit: values scaled by 257.
     let mut p16 = b"P5\n3 2\n65535\n".to_vec();
     for v in ASYM {
         p16.extend_from_slice(&(v as u16 * 257).to_be_bytes());
     }
     write(&d, "e.pgm", &p16);
-    let g16: Vec<u8> = ASYM.iter().flat_map(|&v| (v as u16 * 257).to_be_bytes()).collect();
-    write(&d, "f.png", &png_bytes(3, 2, png::ColorType::Grayscale, png::BitDepth::Sixteen, &g16));
+    let g16: Vec<u8> = ASYM
+        .iter()
+        .flat_map(|&v| (v as u16 * 257).to_be_bytes())
+        .collect();
+    write(
+        &d,
+        "f.png",
+        &png_bytes(
+            3,
+            2,
+            png::ColorType::Grayscale,
+            png::BitDepth::Sixteen,
+            &g16,
+        ),
+    );
     for img in ["a.pgm", "b.pgm", "c.png", "d.png", "e.pgm", "f.pgm"] {
         let img = if img == "f.pgm" { "f.png" } else { img };
         let y = write(&d, &format!("{img}.yaml"), yaml(img, "").as_bytes());
@@ -118,13 +139,25 @@ fn negate_modes_and_thresholds() {
     let y = write(
         &d,
         "n.yaml",
-        yaml("m.pgm", "").replace("negate: 0", "negate: 1").as_bytes(),
+        yaml("m.pgm", "")
+            .replace("negate: 0", "negate: 1")
+            .as_bytes(),
     );
     let cells = load_ros_map(&y).expect("loads").0.cells().to_vec();
     assert_eq!(cells, vec![F, U, U, O, O, O]);
     // Scale mode: a transparent pixel is unknown; trinary ignores alpha.
     let ga = [0u8, 255, 254, 128, 254, 255];
-    write(&d, "t.png", &png_bytes(3, 1, png::ColorType::GrayscaleAlpha, png::BitDepth::Eight, &ga));
+    write(
+        &d,
+        "t.png",
+        &png_bytes(
+            3,
+            1,
+            png::ColorType::GrayscaleAlpha,
+            png::BitDepth::Eight,
+            &ga,
+        ),
+    );
     let y = write(&d, "t.yaml", yaml("t.png", "mode: scale\n").as_bytes());
     assert_eq!(load_ros_map(&y).expect("loads").0.cells(), &[O, U, F]);
     let y = write(&d, "t2.yaml", yaml("t.png", "").as_bytes());
@@ -148,21 +181,41 @@ fn ros_map_errors_name_file_field_and_value() {
     assert!(e.contains("nope.pgm"), "{e}");
     let e = err_of(&d, "res.yaml", &yaml("ok.pgm", "").replace("0.5", "-0.5"));
     assert!(e.contains("`resolution`") && e.contains("-0.5"), "{e}");
-    let e = err_of(&d, "zero.yaml", &yaml("ok.pgm", "").replace("resolution: 0.5", "resolution: 0"));
+    let e = err_of(
+        &d,
+        "zero.yaml",
+        &yaml("ok.pgm", "").replace("resolution: 0.5", "resolution: 0"),
+    );
     assert!(e.contains("`resolution`"), "{e}");
     let e = err_of(&d, "occ.yaml", &yaml("ok.pgm", "").replace("0.65", "1.5"));
     assert!(e.contains("occupied_thresh") && e.contains("1.5"), "{e}");
-    let e = err_of(&d, "order.yaml", &yaml("ok.pgm", "").replace("0.196", "0.7"));
+    let e = err_of(
+        &d,
+        "order.yaml",
+        &yaml("ok.pgm", "").replace("0.196", "0.7"),
+    );
     assert!(e.contains("free_thresh") && e.contains("0.7"), "{e}");
     let e = err_of(&d, "mode.yaml", &yaml("ok.pgm", "mode: fancy\n"));
     assert!(e.contains("`mode`") && e.contains("fancy"), "{e}");
-    let e = err_of(&d, "yaw.yaml", &yaml("ok.pgm", "").replace("-2.0, 0.0]", "-2.0, 0.3]"));
+    let e = err_of(
+        &d,
+        "yaw.yaml",
+        &yaml("ok.pgm", "").replace("-2.0, 0.0]", "-2.0, 0.3]"),
+    );
     assert!(e.contains("origin[2]") && e.contains("0.3"), "{e}");
     let e = err_of(&d, "key.yaml", &yaml("ok.pgm", "resolutoin: 1\n"));
     assert!(e.contains("resolutoin"), "{e}");
-    let e = err_of(&d, "nokey.yaml", &yaml("ok.pgm", "").replace("free_thresh: 0.196\n", ""));
+    let e = err_of(
+        &d,
+        "nokey.yaml",
+        &yaml("ok.pgm", "").replace("free_thresh: 0.196\n", ""),
+    );
     assert!(e.contains("free_thresh") && e.contains("missing"), "{e}");
-    let e = err_of(&d, "neg.yaml", &yaml("ok.pgm", "").replace("negate: 0", "negate: 2"));
+    let e = err_of(
+        &d,
+        "neg.yaml",
+        &yaml("ok.pgm", "").replace("negate: 0", "negate: 2"),
+    );
     assert!(e.contains("negate"), "{e}");
     // Images that disagree with their headers, or are broken.
     write(&d, "trunc.pgm", &p5(3, 2, &ASYM[..5]));
@@ -178,7 +231,10 @@ fn ros_map_errors_name_file_field_and_value() {
     assert!(err_of(&d, "hdr.yaml", &yaml("hdr.pgm", "")).contains("height"));
     write(&d, "big.pgm", b"P5\n70000 1\n255\n");
     let e = err_of(&d, "big.yaml", &yaml("big.pgm", ""));
-    assert!(e.contains("exceeds the limit") && e.contains("70000"), "{e}");
+    assert!(
+        e.contains("exceeds the limit") && e.contains("70000"),
+        "{e}"
+    );
     let mut png = png_bytes(3, 2, png::ColorType::Grayscale, png::BitDepth::Eight, &ASYM);
     png.truncate(png.len() - 20);
     write(&d, "t.png", &png);
@@ -194,7 +250,10 @@ fn pgm_parser_reports_sizes_and_values() {
     let (w, h, max, s) = parse_pgm(b"P2 2 2 7 0 7 3 1", "x").expect("parses");
     assert_eq!((w, h, max), (2, 2, 7));
     assert_eq!(s, vec![0, 7, 3, 1]);
-    assert!(matches!(parse_pgm(b"P6\n1 1\n255\n\0\0\0", "x"), Err(MapError::Image { .. })));
+    assert!(matches!(
+        parse_pgm(b"P6\n1 1\n255\n\0\0\0", "x"),
+        Err(MapError::Image { .. })
+    ));
     assert!(parse_pgm(b"P5\n0 3\n255\n", "x").is_err());
 }
 
@@ -211,7 +270,10 @@ fn movingai_grids_orientation_and_errors() {
     // The header line `type` is optional (lak503d lacks it).
     assert!(parse_movingai("height 1\nwidth 1\nmap\n.\n", 1.0, "m").is_ok());
     let e = parse_movingai("height 2\nwidth 2\nmap\n..\n.\n", 1.0, "m.map").expect_err("short row");
-    assert!(e.to_string().contains("line 5") && e.to_string().contains("width 2"), "{e}");
+    assert!(
+        e.to_string().contains("line 5") && e.to_string().contains("width 2"),
+        "{e}"
+    );
     let e = parse_movingai("height 2\nwidth 2\nmap\n..\n", 1.0, "m.map").expect_err("few rows");
     assert!(e.to_string().contains("truncated"), "{e}");
     let e = parse_movingai("height 1\nwidth 2\nmap\n.x\n", 1.0, "m.map").expect_err("bad char");
@@ -241,7 +303,12 @@ fn tpcap_cases_parse_and_reject_inconsistent_counts() {
     let e = parse_tpcap_case("0,0,0,1,1,0,1,3,0,0,1,0").expect_err("too few vertices");
     assert!(e.to_string().contains("exactly 14"), "{e}");
     assert!(parse_tpcap_case("0,0,0,1,1,0,1.5,3").is_err());
-    assert!(parse_tpcap_case("0,0,abc,1,1,0,0").expect_err("nan").to_string().contains("abc"));
+    assert!(
+        parse_tpcap_case("0,0,abc,1,1,0,0")
+            .expect_err("nan")
+            .to_string()
+            .contains("abc")
+    );
 }
 
 #[test]
@@ -249,11 +316,17 @@ fn scenarios_resolve_paths_and_reject_unknown_keys() {
     let d = tmp_dir("scen");
     write(&d, "m.pgm", &p5(3, 2, &ASYM));
     write(&d, "m.yaml", yaml("m.pgm", "").as_bytes());
-    write(&d, "g.map", b"type octile\nheight 2\nwidth 3\nmap\n...\n.@.\n");
-    let robot = concat!(env!("CARGO_MANIFEST_DIR"), "/maps/robots/turtlebot3-burger.toml");
-    let base = format!(
-        "robot = \"{robot}\"\nstart = [10.5, -1.5, 0.0]\ngoal = [11.0, -1.8, 7.0]\n"
+    write(
+        &d,
+        "g.map",
+        b"type octile\nheight 2\nwidth 3\nmap\n...\n.@.\n",
     );
+    let robot = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/maps/robots/turtlebot3-burger.toml"
+    );
+    let base =
+        format!("robot = \"{robot}\"\nstart = [10.5, -1.5, 0.0]\ngoal = [11.0, -1.8, 7.0]\n");
     let scen = |name: &str, text: &str| {
         let p = write(&d, name, text.as_bytes());
         Scenario::load(&p)
@@ -269,7 +342,10 @@ fn scenarios_resolve_paths_and_reject_unknown_keys() {
     assert_eq!(s.name, "a");
     assert_eq!(s.world.grid().expect("grid").width(), 3);
     assert_eq!(s.world.polygons().len(), 1);
-    assert_eq!(s.planner.get("heading_bins").and_then(|v| v.as_integer()), Some(72));
+    assert_eq!(
+        s.planner.get("heading_bins").and_then(|v| v.as_integer()),
+        Some(72)
+    );
     assert!((s.goal.theta - (7.0 - 2.0 * std::f64::consts::PI)).abs() < 1e-12);
     assert_eq!(s.goal_tolerance.position_m, 0.05);
     assert!(!s.world.allow_unknown);
@@ -283,10 +359,13 @@ fn scenarios_resolve_paths_and_reject_unknown_keys() {
     let e = scen("c.toml", &format!("map = \"g.map\"\n{base}")).expect_err("no resolution");
     assert!(e.to_string().contains("map_resolution_m"), "{e}");
     let e = scen("d.toml", &format!("map = \"m.yaml\"\nspeed = 3\n{base}")).expect_err("unknown");
-    assert!(matches!(e, ScenarioError::Parse { .. }) && e.to_string().contains("speed"), "{e}");
+    assert!(
+        matches!(e, ScenarioError::Parse { .. }) && e.to_string().contains("speed"),
+        "{e}"
+    );
     let e = scen("e.toml", &format!("map = \"nope.yaml\"\n{base}")).expect_err("missing map");
     assert!(e.to_string().contains("nope.yaml"), "{e}");
-    let e = scen("f.toml", &format!("{base}")).expect_err("no map");
+    let e = scen("f.toml", &base).expect_err("no map");
     assert!(e.to_string().contains("`map`"), "{e}");
     let s = scen("g.toml", &format!("bounds_m = [0, 0, 5, 5]\n{base}")).expect("polygon world");
     assert!(s.world.grid().is_none());

@@ -44,7 +44,10 @@ fn committed_maps_equal_the_generator_output() {
         let p = entry.expect("entry").path();
         let f = p.file_name().expect("name");
         let have = std::fs::read(maps_dir().join("scenarios").join(f)).expect("committed scenario");
-        assert!(std::fs::read(&p).expect("generated") == have, "{f:?} differs");
+        assert!(
+            std::fs::read(&p).expect("generated") == have,
+            "{f:?} differs"
+        );
         compared += 1;
     }
     let _ = std::fs::remove_dir_all(&tmp);
@@ -64,7 +67,10 @@ fn maps_have_the_documented_sizes() {
         assert_eq!(meta.resolution_m, 0.05);
         let (occ, free, unknown) = g.counts();
         assert_eq!(unknown, 0, "{name}");
-        assert!(occ > 1000 && free > occ, "{name}: {occ} occupied, {free} free");
+        assert!(
+            occ > 1000 && free > occ,
+            "{name}: {occ} occupied, {free} free"
+        );
     }
 }
 
@@ -82,15 +88,26 @@ fn solvable_scenarios_have_free_start_and_goal() {
         "office-amr-door-too-narrow.toml",
     ] {
         let (s, cc) = load(name);
-        assert!(cc.is_pose_free(&s.start), "{name}: start {:?} collides", s.start);
-        assert!(cc.is_pose_free(&s.goal), "{name}: goal {:?} collides", s.goal);
+        assert!(
+            cc.is_pose_free(&s.start),
+            "{name}: start {:?} collides",
+            s.start
+        );
+        assert!(
+            cc.is_pose_free(&s.goal),
+            "{name}: goal {:?} collides",
+            s.goal
+        );
         assert!(s.planner.is_empty());
     }
 }
 
 #[test]
 fn goal_in_wall_scenarios_have_colliding_goals() {
-    for name in ["parking-lot-goal-in-car.toml", "office-turtlebot-goal-in-wall.toml"] {
+    for name in [
+        "parking-lot-goal-in-car.toml",
+        "office-turtlebot-goal-in-wall.toml",
+    ] {
         let (s, cc) = load(name);
         assert!(cc.is_pose_free(&s.start), "{name}");
         assert!(
@@ -112,15 +129,31 @@ fn closet_admits_the_amr_only_through_a_centred_in_place_rotation() {
     let centre = Pose2::new(s.goal.x, s.goal.y, -FRAC_PI_2);
     // Drive in from the corridor facing the closet, then turn sideways in place.
     let above = Pose2::new(s.goal.x, 10.0, -FRAC_PI_2);
-    assert!(cc
-        .check_motion(&above, &Primitive::Straight { length_m: 10.0 - s.goal.y })
-        .is_free());
-    let turn = Primitive::Rotate { angle_rad: FRAC_PI_2 };
+    assert!(
+        cc.check_motion(
+            &above,
+            &Primitive::Straight {
+                length_m: 10.0 - s.goal.y
+            }
+        )
+        .is_free()
+    );
+    let turn = Primitive::Rotate {
+        angle_rad: FRAC_PI_2,
+    };
     assert!(cc.check_motion(&centre, &turn).is_free());
     assert!((turn.end_pose(&centre).theta - s.goal.theta).abs() < 1e-12);
     // A full turn fits too, but 2.5 cm off-centre the corners sweep into the wall, although
     // the pose itself and the goal heading there are free.
-    assert!(cc.check_motion(&centre, &Primitive::Rotate { angle_rad: 2.0 * PI }).is_free());
+    assert!(
+        cc.check_motion(
+            &centre,
+            &Primitive::Rotate {
+                angle_rad: 2.0 * PI
+            }
+        )
+        .is_free()
+    );
     let off = Pose2::new(centre.x + 0.025, centre.y, -FRAC_PI_2);
     assert!(cc.is_pose_free(&off));
     assert!(cc.is_pose_free(&turn.end_pose(&off)));
@@ -139,14 +172,20 @@ fn street_is_narrower_than_a_u_turn() {
         .filter(|&row| grid.cell(500, row) == Some(Cell::Free))
         .count();
     let width_m = free_rows as f64 * grid.resolution_m();
-    assert!((width_m - 7.5).abs() < 1e-9 && width_m < 2.0 * r_min, "{width_m} vs {r_min}");
+    assert!(
+        (width_m - 7.5).abs() < 1e-9 && width_m < 2.0 * r_min,
+        "{width_m} vs {r_min}"
+    );
     // A forward U-turn at full lock from the start hits a kerb, to either side.
     for sign in [1.0, -1.0] {
         let u_turn = Primitive::Arc {
             curvature_per_m: sign / r_min,
             length_m: PI * r_min,
         };
-        assert!(matches!(cc.check_motion(&s.start, &u_turn), MotionVerdict::Hit { .. }));
+        assert!(matches!(
+            cc.check_motion(&s.start, &u_turn),
+            MotionVerdict::Hit { .. }
+        ));
     }
 }
 
@@ -170,7 +209,9 @@ fn short_gap_and_narrow_door_are_what_they_claim() {
     let (s, _) = load("office-amr-door-too-narrow.toml");
     let grid = s.world.grid().expect("grid");
     let door_row = grid.world_to_cell([0.0, 11.075]).1 as usize;
-    let door = (0..80).filter(|&c| grid.cell(c, door_row) == Some(Cell::Free)).count();
+    let door = (0..80)
+        .filter(|&c| grid.cell(c, door_row) == Some(Cell::Free))
+        .count();
     let door_m = door as f64 * grid.resolution_m();
     let amr_width = s.robot.footprint.bounds_m();
     assert!((door_m - 0.5).abs() < 1e-9);

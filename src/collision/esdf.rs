@@ -26,7 +26,8 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     for q in 1..n {
         loop {
             let p = v[k];
-            let s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
+            let s =
+                ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
             if s <= z[k] && k > 0 {
                 k -= 1;
                 continue;
@@ -153,8 +154,10 @@ mod tests {
         let mut state = 12345u64;
         let blocked: Vec<bool> = (0..w * h)
             .map(|_| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                (state >> 33) % 17 == 0
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 33).is_multiple_of(17)
             })
             .collect();
         let field = DistanceField::new(w, h, 0.1, &blocked);
@@ -171,7 +174,10 @@ mod tests {
                     }
                 }
                 let got = field.at(col, row);
-                assert!((got - best).abs() < 1e-5, "cell ({col},{row}): {got} vs {best}");
+                assert!(
+                    (got - best).abs() < 1e-5,
+                    "cell ({col},{row}): {got} vs {best}"
+                );
             }
         }
     }

@@ -184,8 +184,7 @@ impl Primitive {
         match *self {
             Primitive::Straight { .. } => 1.0,
             Primitive::Arc {
-                curvature_per_m: k,
-                ..
+                curvature_per_m: k, ..
             } => {
                 let (a, b) = (1.0 - k * q[1], k * q[0]);
                 (a * a + b * b).sqrt()
@@ -641,7 +640,10 @@ impl CollisionChecker {
     /// Local-frame lower bound on the distance to obstacles and the bounds.
     #[inline]
     fn lb(&self, p: [f64; 2]) -> f64 {
-        let bd = p[0].min(p[1]).min(self.size[0] - p[0]).min(self.size[1] - p[1]);
+        let bd = p[0]
+            .min(p[1])
+            .min(self.size[0] - p[0])
+            .min(self.size[1] - p[1]);
         if bd <= 0.0 {
             return bd;
         }
@@ -652,7 +654,11 @@ impl CollisionChecker {
     /// when it sticks out).
     #[inline]
     fn boundary_clearance(&self, x: f64, y: f64, c: f64, s: f64) -> f64 {
-        let gap = |p: [f64; 2]| p[0].min(p[1]).min(self.size[0] - p[0]).min(self.size[1] - p[1]);
+        let gap = |p: [f64; 2]| {
+            p[0].min(p[1])
+                .min(self.size[0] - p[0])
+                .min(self.size[1] - p[1])
+        };
         match self.fp.circle_r {
             Some(r) => gap([x, y]) - r,
             None => self
@@ -692,10 +698,10 @@ impl CollisionChecker {
                 RejectField::Own(f) => Some(f),
                 RejectField::None => None,
             };
-            if let Some(f) = field {
-                if f.upper_bound_to_center_m(tf(x, y, c, s, ins.c)) < ins.r {
-                    return false;
-                }
+            if let Some(f) = field
+                && f.upper_bound_to_center_m(tf(x, y, c, s, ins.c)) < ins.r
+            {
+                return false;
             }
         }
         if self
@@ -711,7 +717,8 @@ impl CollisionChecker {
     }
 
     fn exact_free(&self, x: f64, y: f64, th: f64, c: f64, s: f64) -> bool {
-        self.boundary_clearance(x, y, c, s) >= 0.0 && !self.obstacles.any_hit(&self.fp.shape, x, y, th)
+        self.boundary_clearance(x, y, c, s) >= 0.0
+            && !self.obstacles.any_hit(&self.fp.shape, x, y, th)
     }
 
     /// The same answer as [`CollisionChecker::is_pose_free`] from the plain exact queries
@@ -871,7 +878,9 @@ impl CollisionChecker {
                     cause: HitCause::OutOfMap,
                 };
             }
-            let q = self.obstacles.near(&self.fp.shape, p.x, p.y, p.theta, search_m);
+            let q = self
+                .obstacles
+                .near(&self.fp.shape, p.x, p.y, p.theta, search_m);
             if let Some(tag) = q.hit {
                 break MotionVerdict::Hit {
                     at: sign * u,

@@ -168,10 +168,10 @@ impl Obstacles {
                     tag,
                 })
         };
-        if is_convex(v) {
-            if let Some(p) = to_part(v) {
-                return vec![p];
-            }
+        if is_convex(v)
+            && let Some(p) = to_part(v)
+        {
+            return vec![p];
         }
         triangulate(v).iter().filter_map(|t| to_part(t)).collect()
     }
@@ -223,7 +223,14 @@ impl Obstacles {
 
     /// Distance from the footprint at the local pose to the parts within `radius_m` of its
     /// AABB; `radius_m` when none is that close (a valid lower bound).
-    pub fn near(&self, fp: &FootprintShape, x: f64, y: f64, theta: f64, radius_m: f64) -> NearQuery {
+    pub fn near(
+        &self,
+        fp: &FootprintShape,
+        x: f64,
+        y: f64,
+        theta: f64,
+        radius_m: f64,
+    ) -> NearQuery {
         let mut out = NearQuery {
             distance_m: radius_m,
             hit: None,
@@ -259,7 +266,14 @@ impl Obstacles {
 
     /// Penetration depth of the deepest contact with parts of the given tag class at the pose
     /// (0 when only touching), `None` when not intersecting them.
-    pub fn depth(&self, fp: &FootprintShape, x: f64, y: f64, theta: f64, tag: PartTag) -> Option<f64> {
+    pub fn depth(
+        &self,
+        fp: &FootprintShape,
+        x: f64,
+        y: f64,
+        theta: f64,
+        tag: PartTag,
+    ) -> Option<f64> {
         let bvh = self.bvh.as_ref()?;
         let iso = fp.iso(x, y, theta);
         let aabb = Self::query_box(fp, &iso, 0.0);
@@ -269,7 +283,9 @@ impl Obstacles {
             if part.tag != tag {
                 continue;
             }
-            if let Ok(Some(c)) = query::contact(&part.iso, part.dyn_shape(), &iso, fp.dyn_shape(), 0.0) {
+            if let Ok(Some(c)) =
+                query::contact(&part.iso, part.dyn_shape(), &iso, fp.dyn_shape(), 0.0)
+            {
                 let depth = (-c.dist).max(0.0);
                 best = Some(best.map_or(depth, |b: f64| b.max(depth)));
             }

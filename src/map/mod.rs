@@ -30,7 +30,7 @@ mod tpcap;
 
 pub use movingai::{load_movingai, parse_movingai};
 pub use polygon::PolygonObstacle;
-pub use ros::{RosMapMode, RosMapMeta, load_ros_map, parse_pgm, write_ros_map};
+pub use ros::{RosMapMeta, RosMapMode, load_ros_map, parse_pgm, write_ros_map};
 pub use tpcap::{TPCAP_BOUNDS_MARGIN_M, TpcapCase, load_tpcap_case, parse_tpcap_case};
 
 /// The largest number of cells a grid may have (50 million; a 7,000 x 7,000 map).

@@ -15,14 +15,23 @@ pub fn load_movingai(path: &Path, resolution_m: f64) -> Result<OccupancyGrid, Ma
 }
 
 /// Parses the text of a MovingAI `.map`; `file` names it in errors.
-pub fn parse_movingai(text: &str, resolution_m: f64, file: &str) -> Result<OccupancyGrid, MapError> {
+pub fn parse_movingai(
+    text: &str,
+    resolution_m: f64,
+    file: &str,
+) -> Result<OccupancyGrid, MapError> {
     OccupancyGrid::check_resolution(file, "map_resolution_m", resolution_m)?;
     let mut lines = text.lines().enumerate();
     let mut height = None;
     let mut width = None;
     loop {
         let Some((no, line)) = lines.next() else {
-            return Err(MapError::invalid(file, "header", "(end of file)", "missing `map` line"));
+            return Err(MapError::invalid(
+                file,
+                "header",
+                "(end of file)",
+                "missing `map` line",
+            ));
         };
         let mut it = line.split_whitespace();
         match (it.next(), it.next(), it.next()) {
@@ -30,9 +39,18 @@ pub fn parse_movingai(text: &str, resolution_m: f64, file: &str) -> Result<Occup
             (Some("map"), None, None) => break,
             (Some(key @ ("height" | "width")), Some(v), None) => {
                 let n: usize = v.parse().map_err(|_| {
-                    MapError::invalid(file, &format!("line {}: {key}", no + 1), v, "expected a cell count")
+                    MapError::invalid(
+                        file,
+                        &format!("line {}: {key}", no + 1),
+                        v,
+                        "expected a cell count",
+                    )
                 })?;
-                if key == "height" { height = Some(n) } else { width = Some(n) }
+                if key == "height" {
+                    height = Some(n)
+                } else {
+                    width = Some(n)
+                }
             }
             (None, _, _) => {}
             _ => {
@@ -45,8 +63,10 @@ pub fn parse_movingai(text: &str, resolution_m: f64, file: &str) -> Result<Occup
             }
         }
     }
-    let height = height.ok_or_else(|| MapError::invalid(file, "height", "(missing)", "required header line"))?;
-    let width = width.ok_or_else(|| MapError::invalid(file, "width", "(missing)", "required header line"))?;
+    let height = height
+        .ok_or_else(|| MapError::invalid(file, "height", "(missing)", "required header line"))?;
+    let width = width
+        .ok_or_else(|| MapError::invalid(file, "width", "(missing)", "required header line"))?;
     OccupancyGrid::check_dims(file, width, height)?;
     let mut cells = vec![Cell::Occupied; width * height];
     let mut img_row = 0;

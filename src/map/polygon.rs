@@ -115,7 +115,12 @@ impl PolygonObstacle {
 }
 
 pub(crate) fn bounds_of(v: &[[f64; 2]]) -> [f64; 4] {
-    let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for p in v {
         b[0] = b[0].min(p[0]);
         b[1] = b[1].min(p[1]);
@@ -244,9 +249,8 @@ pub(crate) fn triangulate(v: &[[f64; 2]]) -> Vec<[[f64; 2]; 3]> {
         if !clipped {
             // Numerically degenerate remainder (collinear runs): drop a flat vertex.
             let m = idx.len();
-            let flat = (0..m).find(|&k| {
-                orient(v[idx[(k + m - 1) % m]], v[idx[k]], v[idx[(k + 1) % m]]) == 0.0
-            });
+            let flat = (0..m)
+                .find(|&k| orient(v[idx[(k + m - 1) % m]], v[idx[k]], v[idx[(k + 1) % m]]) == 0.0);
             match flat {
                 Some(k) => {
                     idx.remove(k);

@@ -409,9 +409,9 @@ pub fn parse_pgm(bytes: &[u8], file: &str) -> Result<(usize, usize, u16, Vec<u16
                     format!("P2 PGM has more samples than its header's {width} x {height}"),
                 ));
             }
-            let v: u16 = tok
-                .parse()
-                .map_err(|_| MapError::image(file, format!("P2 PGM sample {tok:?} is not a number")))?;
+            let v: u16 = tok.parse().map_err(|_| {
+                MapError::image(file, format!("P2 PGM sample {tok:?} is not a number"))
+            })?;
             samples.push(v);
         }
         if samples.len() < n {
@@ -473,7 +473,10 @@ fn decode_png(bytes: &[u8], file: &str) -> Result<GrayImage, MapError> {
         }
     };
     if out.line_size < width * channels * bps {
-        return Err(MapError::image(file, "PNG line size disagrees with its width"));
+        return Err(MapError::image(
+            file,
+            "PNG line size disagrees with its width",
+        ));
     }
     let mut gray = Vec::with_capacity(width * height);
     let mut opaque = has_alpha.then(|| Vec::with_capacity(width * height));

@@ -35,7 +35,12 @@ impl TpcapCase {
         ];
         for o in &self.obstacles {
             let ob = o.bounds_m();
-            b = [b[0].min(ob[0]), b[1].min(ob[1]), b[2].max(ob[2]), b[3].max(ob[3])];
+            b = [
+                b[0].min(ob[0]),
+                b[1].min(ob[1]),
+                b[2].max(ob[2]),
+                b[3].max(ob[3]),
+            ];
         }
         let m = TPCAP_BOUNDS_MARGIN_M;
         [b[0] - m, b[1] - m, b[2] + m, b[3] + m]
@@ -60,12 +65,22 @@ pub fn parse_tpcap_case(text: &str) -> Result<TpcapCase, MapError> {
 
 pub(crate) fn parse_tpcap_case_in(text: &str, file: &str) -> Result<TpcapCase, MapError> {
     let mut values = Vec::new();
-    for (i, tok) in text.split([',', '\n', '\r']).map(str::trim).filter(|t| !t.is_empty()).enumerate() {
-        let v: f64 = tok
-            .parse()
-            .map_err(|_| MapError::invalid(file, &format!("value {}", i + 1), tok, "not a number"))?;
+    for (i, tok) in text
+        .split([',', '\n', '\r'])
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .enumerate()
+    {
+        let v: f64 = tok.parse().map_err(|_| {
+            MapError::invalid(file, &format!("value {}", i + 1), tok, "not a number")
+        })?;
         if !v.is_finite() {
-            return Err(MapError::invalid(file, &format!("value {}", i + 1), tok, "must be finite"));
+            return Err(MapError::invalid(
+                file,
+                &format!("value {}", i + 1),
+                tok,
+                "must be finite",
+            ));
         }
         values.push(v);
     }
@@ -79,7 +94,12 @@ pub(crate) fn parse_tpcap_case_in(text: &str, file: &str) -> Result<TpcapCase, M
     }
     let count = |v: f64, field: &str| -> Result<usize, MapError> {
         if v < 0.0 || v.fract() != 0.0 || v > 1e6 {
-            return Err(MapError::invalid(file, field, v, "expected a non-negative integer count"));
+            return Err(MapError::invalid(
+                file,
+                field,
+                v,
+                "expected a non-negative integer count",
+            ));
         }
         Ok(v as usize)
     };
@@ -110,9 +130,19 @@ pub(crate) fn parse_tpcap_case_in(text: &str, file: &str) -> Result<TpcapCase, M
     let mut pos = 7 + n;
     let mut obstacles = Vec::with_capacity(n);
     for (k, &m) in counts.iter().enumerate() {
-        let verts: Vec<[f64; 2]> = (0..m).map(|j| [values[pos + 2 * j], values[pos + 2 * j + 1]]).collect();
+        let verts: Vec<[f64; 2]> = (0..m)
+            .map(|j| [values[pos + 2 * j], values[pos + 2 * j + 1]])
+            .collect();
         pos += 2 * m;
-        obstacles.push(PolygonObstacle::new(verts, file, &format!("obstacle {}", k + 1))?);
+        obstacles.push(PolygonObstacle::new(
+            verts,
+            file,
+            &format!("obstacle {}", k + 1),
+        )?);
     }
-    Ok(TpcapCase { start, goal, obstacles })
+    Ok(TpcapCase {
+        start,
+        goal,
+        obstacles,
+    })
 }
