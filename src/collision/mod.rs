@@ -32,7 +32,10 @@
 //! footprint point moves faster than V per unit parameter, the motion is free on `[u, u + d/V]`.
 //! Far from obstacles, disks of the cover (each needs only its centre's speed, since a disk is
 //! rotation-invariant) give long steps from the distance field. Near obstacles, the exact
-//! distance from parry gives the step, and never less than `tolerance_m / V`. Soundness: if
+//! distance from parry gives the step. Every step is lengthened by the tolerance: from a pose
+//! with clearance d, the step `(d + tolerance_m) / V` lets no point move deeper than
+//! `tolerance_m` into an obstacle, and it is never shorter than `tolerance_m / V`, so the loop
+//! ends after at most `length x V / tolerance_m` steps. Soundness: if
 //! any pose of the continuous motion has a footprint point deeper than
 //! [`CollisionOptions::tolerance_m`] inside an obstacle (or outside the bounds), the check
 //! reports a hit, at most `tolerance_m / V` after the first contact.
@@ -855,9 +858,9 @@ impl CollisionChecker {
             for (d, &v) in self.fp.cover.iter().zip(&disk_speeds) {
                 let gap = self.lb(tf(p.x, p.y, c, s, d.c)) - d.r;
                 cover_gap = cover_gap.min(gap);
-                cover_step = cover_step.min(step_of(gap, v));
+                cover_step = cover_step.min(step_of(gap + tol, v));
             }
-            let field_step = step_of(circ_gap, circ_speed).max(cover_step);
+            let field_step = step_of(circ_gap + tol, circ_speed).max(cover_step);
             let field_gap = circ_gap.max(cover_gap);
             if field_gap > 0.0 && (field_step * v_max >= switch_m || u + field_step >= total) {
                 min_clear = min_clear.min(field_gap);
@@ -890,7 +893,7 @@ impl CollisionChecker {
             }
             let d = q.distance_m.min(bd);
             min_clear = min_clear.min(d);
-            let step = step_of(d.max(tol), v_max);
+            let step = step_of(d + tol, v_max);
             if u + step >= total {
                 break MotionVerdict::Free {
                     min_clearance_m: min_clear,
