@@ -32,7 +32,10 @@
 //! footprint point moves faster than V per unit parameter, the motion is free on `[u, u + d/V]`.
 //! Far from obstacles, disks of the cover (each needs only its centre's speed, since a disk is
 //! rotation-invariant) give long steps from the distance field. Near obstacles, the exact
-//! distance from parry gives the step, and never less than `tolerance_m / V`. Soundness: if
+//! distance from parry gives the step. Every step is lengthened by the tolerance: from a pose
+//! with clearance d, the step `(d + tolerance_m) / V` lets no point move deeper than
+//! `tolerance_m` into an obstacle, and it is never shorter than `tolerance_m / V`, so the loop
+//! ends after at most `length x V / tolerance_m` steps. Soundness: if
 //! any pose of the continuous motion has a footprint point deeper than
 //! [`CollisionOptions::tolerance_m`] inside an obstacle (or outside the bounds), the check
 //! reports a hit, at most `tolerance_m / V` after the first contact.
@@ -184,8 +187,7 @@ impl Primitive {
         match *self {
             Primitive::Straight { .. } => 1.0,
             Primitive::Arc {
-                curvature_per_m: k,
-                ..
+                curvature_per_m: k, ..
             } => {
                 let (a, b) = (1.0 - k * q[1], k * q[0]);
                 (a * a + b * b).sqrt()
@@ -662,7 +664,10 @@ impl CollisionChecker {
     /// Local-frame lower bound on the distance to obstacles and the bounds.
     #[inline]
     fn lb(&self, p: [f64; 2]) -> f64 {
-        let bd = p[0].min(p[1]).min(self.size[0] - p[0]).min(self.size[1] - p[1]);
+        let bd = p[0]
+            .min(p[1])
+            .min(self.size[0] - p[0])
+            .min(self.size[1] - p[1]);
         if bd <= 0.0 {
             return bd;
         }
@@ -673,7 +678,11 @@ impl CollisionChecker {
     /// when it sticks out).
     #[inline]
     fn boundary_clearance(&self, x: f64, y: f64, c: f64, s: f64) -> f64 {
-        let gap = |p: [f64; 2]| p[0].min(p[1]).min(self.size[0] - p[0]).min(self.size[1] - p[1]);
+        let gap = |p: [f64; 2]| {
+            p[0].min(p[1])
+                .min(self.size[0] - p[0])
+                .min(self.size[1] - p[1])
+        };
         match self.fp.circle_r {
             Some(r) => gap([x, y]) - r,
             None => self
@@ -713,10 +722,10 @@ impl CollisionChecker {
                 RejectField::Own(f) => Some(f),
                 RejectField::None => None,
             };
-            if let Some(f) = field {
-                if f.upper_bound_to_center_m(tf(x, y, c, s, ins.c)) < ins.r {
-                    return false;
-                }
+            if let Some(f) = field
+                && f.upper_bound_to_center_m(tf(x, y, c, s, ins.c)) < ins.r
+            {
+                return false;
             }
         }
         if self
@@ -732,7 +741,8 @@ impl CollisionChecker {
     }
 
     fn exact_free(&self, x: f64, y: f64, th: f64, c: f64, s: f64) -> bool {
-        self.boundary_clearance(x, y, c, s) >= 0.0 && !self.obstacles.any_hit(&self.fp.shape, x, y, th)
+        self.boundary_clearance(x, y, c, s) >= 0.0
+            && !self.obstacles.any_hit(&self.fp.shape, x, y, th)
     }
 
     /// The same answer as [`CollisionChecker::is_pose_free`] from the plain exact queries
@@ -869,9 +879,9 @@ impl CollisionChecker {
             for (d, &v) in self.fp.cover.iter().zip(&disk_speeds) {
                 let gap = self.lb(tf(p.x, p.y, c, s, d.c)) - d.r;
                 cover_gap = cover_gap.min(gap);
-                cover_step = cover_step.min(step_of(gap, v));
+                cover_step = cover_step.min(step_of(gap + tol, v));
             }
-            let field_step = step_of(circ_gap, circ_speed).max(cover_step);
+            let field_step = step_of(circ_gap + tol, circ_speed).max(cover_step);
             let field_gap = circ_gap.max(cover_gap);
             if field_gap > 0.0 && (field_step * v_max >= switch_m || u + field_step >= total) {
                 min_clear = min_clear.min(field_gap);
@@ -892,7 +902,9 @@ impl CollisionChecker {
                     cause: HitCause::OutOfMap,
                 };
             }
-            let q = self.obstacles.near(&self.fp.shape, p.x, p.y, p.theta, search_m);
+            let q = self
+                .obstacles
+                .near(&self.fp.shape, p.x, p.y, p.theta, search_m);
             if let Some(tag) = q.hit {
                 break MotionVerdict::Hit {
                     at: sign * u,
@@ -902,7 +914,7 @@ impl CollisionChecker {
             }
             let d = q.distance_m.min(bd);
             min_clear = min_clear.min(d);
-            let step = step_of(d.max(tol), v_max);
+            let step = step_of(d + tol, v_max);
             if u + step >= total {
                 break MotionVerdict::Free {
                     min_clearance_m: min_clear,
