@@ -111,13 +111,12 @@ fn left_words(x: f64, y: f64, phi: f64, sp: f64, cp: f64) -> [Option<[f64; 3]>; 
     let ax = x - sp;
     let ay = y + cp - 1.0;
     let a2 = ax * ax + ay * ay;
-    let a_ang = ay.atan2(ax);
     let lsl = if y.abs() <= SNAP_RAD && mod_pi(phi).abs() <= SNAP_RAD && x >= 0.0 {
         // Goal straight ahead up to rounding: the straight line ends within SNAP_RAD radii
         // of it, where the exact word would loop around (arcs of 2 pi - tiny).
         [0.0, x, 0.0]
     } else {
-        let t = mod_two_pi(a_ang);
+        let t = mod_two_pi(ay.atan2(ax));
         [t, a2.sqrt(), mod_two_pi(phi - t)]
     };
     // Start left circle centre (0, 1) to goal right circle centre (x + sp, y - cp).
@@ -133,15 +132,23 @@ fn left_words(x: f64, y: f64, phi: f64, sp: f64, cp: f64) -> [Option<[f64; 3]>; 
         None
     };
     let lrl = if a2 <= 16.0 {
-        // Triangle of centres with sides 2, 2, |a|: gamma is the angle at the middle centre.
-        let gamma = (1.0 - a2 / 8.0).clamp(-1.0, 1.0).acos();
-        let u = 2.0 * PI - gamma;
-        let t = mod_two_pi(a_ang + 0.5 * (PI - gamma) + 0.5 * PI);
-        Some([t, u, mod_two_pi(phi - t + u)])
+        Some(lrl(ax, ay, a2, phi))
     } else {
         None
     };
     [Some(lsl), lsr, lrl]
+}
+
+/// LRL for the centre vector `(ax, ay)` (squared length `a2 <= 16`) between the start's and
+/// the goal's left circles.
+#[inline]
+fn lrl(ax: f64, ay: f64, a2: f64, phi: f64) -> [f64; 3] {
+    // Triangle of centres with sides 2, 2, |a|: gamma is the angle at the middle centre,
+    // which lies to the left of the line of the outer centres.
+    let gamma = (1.0 - a2 / 8.0).clamp(-1.0, 1.0).acos();
+    let u = 2.0 * PI - gamma;
+    let t = mod_two_pi(ay.atan2(ax) + 0.5 * (PI - gamma) + 0.5 * PI);
+    [t, u, mod_two_pi(phi - t + u)]
 }
 
 /// Every feasible Dubins word of the normalised goal `(x, y, phi)`, in [`DubinsWord::ALL`]
@@ -176,41 +183,73 @@ pub fn dubins_shortest_normalized(x: f64, y: f64, phi: f64) -> Option<DubinsSolu
 }
 
 /// Length of the shortest Dubins path of the normalised goal, in units of the radius.
-/// Allocation-free; skips the `CCC` words when no `CCC` can be shorter.
+/// Allocation-free. Each CSC word first gets a lower bound from square roots only (its
+/// straight part plus the least turning it needs); the words are then solved in order of
+/// their bounds, and solving stops when no bound can beat the best length found, so most
+/// queries need one or two `atan2`. CCC words (at least pi long) are solved only when the
+/// best CSC word is longer than pi and the circles are close enough.
 #[inline]
 pub fn dubins_length_normalized(x: f64, y: f64, phi: f64) -> f64 {
     let (sp, cp) = phi.sin_cos();
-    let mut best = f64::INFINITY;
-    // CSC words of both hands first (mirror: y -> -y, phi -> -phi).
-    let ccc_any = {
-        let mut any = false;
-        for (yy, sgn) in [(y, 1.0), (-y, -1.0)] {
-            let ax = x - sgn * sp;
-            let ay = yy + cp - 1.0;
-            let a2 = ax * ax + ay * ay;
-            let phi_s = sgn * phi;
-            if yy.abs() <= SNAP_RAD && mod_pi(phi).abs() <= SNAP_RAD && x >= 0.0 {
-                best = best.min(x);
-            } else {
-                let t = mod_two_pi(ay.atan2(ax));
-                best = best.min(t + a2.sqrt() + mod_two_pi(phi_s - t));
-            }
-            let bx = x + sgn * sp;
-            let by = yy - cp - 1.0;
-            let b2 = bx * bx + by * by;
-            if b2 >= 4.0 {
-                let u = (b2 - 4.0).sqrt();
-                let t = mod_two_pi((2.0 * bx + u * by).atan2(u * bx - 2.0 * by));
-                best = best.min(t + u + mod_two_pi(t - phi_s));
-            }
-            any |= a2 <= 16.0;
+    let need = mod_pi(phi).abs();
+    if y.abs() <= SNAP_RAD && need <= SNAP_RAD && x >= 0.0 {
+        return x; // straight ahead (see left_words)
+    }
+    // Hand 0: L-first words; hand 1: the mirror image (y -> -y, phi -> -phi).
+    let hands = [(y, phi, sp), (-y, -phi, -sp)];
+    // Same-side words (LSL, RSR): centre vector a, arcs sum to P or P + 2 pi.
+    let mut a = [(0.0, 0.0, 0.0); 2];
+    // Opposite-side words (LSR, RSL): centre vector b with |b| >= 2.
+    let mut b = [(0.0, 0.0, 0.0); 2];
+    // Lower bounds: [LSL, RSR, LSR, RSL].
+    let mut lb = [f64::INFINITY; 4];
+    for (h, &(yh, ph, sph)) in hands.iter().enumerate() {
+        let ax = x - sph;
+        let ay = yh + cp - 1.0;
+        let u = (ax * ax + ay * ay).sqrt();
+        a[h] = (ax, ay, u);
+        lb[h] = u + mod_two_pi(ph);
+        let bx = x + sph;
+        let by = yh - cp - 1.0;
+        let b2 = bx * bx + by * by;
+        if b2 >= 4.0 {
+            let u = (b2 - 4.0).sqrt();
+            b[h] = (bx, by, u);
+            lb[2 + h] = u + need;
         }
-        any
-    };
+    }
+    let mut best = f64::INFINITY;
+    loop {
+        let mut k = 0;
+        for i in 1..4 {
+            if lb[i] < lb[k] {
+                k = i;
+            }
+        }
+        if !(lb[k] < best) {
+            break;
+        }
+        lb[k] = f64::INFINITY;
+        let ph = hands[k % 2].1;
+        let len = if k < 2 {
+            let (ax, ay, u) = a[k];
+            let t = mod_two_pi(ay.atan2(ax));
+            t + u + mod_two_pi(ph - t)
+        } else {
+            let (bx, by, u) = b[k - 2];
+            let t = mod_two_pi((2.0 * bx + u * by).atan2(u * bx - 2.0 * by));
+            t + u + mod_two_pi(t - ph)
+        };
+        best = best.min(len);
+    }
     // A CCC word is at least pi long (its middle arc exceeds pi).
-    if ccc_any && best > PI {
-        for s in dubins_words(x, y, phi)[4..].iter().flatten() {
-            best = best.min(s.normalized_length());
+    if best > PI {
+        for (h, &(_, ph, _)) in hands.iter().enumerate() {
+            let (ax, ay, u) = a[h];
+            if u <= 4.0 {
+                let [t, m, v] = lrl(ax, ay, u * u, ph);
+                best = best.min(t + m + v);
+            }
         }
     }
     best

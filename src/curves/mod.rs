@@ -436,8 +436,21 @@ pub(crate) const SNAP_RAD: f64 = 1e-12;
 #[inline]
 pub(crate) fn mod_two_pi(a: f64) -> f64 {
     let tau = 2.0 * PI;
-    let r = a.rem_euclid(tau);
-    if r >= tau - SNAP_RAD { 0.0 } else { r }
+    // Branches instead of a floating-point remainder (a libm call) for the usual range.
+    let r = if (0.0..tau).contains(&a) {
+        a
+    } else if (-tau..0.0).contains(&a) {
+        a + tau
+    } else if (tau..2.0 * tau).contains(&a) {
+        a - tau
+    } else {
+        a.rem_euclid(tau)
+    };
+    if r >= tau - SNAP_RAD || r >= tau {
+        0.0
+    } else {
+        r
+    }
 }
 
 /// `a` mapped to `(-pi, pi]` (fast for arguments within a few turns).

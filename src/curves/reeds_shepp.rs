@@ -83,6 +83,14 @@ fn pruned(lower_bound: f64, best: f64) -> bool {
     lower_bound > best + 1e-12 * (1.0 + best)
 }
 
+/// True when `s`, a sine scaled by `m` (a positive magnitude), is clearly negative: the
+/// angle is then clearly inside (-pi, 0), so a sign condition `angle >= 0` fails without an
+/// `atan2`. Conservative: doubtful cases are left to the exact test.
+#[inline]
+fn clearly_negative(s: f64, m: f64) -> bool {
+    s < -1e-12 * m
+}
+
 /// The goal of one symmetry variant, with its sine and cosine of the heading.
 #[derive(Clone, Copy)]
 struct G {
@@ -107,6 +115,11 @@ fn lp_sp_lp(g: G, need: f64, best: f64) -> Option<[f64; 3]> {
     if pruned(u + need, best) {
         return None;
     }
+    // t = angle(xi, eta) >= 0 needs eta >= 0; v = phi - t >= 0 needs sin(phi - t) >= 0.
+    let m = xi.abs() + eta.abs();
+    if clearly_negative(eta, m) || clearly_negative(g.sp * xi - g.cp * eta, m) {
+        return None;
+    }
     let t = eta.atan2(xi);
     if t >= -ZERO {
         let v = mod_pi(g.phi - t);
@@ -115,6 +128,31 @@ fn lp_sp_lp(g: G, need: f64, best: f64) -> Option<[f64; 3]> {
         }
     }
     None
+}
+
+/// A lower bound on the length of L+ S+ L+ (`INFINITY` when clearly infeasible), from a
+/// square root only: both arcs lie in [0, pi] and add up to phi (mod 2 pi).
+#[inline]
+fn lp_sp_lp_lower_bound(g: G) -> f64 {
+    let xi = g.x - g.sp;
+    let eta = g.y - 1.0 + g.cp;
+    let m = xi.abs() + eta.abs();
+    if clearly_negative(eta, m) || clearly_negative(g.sp * xi - g.cp * eta, m) {
+        return f64::INFINITY;
+    }
+    (xi * xi + eta * eta).sqrt() + super::mod_two_pi(g.phi)
+}
+
+/// A lower bound on the length of L+ S+ R+ (`INFINITY` when infeasible).
+#[inline]
+fn lp_sp_rp_lower_bound(g: G, need: f64) -> f64 {
+    let xi = g.x + g.sp;
+    let eta = g.y - 1.0 - g.cp;
+    let u1sq = xi * xi + eta * eta;
+    if u1sq < 4.0 {
+        return f64::INFINITY;
+    }
+    (u1sq - 4.0).sqrt() + need
 }
 
 /// 8.2: L+ S+ R+.
@@ -130,8 +168,13 @@ fn lp_sp_rp(g: G, need: f64, best: f64) -> Option<[f64; 3]> {
     if pruned(u + need, best) {
         return None;
     }
-    // angle(xi, eta) + atan2(2, u), as one atan2 of the rotated vector.
-    let t = mod_pi((2.0 * xi + u * eta).atan2(u * xi - 2.0 * eta));
+    // angle(xi, eta) + atan2(2, u), as one atan2 of the rotated vector (X, Y).
+    let (bx, by) = (u * xi - 2.0 * eta, 2.0 * xi + u * eta);
+    let m = bx.abs() + by.abs();
+    if clearly_negative(by, m) || clearly_negative(by * g.cp - bx * g.sp, m) {
+        return None;
+    }
+    let t = mod_pi(by.atan2(bx));
     let v = mod_pi(t - g.phi);
     if t >= -ZERO && v >= -ZERO {
         Some([t, u, v])
@@ -239,8 +282,14 @@ fn lp_rm_sm_lm(g: G, need: f64, best: f64) -> Option<[f64; 4]> {
     if pruned(-u + FRAC_PI_2.max(need), best) {
         return None;
     }
-    // angle(xi, eta) + atan2(r, -2), as one atan2 of the rotated vector.
-    let t = mod_pi((r * xi - 2.0 * eta).atan2(-2.0 * xi - r * eta));
+    // angle(xi, eta) + atan2(r, -2), as one atan2 of the rotated vector (X, Y).
+    let (bx, by) = (-2.0 * xi - r * eta, r * xi - 2.0 * eta);
+    let m = bx.abs() + by.abs();
+    // t >= 0 needs Y >= 0; v = phi - pi/2 - t <= 0 needs cos(phi - t) >= 0.
+    if clearly_negative(by, m) || clearly_negative(g.cp * bx + g.sp * by, m) {
+        return None;
+    }
+    let t = mod_pi(by.atan2(bx));
     let v = mod_pi(g.phi - FRAC_PI_2 - t);
     if t >= -ZERO && u <= ZERO && v <= ZERO {
         Some([t, -FRAC_PI_2, u, v])
@@ -263,7 +312,13 @@ fn lp_rm_sm_rm(g: G, need: f64, best: f64) -> Option<[f64; 4]> {
     if pruned(-u + FRAC_PI_2.max(need), best) {
         return None;
     }
-    // The straight runs parallel to the line of centres, so t = angle(xi, eta) + pi/2.
+    // The straight runs parallel to the line of centres, so t = angle(xi, eta) + pi/2
+    // = angle(-eta, xi). t >= 0 needs xi >= 0; v = t + pi/2 - phi <= 0 needs
+    // cos(t - phi) <= 0.
+    let m = xi.abs() + eta.abs();
+    if clearly_negative(xi, m) || clearly_negative(eta * g.cp - xi * g.sp, m) {
+        return None;
+    }
     let t = mod_pi(eta.atan2(xi) + FRAC_PI_2);
     let v = mod_pi(t + FRAC_PI_2 - g.phi);
     if t >= -ZERO && u <= ZERO && v <= ZERO {
@@ -286,7 +341,12 @@ fn lp_rm_s_lm_rp(g: G, need: f64, best: f64) -> Option<[f64; 5]> {
     if u > ZERO || pruned(-u + PI.max(need), best) {
         return None;
     }
-    let t = mod_pi(((4.0 - u) * xi - 2.0 * eta).atan2(-2.0 * xi + (u - 4.0) * eta));
+    let (bx, by) = (-2.0 * xi + (u - 4.0) * eta, (4.0 - u) * xi - 2.0 * eta);
+    let m = bx.abs() + by.abs();
+    if clearly_negative(by, m) || clearly_negative(by * g.cp - bx * g.sp, m) {
+        return None;
+    }
+    let t = mod_pi(by.atan2(bx));
     let v = mod_pi(t - g.phi);
     if t >= -ZERO && v >= -ZERO {
         Some([t, -FRAC_PI_2, u, -FRAC_PI_2, v])
@@ -378,12 +438,30 @@ fn search(x: f64, y: f64, phi: f64, sink: &mut impl Sink) {
     };
     let fw = variants(g);
     let bw = variants(gb);
-    // CSC: 8 words.
-    for &(v, tf, rf) in &fw {
-        if let Some(p) = lp_sp_lp(v, need, sink.best()) {
-            emit(sink, &LSL, p, tf, rf, false);
+    // CSC: 8 words, solved in order of their lower bounds so that the best is found first
+    // and prunes the rest (and the other families).
+    let mut lbs = [f64::INFINITY; 8];
+    for (k, &(v, _, _)) in fw.iter().enumerate() {
+        lbs[2 * k] = lp_sp_lp_lower_bound(v);
+        lbs[2 * k + 1] = lp_sp_rp_lower_bound(v, need);
+    }
+    loop {
+        let mut k = 0;
+        for i in 1..8 {
+            if lbs[i] < lbs[k] {
+                k = i;
+            }
         }
-        if let Some(p) = lp_sp_rp(v, need, sink.best()) {
+        if lbs[k] == f64::INFINITY || pruned(lbs[k], sink.best()) {
+            break;
+        }
+        lbs[k] = f64::INFINITY;
+        let (v, tf, rf) = fw[k / 2];
+        if k % 2 == 0 {
+            if let Some(p) = lp_sp_lp(v, need, sink.best()) {
+                emit(sink, &LSL, p, tf, rf, false);
+            }
+        } else if let Some(p) = lp_sp_rp(v, need, sink.best()) {
             emit(sink, &LSR, p, tf, rf, false);
         }
     }
