@@ -194,7 +194,9 @@ fn lp_rm_l(g: G, need: f64, best: f64) -> Option<[f64; 3]> {
     }
     let u1 = u1sq.sqrt();
     let u = -2.0 * (0.25 * u1).min(1.0).asin();
-    if pruned((-u).max(need), best) {
+    // Heading: t + |u| + v = phi (mod 2 pi), so t + |v| >= |phi - |u|| (mod 2 pi).
+    let _ = need;
+    if pruned(-u + mod_pi(g.phi + u).abs(), best) {
         return None;
     }
     let theta = eta.atan2(xi);
@@ -279,7 +281,9 @@ fn lp_rm_sm_lm(g: G, need: f64, best: f64) -> Option<[f64; 4]> {
     }
     let r = (rho2 - 4.0).sqrt();
     let u = 2.0 - r;
-    if pruned(-u + FRAC_PI_2.max(need), best) {
+    // Heading: t + pi/2 - |v| = phi (mod 2 pi), so t + |v| >= |phi - pi/2| (mod 2 pi).
+    let _ = need;
+    if pruned(-u + FRAC_PI_2 + mod_pi(g.phi - FRAC_PI_2).abs(), best) {
         return None;
     }
     // angle(xi, eta) + atan2(r, -2), as one atan2 of the rotated vector (X, Y).
@@ -309,7 +313,13 @@ fn lp_rm_sm_rm(g: G, need: f64, best: f64) -> Option<[f64; 4]> {
     }
     let rho = rho2.sqrt();
     let u = 2.0 - rho;
-    if pruned(-u + FRAC_PI_2.max(need), best) {
+    // Heading: t + pi/2 + |v| = phi (mod 2 pi) with all three turns counted positive, so
+    // the arcs add up to pi/2 + (phi - pi/2 mod 2 pi), up to the sign tolerance.
+    let _ = need;
+    if pruned(
+        -u + FRAC_PI_2 + super::mod_two_pi(g.phi - FRAC_PI_2) - 4.0 * ZERO,
+        best,
+    ) {
         return None;
     }
     // The straight runs parallel to the line of centres, so t = angle(xi, eta) + pi/2
@@ -338,7 +348,8 @@ fn lp_rm_s_lm_rp(g: G, need: f64, best: f64) -> Option<[f64; 5]> {
         return None;
     }
     let u = 4.0 - (rho2 - 4.0).sqrt();
-    if u > ZERO || pruned(-u + PI.max(need), best) {
+    // Heading: t - v = phi (mod 2 pi), so t + v >= |phi| (mod 2 pi), plus two quarter turns.
+    if u > ZERO || pruned(-u + PI + need, best) {
         return None;
     }
     let (bx, by) = (-2.0 * xi + (u - 4.0) * eta, (4.0 - u) * xi - 2.0 * eta);
