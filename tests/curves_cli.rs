@@ -190,7 +190,11 @@ fn batch_file_of_good_lines_exits_0() {
         let goal = kinoplan::Pose2::new(k as f64 * 0.3 - 7.0, 3.0 - k as f64 * 0.11, t);
         let l = kinoplan::curves::reeds_shepp_length(&kinoplan::Pose2::default(), &goal, 1.5);
         let got = a["length_m"].as_f64().expect("length_m");
-        assert!((got - l).abs() <= 1e-12 * (1.0 + l), "line {}: {got} vs {l}", k + 1);
+        assert!(
+            (got - l).abs() <= 1e-12 * (1.0 + l),
+            "line {}: {got} vs {l}",
+            k + 1
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

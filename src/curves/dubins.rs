@@ -226,7 +226,7 @@ pub fn dubins_length_normalized(x: f64, y: f64, phi: f64) -> f64 {
                 k = i;
             }
         }
-        if !(lb[k] < best) {
+        if lb[k] >= best || lb[k].is_nan() {
             break;
         }
         lb[k] = f64::INFINITY;
