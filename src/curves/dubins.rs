@@ -139,6 +139,28 @@ fn left_words(x: f64, y: f64, phi: f64, sp: f64, cp: f64) -> [Option<[f64; 3]>; 
     [Some(lsl), lsr, lrl]
 }
 
+/// The arc sum of LSL for the centre vector `a = (ax, ay)` and goal heading `P` (in
+/// `[0, 2 pi)`, with `(cp, sp)` its cosine and sine), without an `atan2`: the arcs add up
+/// to `P` when the first arc's angle `t = angle(a)` does not exceed `P`, else `P + 2 pi`.
+/// `None` when the comparison is too close to call (then the caller uses `atan2`, whose
+/// snapping rules decide).
+#[inline]
+fn same_side_arcs(ax: f64, ay: f64, cp: f64, sp: f64, p: f64) -> Option<f64> {
+    let m = ax.abs() + ay.abs();
+    let cross = ax * sp - ay * cp; // |a| sin(P - t)
+    let tol = 1e-9 * m;
+    if ay.abs() <= tol || sp.abs() <= 1e-9 || cross.abs() <= tol {
+        return None;
+    }
+    let (lower_a, lower_p) = (ay > 0.0, sp > 0.0); // angle in (0, pi)
+    let t_below_p = if lower_a == lower_p {
+        cross > 0.0
+    } else {
+        lower_a
+    };
+    Some(if t_below_p { p } else { p + 2.0 * PI })
+}
+
 /// LRL for the centre vector `(ax, ay)` (squared length `a2 <= 16`) between the start's and
 /// the goal's left circles.
 #[inline]
@@ -203,12 +225,21 @@ pub fn dubins_length_normalized(x: f64, y: f64, phi: f64) -> f64 {
     let mut b = [(0.0, 0.0, 0.0); 2];
     // Lower bounds: [LSL, RSR, LSR, RSL].
     let mut lb = [f64::INFINITY; 4];
+    // Whether lb[i] is already the exact length.
+    let mut exact = [false; 4];
     for (h, &(yh, ph, sph)) in hands.iter().enumerate() {
         let ax = x - sph;
         let ay = yh + cp - 1.0;
         let u = (ax * ax + ay * ay).sqrt();
         a[h] = (ax, ay, u);
-        lb[h] = u + mod_two_pi(ph);
+        let p = mod_two_pi(ph);
+        match same_side_arcs(ax, ay, cp, sph, p) {
+            Some(arcs) => {
+                lb[h] = u + arcs;
+                exact[h] = true;
+            }
+            None => lb[h] = u + p,
+        }
         let bx = x + sph;
         let by = yh - cp - 1.0;
         let b2 = bx * bx + by * by;
@@ -229,9 +260,10 @@ pub fn dubins_length_normalized(x: f64, y: f64, phi: f64) -> f64 {
         if lb[k] >= best || lb[k].is_nan() {
             break;
         }
-        lb[k] = f64::INFINITY;
         let ph = hands[k % 2].1;
-        let len = if k < 2 {
+        let len = if exact[k] {
+            lb[k]
+        } else if k < 2 {
             let (ax, ay, u) = a[k];
             let t = mod_two_pi(ay.atan2(ax));
             t + u + mod_two_pi(ph - t)
@@ -240,6 +272,7 @@ pub fn dubins_length_normalized(x: f64, y: f64, phi: f64) -> f64 {
             let t = mod_two_pi((2.0 * bx + u * by).atan2(u * bx - 2.0 * by));
             t + u + mod_two_pi(t - ph)
         };
+        lb[k] = f64::INFINITY;
         best = best.min(len);
     }
     // A CCC word is at least pi long (its middle arc exceeds pi).

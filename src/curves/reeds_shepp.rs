@@ -615,7 +615,9 @@ pub fn reeds_shepp_shortest_normalized(x: f64, y: f64, phi: f64, bound: f64) -> 
 /// most `bound`, else `INFINITY`. Allocation-free.
 #[inline]
 pub fn reeds_shepp_length_normalized(x: f64, y: f64, phi: f64, bound: f64) -> f64 {
-    if !(x.is_finite() && y.is_finite() && phi.is_finite()) || pruned(x.hypot(y), bound) {
+    if !(x.is_finite() && y.is_finite() && phi.is_finite())
+        || (bound < f64::INFINITY && pruned((x * x + y * y).sqrt(), bound))
+    {
         return f64::INFINITY;
     }
     let mut sink = LengthOnly {
