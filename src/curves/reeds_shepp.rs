@@ -83,6 +83,13 @@ fn pruned(lower_bound: f64, best: f64) -> bool {
     lower_bound > best + 1e-12 * (1.0 + best)
 }
 
+/// A lower bound on |a| for an angle `a` in [-pi, pi] with cosine `c`: the chord
+/// `2 |sin(a / 2)| = sqrt(2 (1 - c))`, slightly reduced to absorb rounding.
+#[inline]
+fn chord(c: f64) -> f64 {
+    (2.0 * (1.0 - c)).max(0.0).sqrt() * (1.0 - 1e-12) - 1e-12
+}
+
 /// True when `s`, a sine scaled by `m` (a positive magnitude), is clearly negative: the
 /// angle is then clearly inside (-pi, 0), so a sign condition `angle >= 0` fails without an
 /// `atan2`. Conservative: doubtful cases are left to the exact test.
@@ -193,6 +200,25 @@ fn lp_rm_l(g: G, need: f64, best: f64) -> Option<[f64; 3]> {
         return None;
     }
     let u1 = u1sq.sqrt();
+    if u1 > 1e-9 {
+        // Algebraic lower bound before any asin/atan2: with theta = angle(xi, eta) and
+        // sin(u/2) = -u1/4, t = theta + u/2 + pi and v = phi - t + u have known cosines;
+        // |u| >= u1/2 and each arc is at least its chord.
+        let (c_th, s_th) = (xi / u1, eta / u1);
+        let s_h = -0.25 * u1;
+        let c_h = (1.0 - u1sq / 16.0).max(0.0).sqrt();
+        let ct = -(c_th * c_h - s_th * s_h);
+        let st = -(s_th * c_h + c_th * s_h);
+        if clearly_negative(st, 1.0) {
+            return None; // t >= 0 fails
+        }
+        let (cu, su) = (1.0 - u1sq / 8.0, 2.0 * s_h * c_h);
+        let (c_pt, s_pt) = (g.cp * ct + g.sp * st, g.sp * ct - g.cp * st);
+        let cv = c_pt * cu - s_pt * su;
+        if pruned(0.5 * u1 + chord(ct) + chord(cv), best) {
+            return None;
+        }
+    }
     let u = -2.0 * (0.25 * u1).min(1.0).asin();
     // Heading: t + |u| + v = phi (mod 2 pi), so t + |v| >= |phi - |u|| (mod 2 pi).
     let _ = need;
@@ -291,6 +317,14 @@ fn lp_rm_sm_lm(g: G, need: f64, best: f64) -> Option<[f64; 4]> {
     let m = bx.abs() + by.abs();
     // t >= 0 needs Y >= 0; v = phi - pi/2 - t <= 0 needs cos(phi - t) >= 0.
     if clearly_negative(by, m) || clearly_negative(g.cp * bx + g.sp * by, m) {
+        return None;
+    }
+    // |(X, Y)| = rho2: cos t = X / rho2, cos v = sin(phi - t); arcs are at least chords.
+    let (ct, st) = (bx / rho2, by / rho2);
+    if pruned(
+        -u + FRAC_PI_2 + chord(ct) + chord(g.sp * ct - g.cp * st),
+        best,
+    ) {
         return None;
     }
     let t = mod_pi(by.atan2(bx));
