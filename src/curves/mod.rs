@@ -252,7 +252,7 @@ pub struct CurveSample {
     pub s_m: f64,
     /// Signed curvature of the path, 1/m (positive = heading increases per metre driven
     /// forwards), of the segment that starts at (or contains) this sample; at the end, of
-    /// the last segment.
+    /// the last segment of nonzero length.
     pub kappa_per_m: f64,
     /// Gear of that same segment.
     pub gear: Gear,
@@ -315,7 +315,8 @@ impl Curve {
     }
 
     /// Samples placed at `start`, at most `step_m` apart along the curve, including `s = 0`,
-    /// every segment junction and the exact end. A `step_m` that is not a finite positive
+    /// every segment junction and the exact end. Zero-length segments are skipped (a curve
+    /// of length 0 gives one sample). A `step_m` that is not a finite positive
     /// number gives the junctions only. The number of samples is at most
     /// `length / step_m + 2 * segments + 1`; callers with untrusted input bound it first.
     pub fn sample(&self, start: &Pose2, step_m: f64) -> Vec<CurveSample> {
@@ -324,6 +325,9 @@ impl Curve {
         let mut local = Pose2::default();
         let mut s0 = 0.0;
         for seg in &self.segments {
+            if seg.length_m <= 0.0 {
+                continue; // a zero-length segment adds no sample (and no curvature change)
+            }
             let kappa = seg.steer.sign() / self.radius_m;
             let n = if step_ok {
                 (seg.length_m / step_m).ceil().max(1.0) as usize
@@ -345,7 +349,10 @@ impl Curve {
         }
         let (kappa, gear) = self
             .segments
-            .last()
+            .iter()
+            .rev()
+            .find(|s| s.length_m > 0.0)
+            .or(self.segments.last())
             .map(|s| (s.steer.sign() / self.radius_m, s.gear))
             .unwrap_or((0.0, Gear::Forward));
         out.push(CurveSample {
@@ -506,6 +513,21 @@ mod tests {
         assert_eq!(s[1].kappa_per_m, 0.0);
         let end = c.end_pose(&Pose2::new(5.0, -3.0, 1.0));
         assert_eq!(s.last().map(|x| x.pose), Some(end));
+    }
+
+    #[test]
+    fn zero_length_segments_add_no_samples() {
+        let c = Curve::from_signed(
+            1.0,
+            &[Steer::Left, Steer::Straight, Steer::Right],
+            &[0.0, 2.0, 0.0],
+            false,
+        );
+        let s = c.sample(&Pose2::default(), 1.0);
+        let ss: Vec<(f64, f64)> = s.iter().map(|x| (x.s_m, x.kappa_per_m)).collect();
+        assert_eq!(ss, vec![(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)]);
+        let z = Curve::from_signed(1.0, &[Steer::Left, Steer::Straight], &[0.0, 0.0], false);
+        assert_eq!(z.sample(&Pose2::new(1.0, 2.0, 3.0), 0.5).len(), 1);
     }
 
     #[test]
