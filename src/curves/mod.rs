@@ -6,7 +6,8 @@
 //!   [`dubins_shortest`], [`dubins_all`], [`dubins_length`].
 //! - Reeds-Shepp (Reeds & Shepp 1990, all 48 words): [`reeds_shepp_shortest`],
 //!   [`reeds_shepp_all`], [`reeds_shepp_length`], [`reeds_shepp_length_bounded`].
-//! - Either model by value: [`CurveModel`], [`steer`], [`steer_length`].
+//! - Either model by value: [`CurveModel`], [`steer`], [`steer_length`], or a validated
+//!   [`Steering`] (model + radius) for callers that query many pairs.
 //! - A curve: [`Curve`] with [`Curve::length_m`], [`Curve::pose_at`], [`Curve::end_pose`],
 //!   [`Curve::sample`]; its parts [`Segment`], [`Steer`], [`Gear`], [`CurveSample`].
 //!
@@ -226,6 +227,73 @@ pub fn steer_length(model: CurveModel, start: &Pose2, goal: &Pose2, radius_m: f6
     match model {
         CurveModel::Dubins => dubins_length(start, goal, radius_m),
         CurveModel::ReedsShepp => reeds_shepp_length(start, goal, radius_m),
+    }
+}
+
+/// A steering function: a model and a turning radius, validated once, for callers that
+/// steer between many pairs of poses (lattice heuristics, analytic expansion, checkers).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steering {
+    model: CurveModel,
+    radius_m: f64,
+}
+
+impl Steering {
+    /// A steering function; `Err` when the radius is not a finite positive number.
+    pub fn new(model: CurveModel, radius_m: f64) -> Result<Steering, CurveError> {
+        if radius_m.is_finite() && radius_m > 0.0 {
+            Ok(Steering { model, radius_m })
+        } else {
+            Err(CurveError::BadRadius { radius_m })
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> CurveModel {
+        self.model
+    }
+
+    /// The turning radius, metres.
+    pub fn radius_m(&self) -> f64 {
+        self.radius_m
+    }
+
+    /// Length of the shortest curve, metres (`INFINITY` for a non-finite pose).
+    /// Allocation-free.
+    #[inline]
+    pub fn length_m(&self, start: &Pose2, goal: &Pose2) -> f64 {
+        steer_length(self.model, start, goal, self.radius_m)
+    }
+
+    /// Length of the shortest curve if it is at most `bound_m`, else `INFINITY`. For Dubins
+    /// the bound is applied after the (already cheap) search.
+    #[inline]
+    pub fn length_bounded_m(&self, start: &Pose2, goal: &Pose2, bound_m: f64) -> f64 {
+        match self.model {
+            CurveModel::ReedsShepp => {
+                reeds_shepp_length_bounded(start, goal, self.radius_m, bound_m)
+            }
+            CurveModel::Dubins => {
+                let l = dubins_length(start, goal, self.radius_m);
+                if l <= bound_m { l } else { f64::INFINITY }
+            }
+        }
+    }
+
+    /// The shortest curve (`None` for a non-finite pose).
+    pub fn shortest(&self, start: &Pose2, goal: &Pose2) -> Option<Curve> {
+        match self.model {
+            CurveModel::Dubins => dubins_shortest(start, goal, self.radius_m),
+            CurveModel::ReedsShepp => reeds_shepp_shortest(start, goal, self.radius_m),
+        }
+    }
+
+    /// Every feasible word's curve.
+    pub fn all(&self, start: &Pose2, goal: &Pose2) -> Vec<Curve> {
+        match self.model {
+            CurveModel::Dubins => dubins_all(start, goal, self.radius_m),
+            CurveModel::ReedsShepp => reeds_shepp_all(start, goal, self.radius_m),
+        }
     }
 }
 
@@ -528,6 +596,21 @@ mod tests {
         assert_eq!(ss, vec![(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)]);
         let z = Curve::from_signed(1.0, &[Steer::Left, Steer::Straight], &[0.0, 0.0], false);
         assert_eq!(z.sample(&Pose2::new(1.0, 2.0, 3.0), 0.5).len(), 1);
+    }
+
+    #[test]
+    fn steering_validates_the_radius_and_dispatches() {
+        assert!(Steering::new(CurveModel::Dubins, 0.0).is_err());
+        assert!(Steering::new(CurveModel::Dubins, f64::NAN).is_err());
+        let s = Steering::new(CurveModel::ReedsShepp, 2.0).expect("valid radius");
+        let (a, b) = (Pose2::new(0.0, 0.0, 0.0), Pose2::new(-4.0, 0.0, 0.0));
+        assert!((s.length_m(&a, &b) - 4.0).abs() < 1e-12);
+        assert_eq!(s.length_bounded_m(&a, &b, 3.9), f64::INFINITY);
+        assert_eq!(s.shortest(&a, &b).map(|c| c.cusps()), Some(0));
+        let d = Steering::new(CurveModel::Dubins, 2.0).expect("valid radius");
+        assert!(d.length_m(&a, &b) > 4.0 + 2.0 * PI);
+        assert_eq!(d.length_bounded_m(&a, &b, 5.0), f64::INFINITY);
+        assert_eq!(d.all(&a, &b).len(), dubins_all(&a, &b, 2.0).len());
     }
 
     #[test]
