@@ -161,21 +161,6 @@ fn same_side_arcs(ax: f64, ay: f64, cp: f64, sp: f64, p: f64) -> Option<f64> {
     Some(if t_below_p { p } else { p + 2.0 * PI })
 }
 
-/// A lower bound on the angle of `(cx, cy)` (norm `n`) taken in `[0, 2 pi)`, from its
-/// cosine only: an arc is at least as long as its chord, `t >= 2 sin(t / 2)`. Angles a hair
-/// below `2 pi` may snap to 0 (see `mod_two_pi`), so they are bounded by 0.
-#[inline]
-fn arc_lower_bound(cx: f64, cy: f64, n: f64) -> f64 {
-    let c = cx / n;
-    if cy >= 0.0 {
-        (2.0 * (1.0 - c)).max(0.0).sqrt()
-    } else if cy > -1e-9 * n {
-        0.0
-    } else {
-        PI + (2.0 * (1.0 + c)).max(0.0).sqrt()
-    }
-}
-
 /// LRL for the centre vector `(ax, ay)` (squared length `a2 <= 16`) between the start's and
 /// the goal's left circles.
 #[inline]
@@ -261,10 +246,7 @@ pub fn dubins_length_normalized(x: f64, y: f64, phi: f64) -> f64 {
         if b2 >= 4.0 {
             let u = (b2 - 4.0).sqrt();
             b[h] = (bx, by, u);
-            // First arc t = angle(X, Y), last arc v = t - phi (mod 2 pi); |(X, Y)| = b2.
-            let (tx, ty) = (u * bx - 2.0 * by, 2.0 * bx + u * by);
-            let (vx, vy) = (tx * cp + ty * sph, ty * cp - tx * sph);
-            lb[2 + h] = u + (arc_lower_bound(tx, ty, b2) + arc_lower_bound(vx, vy, b2)).max(need);
+            lb[2 + h] = u + need;
         }
     }
     let mut best = f64::INFINITY;
