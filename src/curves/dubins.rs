@@ -279,7 +279,8 @@ pub fn dubins_length_normalized(x: f64, y: f64, phi: f64) -> f64 {
     if best > PI {
         for (h, &(_, ph, _)) in hands.iter().enumerate() {
             let (ax, ay, u) = a[h];
-            if u <= 4.0 {
+            // Middle arc 2 pi - gamma with gamma = 2 asin(u / 4) <= pi u / 4.
+            if u <= 4.0 && 2.0 * PI - 0.25 * PI * u < best {
                 let [t, m, v] = lrl(ax, ay, u * u, ph);
                 best = best.min(t + m + v);
             }
