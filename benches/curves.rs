@@ -5,8 +5,8 @@
 //! (bound = 1.1 x the true length, as an A* incumbent would be), shortest curve; Dubins
 //! shortest length, shortest curve, and the `dubins_paths` crate's shortest path as a peer.
 //! Before timing, the bench asserts that the lengths agree with the peer and that
-//! Reeds-Shepp <= Dubins, and prints ns/query and the ratio to the peer from a plain
-//! `Instant` loop (best of 7).
+//! Reeds-Shepp <= Dubins, and prints ns/query and the ratio to the peer from plain
+//! `Instant` passes, interleaved so that all see the same load (best of 9).
 //!
 //! Run: `cargo bench --bench curves`.
 
@@ -64,17 +64,28 @@ fn peer_length(a: &Pose2, b: &Pose2) -> f64 {
     .unwrap_or(f64::INFINITY)
 }
 
-/// Best-of-7 ns per query of `f` over the panel (index passed for per-query data).
-fn ns_per_query(q: &[(Pose2, Pose2)], f: impl Fn(usize, &Pose2, &Pose2) -> f64) -> f64 {
-    let mut best = f64::INFINITY;
-    for _ in 0..7 {
-        let t = Instant::now();
-        let mut s = 0.0;
-        for (i, (a, b)) in q.iter().enumerate() {
-            s += f(i, black_box(a), black_box(b));
+/// A length function timed over the panel: (query index, start, goal) -> metres.
+type LengthFn<'a> = &'a dyn Fn(usize, &Pose2, &Pose2) -> f64;
+
+/// ns per query of `f` over the panel, one pass (index passed for per-query data).
+fn ns_one_pass(q: &[(Pose2, Pose2)], f: LengthFn) -> f64 {
+    let t = Instant::now();
+    let mut s = 0.0;
+    for (i, (a, b)) in q.iter().enumerate() {
+        s += f(i, black_box(a), black_box(b));
+    }
+    black_box(s);
+    t.elapsed().as_secs_f64() * 1e9 / q.len() as f64
+}
+
+/// Best of 9 interleaved passes of every function, so that all of them see the same
+/// machine load (the ratios are then meaningful on a shared machine).
+fn ns_per_query_interleaved(q: &[(Pose2, Pose2)], fs: &[LengthFn]) -> Vec<f64> {
+    let mut best = vec![f64::INFINITY; fs.len()];
+    for _ in 0..9 {
+        for (k, f) in fs.iter().enumerate() {
+            best[k] = best[k].min(ns_one_pass(q, *f));
         }
-        black_box(s);
-        best = best.min(t.elapsed().as_secs_f64() * 1e9 / q.len() as f64);
     }
     best
 }
@@ -100,12 +111,13 @@ fn bench(c: &mut Criterion) {
     }
     let bounds: Vec<f64> = rs.iter().map(|l| 1.1 * l).collect();
 
-    let ours_du = ns_per_query(&q, |_, a, b| dubins_length(a, b, RADIUS_M));
-    let peer_du = ns_per_query(&q, |_, a, b| peer_length(a, b));
-    let ours_rs = ns_per_query(&q, |_, a, b| reeds_shepp_length(a, b, RADIUS_M));
-    let ours_rs_b = ns_per_query(&q, |i, a, b| {
-        reeds_shepp_length_bounded(a, b, RADIUS_M, bounds[i])
-    });
+    let du_f = |_: usize, a: &Pose2, b: &Pose2| dubins_length(a, b, RADIUS_M);
+    let peer_f = |_: usize, a: &Pose2, b: &Pose2| peer_length(a, b);
+    let rs_f = |_: usize, a: &Pose2, b: &Pose2| reeds_shepp_length(a, b, RADIUS_M);
+    let rs_b_f =
+        |i: usize, a: &Pose2, b: &Pose2| reeds_shepp_length_bounded(a, b, RADIUS_M, bounds[i]);
+    let ns = ns_per_query_interleaved(&q, &[&du_f, &peer_f, &rs_f, &rs_b_f]);
+    let (ours_du, peer_du, ours_rs, ours_rs_b) = (ns[0], ns[1], ns[2], ns[3]);
     println!(
         "curves: dubins_length {ours_du:.1} ns/query, dubins_paths peer {peer_du:.1} ns/query, \
          ratio ours/peer {:.2}",
