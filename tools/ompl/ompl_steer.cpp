@@ -6,12 +6,13 @@
 //   word: OMPL's segment letters (L, S, R, N for none) with p/m from the sign of each
 //   segment length (Reeds-Shepp) or plain letters (Dubins).
 // With argument --time: also times the length-only calls (distance()) over all queries
-// for each model, repeated until at least 0.5 s, and prints ns/query on stderr.
+// for each model, repeated for at least 1 s of CPU time, and prints ns/query on stderr.
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -109,14 +110,15 @@ int main(int argc, char **argv) {
             }
             double sum = 0.0;
             long n = 0;
-            auto t0 = std::chrono::steady_clock::now();
+            // Process CPU time (std::clock), so that a loaded machine inflates it less.
+            std::clock_t c0 = std::clock();
             double el = 0.0;
             do {
                 for (size_t i = 0; i < from.size(); ++i) sum += space->distance(from[i], to[i]);
                 n += from.size();
-                el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            } while (el < 0.5);
-            std::fprintf(stderr, "ompl %s distance: %.1f ns/query (%ld queries, radius %g, checksum %.6g)\n",
+                el = double(std::clock() - c0) / CLOCKS_PER_SEC;
+            } while (el < 1.0);
+            std::fprintf(stderr, "ompl %s distance: %.1f ns/query CPU (%ld queries, radius %g, checksum %.6g)\n",
                          model, 1e9 * el / n, n, r, sum / n * from.size());
             for (auto *s : from) space->freeState(s);
             for (auto *s : to) space->freeState(s);
