@@ -5,7 +5,6 @@
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
 //! - [`robot`]: platform models (differential drive, car-like bicycle), footprints, limits,
 //!   robot files, and exact kinematics ([`robot::kinematics`]).
-//! - [`curves`]: Dubins and Reeds-Shepp steering functions: shortest, all words, sampling.
 //!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,
