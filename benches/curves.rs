@@ -2,7 +2,8 @@
 //! 20 m square, headings uniform; one thread.
 //!
 //! Groups (criterion, throughput = queries): Reeds-Shepp shortest length, bounded length
-//! (bound = 1.1 x the true length, as an A* incumbent would be), shortest curve; Dubins
+//! (bound = 1.1 x the true length, as an A* incumbent would be; and 0.9 x, where the answer
+//! is INFINITY), shortest curve; Dubins
 //! shortest length, shortest curve, and the `dubins_paths` crate's shortest path as a peer.
 //! Before timing, the bench asserts that the lengths agree with the peer and that
 //! Reeds-Shepp <= Dubins, and prints ns/query and the ratio to the peer from plain
@@ -106,18 +107,25 @@ fn bench(c: &mut Criterion) {
         );
         assert!(l <= du * (1.0 + 1e-12), "query {i}: rs {l} > dubins {du}");
         assert_eq!(reeds_shepp_length_bounded(a, b, RADIUS_M, 1.1 * l), l);
+        assert_eq!(
+            reeds_shepp_length_bounded(a, b, RADIUS_M, 0.9 * l),
+            f64::INFINITY
+        );
         let curve = reeds_shepp_shortest(a, b, RADIUS_M).expect("valid query");
         assert!((curve.length_m() - l).abs() <= 1e-12 * (1.0 + l));
     }
     let bounds: Vec<f64> = rs.iter().map(|l| 1.1 * l).collect();
+    let low_bounds: Vec<f64> = rs.iter().map(|l| 0.9 * l).collect();
 
     let du_f = |_: usize, a: &Pose2, b: &Pose2| dubins_length(a, b, RADIUS_M);
     let peer_f = |_: usize, a: &Pose2, b: &Pose2| peer_length(a, b);
     let rs_f = |_: usize, a: &Pose2, b: &Pose2| reeds_shepp_length(a, b, RADIUS_M);
     let rs_b_f =
         |i: usize, a: &Pose2, b: &Pose2| reeds_shepp_length_bounded(a, b, RADIUS_M, bounds[i]);
-    let ns = ns_per_query_interleaved(&q, &[&du_f, &peer_f, &rs_f, &rs_b_f]);
-    let (ours_du, peer_du, ours_rs, ours_rs_b) = (ns[0], ns[1], ns[2], ns[3]);
+    let rs_low_f =
+        |i: usize, a: &Pose2, b: &Pose2| reeds_shepp_length_bounded(a, b, RADIUS_M, low_bounds[i]);
+    let ns = ns_per_query_interleaved(&q, &[&du_f, &peer_f, &rs_f, &rs_b_f, &rs_low_f]);
+    let (ours_du, peer_du, ours_rs, ours_rs_b, ours_rs_low) = (ns[0], ns[1], ns[2], ns[3], ns[4]);
     println!(
         "curves: dubins_length {ours_du:.1} ns/query, dubins_paths peer {peer_du:.1} ns/query, \
          ratio ours/peer {:.2}",
@@ -125,7 +133,8 @@ fn bench(c: &mut Criterion) {
     );
     println!(
         "curves: reeds_shepp_length {ours_rs:.1} ns/query, bounded (1.1 x) {ours_rs_b:.1} \
-         ns/query, ratio RS/dubins_paths {:.2}",
+         ns/query, bounded (0.9 x, answer INFINITY) {ours_rs_low:.1} ns/query, \
+         ratio RS/dubins_paths {:.2}",
         ours_rs / peer_du
     );
 
@@ -144,6 +153,14 @@ fn bench(c: &mut Criterion) {
                 .zip(&bounds)
                 .map(|((a, b), &bd)| reeds_shepp_length_bounded(a, b, RADIUS_M, bd))
                 .sum::<f64>()
+        })
+    });
+    g.bench_function("reeds_shepp_length_bounded_0.9", |bch| {
+        bch.iter(|| {
+            q.iter()
+                .zip(&low_bounds)
+                .filter(|((a, b), bd)| reeds_shepp_length_bounded(a, b, RADIUS_M, **bd).is_finite())
+                .count()
         })
     });
     g.bench_function("reeds_shepp_shortest_curve", |bch| {
