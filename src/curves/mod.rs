@@ -6,7 +6,8 @@
 //!   [`dubins_shortest`], [`dubins_all`], [`dubins_length`].
 //! - Reeds-Shepp (Reeds & Shepp 1990, all 48 words): [`reeds_shepp_shortest`],
 //!   [`reeds_shepp_all`], [`reeds_shepp_length`], [`reeds_shepp_length_bounded`].
-//! - Either model by value: [`CurveModel`], [`steer`], [`steer_length`].
+//! - Either model by value: [`CurveModel`], [`steer`], [`steer_length`], or a validated
+//!   [`Steering`] (model + radius) for callers that query many pairs.
 //! - A curve: [`Curve`] with [`Curve::length_m`], [`Curve::pose_at`], [`Curve::end_pose`],
 //!   [`Curve::sample`]; its parts [`Segment`], [`Steer`], [`Gear`], [`CurveSample`].
 //!
@@ -229,6 +230,73 @@ pub fn steer_length(model: CurveModel, start: &Pose2, goal: &Pose2, radius_m: f6
     }
 }
 
+/// A steering function: a model and a turning radius, validated once, for callers that
+/// steer between many pairs of poses (lattice heuristics, analytic expansion, checkers).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steering {
+    model: CurveModel,
+    radius_m: f64,
+}
+
+impl Steering {
+    /// A steering function; `Err` when the radius is not a finite positive number.
+    pub fn new(model: CurveModel, radius_m: f64) -> Result<Steering, CurveError> {
+        if radius_m.is_finite() && radius_m > 0.0 {
+            Ok(Steering { model, radius_m })
+        } else {
+            Err(CurveError::BadRadius { radius_m })
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> CurveModel {
+        self.model
+    }
+
+    /// The turning radius, metres.
+    pub fn radius_m(&self) -> f64 {
+        self.radius_m
+    }
+
+    /// Length of the shortest curve, metres (`INFINITY` for a non-finite pose).
+    /// Allocation-free.
+    #[inline]
+    pub fn length_m(&self, start: &Pose2, goal: &Pose2) -> f64 {
+        steer_length(self.model, start, goal, self.radius_m)
+    }
+
+    /// Length of the shortest curve if it is at most `bound_m`, else `INFINITY`. For Dubins
+    /// the bound is applied after the (already cheap) search.
+    #[inline]
+    pub fn length_bounded_m(&self, start: &Pose2, goal: &Pose2, bound_m: f64) -> f64 {
+        match self.model {
+            CurveModel::ReedsShepp => {
+                reeds_shepp_length_bounded(start, goal, self.radius_m, bound_m)
+            }
+            CurveModel::Dubins => {
+                let l = dubins_length(start, goal, self.radius_m);
+                if l <= bound_m { l } else { f64::INFINITY }
+            }
+        }
+    }
+
+    /// The shortest curve (`None` for a non-finite pose).
+    pub fn shortest(&self, start: &Pose2, goal: &Pose2) -> Option<Curve> {
+        match self.model {
+            CurveModel::Dubins => dubins_shortest(start, goal, self.radius_m),
+            CurveModel::ReedsShepp => reeds_shepp_shortest(start, goal, self.radius_m),
+        }
+    }
+
+    /// Every feasible word's curve.
+    pub fn all(&self, start: &Pose2, goal: &Pose2) -> Vec<Curve> {
+        match self.model {
+            CurveModel::Dubins => dubins_all(start, goal, self.radius_m),
+            CurveModel::ReedsShepp => reeds_shepp_all(start, goal, self.radius_m),
+        }
+    }
+}
+
 /// A curve of bounded curvature: a sequence of arcs of radius `radius_m` and straight lines.
 ///
 /// The curve is a shape, placed by the start pose given to [`Curve::pose_at`],
@@ -252,7 +320,7 @@ pub struct CurveSample {
     pub s_m: f64,
     /// Signed curvature of the path, 1/m (positive = heading increases per metre driven
     /// forwards), of the segment that starts at (or contains) this sample; at the end, of
-    /// the last segment.
+    /// the last segment of nonzero length.
     pub kappa_per_m: f64,
     /// Gear of that same segment.
     pub gear: Gear,
@@ -315,7 +383,8 @@ impl Curve {
     }
 
     /// Samples placed at `start`, at most `step_m` apart along the curve, including `s = 0`,
-    /// every segment junction and the exact end. A `step_m` that is not a finite positive
+    /// every segment junction and the exact end. Zero-length segments are skipped (a curve
+    /// of length 0 gives one sample). A `step_m` that is not a finite positive
     /// number gives the junctions only. The number of samples is at most
     /// `length / step_m + 2 * segments + 1`; callers with untrusted input bound it first.
     pub fn sample(&self, start: &Pose2, step_m: f64) -> Vec<CurveSample> {
@@ -324,6 +393,9 @@ impl Curve {
         let mut local = Pose2::default();
         let mut s0 = 0.0;
         for seg in &self.segments {
+            if seg.length_m <= 0.0 {
+                continue; // a zero-length segment adds no sample (and no curvature change)
+            }
             let kappa = seg.steer.sign() / self.radius_m;
             let n = if step_ok {
                 (seg.length_m / step_m).ceil().max(1.0) as usize
@@ -345,7 +417,10 @@ impl Curve {
         }
         let (kappa, gear) = self
             .segments
-            .last()
+            .iter()
+            .rev()
+            .find(|s| s.length_m > 0.0)
+            .or(self.segments.last())
             .map(|s| (s.steer.sign() / self.radius_m, s.gear))
             .unwrap_or((0.0, Gear::Forward));
         out.push(CurveSample {
@@ -436,8 +511,21 @@ pub(crate) const SNAP_RAD: f64 = 1e-12;
 #[inline]
 pub(crate) fn mod_two_pi(a: f64) -> f64 {
     let tau = 2.0 * PI;
-    let r = a.rem_euclid(tau);
-    if r >= tau - SNAP_RAD { 0.0 } else { r }
+    // Branches instead of a floating-point remainder (a libm call) for the usual range.
+    let r = if (0.0..tau).contains(&a) {
+        a
+    } else if (-tau..0.0).contains(&a) {
+        a + tau
+    } else if (tau..2.0 * tau).contains(&a) {
+        a - tau
+    } else {
+        a.rem_euclid(tau)
+    };
+    if r >= tau - SNAP_RAD || r >= tau {
+        0.0
+    } else {
+        r
+    }
 }
 
 /// `a` mapped to `(-pi, pi]` (fast for arguments within a few turns).
@@ -493,6 +581,36 @@ mod tests {
         assert_eq!(s[1].kappa_per_m, 0.0);
         let end = c.end_pose(&Pose2::new(5.0, -3.0, 1.0));
         assert_eq!(s.last().map(|x| x.pose), Some(end));
+    }
+
+    #[test]
+    fn zero_length_segments_add_no_samples() {
+        let c = Curve::from_signed(
+            1.0,
+            &[Steer::Left, Steer::Straight, Steer::Right],
+            &[0.0, 2.0, 0.0],
+            false,
+        );
+        let s = c.sample(&Pose2::default(), 1.0);
+        let ss: Vec<(f64, f64)> = s.iter().map(|x| (x.s_m, x.kappa_per_m)).collect();
+        assert_eq!(ss, vec![(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)]);
+        let z = Curve::from_signed(1.0, &[Steer::Left, Steer::Straight], &[0.0, 0.0], false);
+        assert_eq!(z.sample(&Pose2::new(1.0, 2.0, 3.0), 0.5).len(), 1);
+    }
+
+    #[test]
+    fn steering_validates_the_radius_and_dispatches() {
+        assert!(Steering::new(CurveModel::Dubins, 0.0).is_err());
+        assert!(Steering::new(CurveModel::Dubins, f64::NAN).is_err());
+        let s = Steering::new(CurveModel::ReedsShepp, 2.0).expect("valid radius");
+        let (a, b) = (Pose2::new(0.0, 0.0, 0.0), Pose2::new(-4.0, 0.0, 0.0));
+        assert!((s.length_m(&a, &b) - 4.0).abs() < 1e-12);
+        assert_eq!(s.length_bounded_m(&a, &b, 3.9), f64::INFINITY);
+        assert_eq!(s.shortest(&a, &b).map(|c| c.cusps()), Some(0));
+        let d = Steering::new(CurveModel::Dubins, 2.0).expect("valid radius");
+        assert!(d.length_m(&a, &b) > 4.0 + 2.0 * PI);
+        assert_eq!(d.length_bounded_m(&a, &b, 5.0), f64::INFINITY);
+        assert_eq!(d.all(&a, &b).len(), dubins_all(&a, &b, 2.0).len());
     }
 
     #[test]
