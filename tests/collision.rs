@@ -610,6 +610,28 @@ fn non_finite_input_and_bad_options_are_rejected_without_panics() {
             ..
         }
     ));
+    // Absurd but finite primitives terminate without panicking.
+    let open = checker(&World::from_grid(empty_grid(200, 200)), &fp);
+    let mid = Pose2::new(5.0, 5.0, 0.3);
+    let out = |prim: Primitive| match open.check_motion(&mid, &prim) {
+        MotionVerdict::Hit { cause, .. } => Some(cause),
+        MotionVerdict::Free { .. } => None,
+    };
+    let huge_kappa = Primitive::Arc {
+        curvature_per_m: 1e300,
+        length_m: 1.0,
+    };
+    assert_eq!(out(huge_kappa), Some(HitCause::OutOfMap));
+    let endless = Primitive::Arc {
+        curvature_per_m: 1e-300,
+        length_m: 1e300,
+    };
+    assert_eq!(out(endless), Some(HitCause::OutOfMap));
+    assert_eq!(
+        out(Primitive::Straight { length_m: -1e300 }),
+        Some(HitCause::OutOfMap)
+    );
+    assert_eq!(out(Primitive::Rotate { angle_rad: 1e300 }), None);
     let bad = CollisionOptions {
         tolerance_m: 0.0,
         ..CollisionOptions::default()

@@ -801,8 +801,10 @@ impl CollisionChecker {
         }
     }
 
-    /// Sound swept check of `primitive` from `start`; see the module docs. A non-finite input
-    /// is a hit at 0 with cause [`HitCause::OutOfMap`].
+    /// Sound swept check of `primitive` from `start`; see the module docs. A non-finite input,
+    /// or a curvature so large that point speeds overflow, is a hit at 0 with cause
+    /// [`HitCause::OutOfMap`]. Arcs and rotations longer than a full turn are checked over
+    /// one full turn (the poses repeat).
     pub fn check_motion(&self, start: &Pose2, primitive: &Primitive) -> MotionVerdict {
         self.motion_checks.fetch_add(1, Ordering::Relaxed);
         if !start.is_finite() || !primitive.is_finite() {
@@ -826,6 +828,14 @@ impl CollisionChecker {
         let (x0, y0, th0) = self.local(start);
         let local_start = Pose2::new(x0, y0, th0);
         let v_max = self.fp.max_speed(primitive);
+        if !(v_max.is_finite() && total.is_finite()) {
+            // Point speeds overflow (an absurd curvature): not a motion that can be checked.
+            return MotionVerdict::Hit {
+                at: 0.0,
+                pose: *start,
+                cause: HitCause::OutOfMap,
+            };
+        }
         let mut disk_speeds = [0.0; MAX_COVER];
         for (v, d) in disk_speeds.iter_mut().zip(&self.fp.cover) {
             *v = primitive.point_speed(d.c);
@@ -850,6 +860,13 @@ impl CollisionChecker {
         let verdict = loop {
             steps += 1;
             let p = primitive.pose_at(&local_start, sign * u);
+            if !p.is_finite() {
+                break MotionVerdict::Hit {
+                    at: sign * u,
+                    pose: *start,
+                    cause: HitCause::OutOfMap,
+                };
+            }
             let (s, c) = p.theta.sin_cos();
             // Distance-field certificates: the circumscribed disk, or all disks of the cover.
             let circ_gap = self.lb(tf(p.x, p.y, c, s, self.fp.circ.c)) - self.fp.circ.r;
