@@ -853,13 +853,14 @@ impl CollisionChecker {
                 0.0
             }
         };
+        let eval = PoseEval::new(primitive, local_start);
         let mut u = 0.0;
         let mut min_clear = f64::INFINITY;
         let mut steps = 0u64;
         let mut exact_steps = 0u64;
         let verdict = loop {
             steps += 1;
-            let p = primitive.pose_at(&local_start, sign * u);
+            let (p, s, c) = eval.at(sign * u);
             if !p.is_finite() {
                 break MotionVerdict::Hit {
                     at: sign * u,
@@ -867,9 +868,17 @@ impl CollisionChecker {
                     cause: HitCause::OutOfMap,
                 };
             }
-            let (s, c) = p.theta.sin_cos();
             // Distance-field certificates: the circumscribed disk, or all disks of the cover.
             let circ_gap = self.lb(tf(p.x, p.y, c, s, self.fp.circ.c)) - self.fp.circ.r;
+            if circ_gap > 0.0 {
+                let circ_step = step_of(circ_gap + tol, circ_speed);
+                if u + circ_step >= total {
+                    min_clear = min_clear.min(circ_gap);
+                    break MotionVerdict::Free {
+                        min_clearance_m: min_clear,
+                    };
+                }
+            }
             let mut cover_gap = f64::INFINITY;
             let mut cover_step = f64::INFINITY;
             for (d, &v) in self.fp.cover.iter().zip(&disk_speeds) {
@@ -922,6 +931,63 @@ impl CollisionChecker {
         self.exact_motion_steps
             .fetch_add(exact_steps, Ordering::Relaxed);
         verdict
+    }
+}
+
+/// Closed-form poses along one primitive, with the heading's sine and cosine (one `sin_cos`
+/// per pose: arcs are evaluated about their instantaneous centre of rotation).
+struct PoseEval {
+    start: Pose2,
+    prim: Primitive,
+    /// `(centre_x, centre_y, 1/kappa)` for arcs with |kappa| >= 1e-3 (the centre formula
+    /// then loses at most ~1e-13 m).
+    icr: Option<(f64, f64, f64)>,
+    sc0: (f64, f64),
+}
+
+impl PoseEval {
+    fn new(prim: &Primitive, start: Pose2) -> Self {
+        let sc0 = start.theta.sin_cos();
+        let icr = match *prim {
+            Primitive::Arc {
+                curvature_per_m, ..
+            } if curvature_per_m.abs() >= 1e-3 => {
+                let r = 1.0 / curvature_per_m;
+                Some((start.x - r * sc0.0, start.y + r * sc0.1, r))
+            }
+            _ => None,
+        };
+        PoseEval {
+            start,
+            prim: *prim,
+            icr,
+            sc0,
+        }
+    }
+
+    #[inline]
+    fn at(&self, at: f64) -> (Pose2, f64, f64) {
+        match (self.prim, self.icr) {
+            (Primitive::Straight { .. }, _) => (
+                Pose2::new(
+                    self.start.x + at * self.sc0.1,
+                    self.start.y + at * self.sc0.0,
+                    self.start.theta,
+                ),
+                self.sc0.0,
+                self.sc0.1,
+            ),
+            (Primitive::Arc { .. }, Some((cx, cy, r))) => {
+                let theta = self.start.theta + at / r;
+                let (s, c) = theta.sin_cos();
+                (Pose2::new(cx + r * s, cy - r * c, theta), s, c)
+            }
+            _ => {
+                let p = self.prim.pose_at(&self.start, at);
+                let (s, c) = p.theta.sin_cos();
+                (p, s, c)
+            }
+        }
     }
 }
 

@@ -44,6 +44,7 @@ impl Part {
 /// The set of obstacle parts in the local frame, with a BVH over their AABBs.
 pub(crate) struct Obstacles {
     parts: Vec<Part>,
+    aabbs: Vec<Aabb>,
     bvh: Option<Bvh>,
 }
 
@@ -131,16 +132,16 @@ pub(crate) struct NearQuery {
 
 impl Obstacles {
     pub fn new(parts: Vec<Part>) -> Self {
+        let aabbs: Vec<Aabb> = parts
+            .iter()
+            .map(|p| p.dyn_shape().compute_aabb(&p.iso))
+            .collect();
         let bvh = if parts.is_empty() {
             None
         } else {
-            let aabbs: Vec<Aabb> = parts
-                .iter()
-                .map(|p| p.dyn_shape().compute_aabb(&p.iso))
-                .collect();
             Some(Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs))
         };
-        Obstacles { parts, bvh }
+        Obstacles { parts, aabbs, bvh }
     }
 
     pub fn len(&self) -> usize {
@@ -239,9 +240,22 @@ impl Obstacles {
             return out;
         };
         let iso = fp.iso(x, y, theta);
-        let aabb = Self::query_box(fp, &iso, radius_m);
+        let own = Self::query_box(fp, &iso, 0.0);
+        let aabb = own.loosened(radius_m);
         for i in bvh.intersect_aabb(&aabb) {
             let part = &self.parts[i as usize];
+            // The AABB gap is a lower bound on the distance: skip parts that cannot be nearer
+            // than the best found so far.
+            let pb = &self.aabbs[i as usize];
+            let gx = (pb.mins.x - own.maxs.x)
+                .max(own.mins.x - pb.maxs.x)
+                .max(0.0);
+            let gy = (pb.mins.y - own.maxs.y)
+                .max(own.mins.y - pb.maxs.y)
+                .max(0.0);
+            if out.distance_m > 0.0 && gx * gx + gy * gy >= out.distance_m * out.distance_m {
+                continue;
+            }
             // parry's distance is 0 for intersecting shapes; a non-finite or unsupported
             // answer is treated as contact, so it can never lengthen a step.
             let d = query::distance(&part.iso, part.dyn_shape(), &iso, fp.dyn_shape())
