@@ -603,6 +603,27 @@ impl CollisionChecker {
         &self.options
     }
 
+    /// The world frame point that internal computations subtract first (the lower-left
+    /// corner of the world's bounds).
+    pub fn local_origin_m(&self) -> [f64; 2] {
+        self.origin
+    }
+
+    /// The world's bounds `[min_x, min_y, max_x, max_y]`, metres.
+    pub fn bounds_m(&self) -> [f64; 4] {
+        [
+            self.origin[0],
+            self.origin[1],
+            self.origin[0] + self.size[0],
+            self.origin[1] + self.size[1],
+        ]
+    }
+
+    /// Cell size of the distance field, metres (the map cell divided by the subdivision).
+    pub fn field_resolution_m(&self) -> f64 {
+        self.field.h_m
+    }
+
     /// The number of convex obstacle parts given to parry (cell rectangles and polygon
     /// pieces).
     pub fn obstacle_part_count(&self) -> usize {
