@@ -190,12 +190,50 @@ fn dense_first_hit(
 #[test]
 fn swept_checks_never_miss_a_dense_reference_hit() {
     let world = World::from_grid(structured_map(3));
-    let fp = study_footprint();
-    let cc = checker(&world, &fp);
+    sweep_against_dense_reference(&world, &study_footprint(), 200, 99);
+}
+
+#[test]
+fn swept_checks_of_non_convex_and_circular_footprints_against_polygons_never_miss() {
+    let tri = PolygonObstacle::new(vec![[4.0, 4.0], [7.0, 4.5], [5.0, 7.0]], "t", "tri")
+        .expect("triangle");
+    let comb = PolygonObstacle::new(
+        vec![
+            [10.0, 10.0],
+            [14.0, 10.0],
+            [14.0, 13.0],
+            [13.0, 11.0],
+            [12.0, 13.0],
+            [11.0, 11.0],
+            [10.0, 13.0],
+        ],
+        "t",
+        "comb",
+    )
+    .expect("comb");
+    let world = World::from_grid(structured_map(5))
+        .with_polygon(tri)
+        .with_polygon(comb);
+    let l_shape = Footprint::polygon(vec![
+        [-0.3, -0.3],
+        [0.6, -0.3],
+        [0.6, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.4],
+        [-0.3, 0.4],
+    ])
+    .expect("L footprint");
+    sweep_against_dense_reference(&world, &l_shape, 80, 7);
+    let offset_disk = Footprint::circle(0.25).expect("circle");
+    sweep_against_dense_reference(&world, &offset_disk, 80, 8);
+}
+
+fn sweep_against_dense_reference(world: &World, fp: &Footprint, n: usize, seed: u64) {
+    let cc = checker(world, fp);
     let r_max = fp.max_radius_m();
-    let mut rng = SplitMix64::new(99);
+    let mut rng = SplitMix64::new(seed);
     let (mut hits, mut frees) = (0, 0);
-    for i in 0..200 {
+    for i in 0..n {
         let start = loop {
             let p = Pose2::new(
                 rng.range(1.0, 19.0),
@@ -254,7 +292,7 @@ fn swept_checks_never_miss_a_dense_reference_hit() {
             }
         }
     }
-    assert!(hits > 20 && frees > 20, "hits {hits} frees {frees}");
+    assert!(hits > n / 10 && frees > n / 10, "hits {hits} frees {frees}");
 }
 
 /// A sampled check at a fixed spacing, as a naive planner would do it.
