@@ -61,10 +61,32 @@ impl DistanceField {
     /// Builds the field from a row-major blocked mask (row 0 at the bottom).
     pub fn new(width: usize, height: usize, h_m: f64, blocked: &[bool]) -> Self {
         let n = width * height;
+        // Columns: for a binary mask the 1-D distance is a forward and a backward scan
+        // (the first phase of Meijster et al. 2000); squared afterwards.
         let mut sq = vec![FAR; n];
-        for (s, &b) in sq.iter_mut().zip(blocked) {
-            if b {
-                *s = 0.0;
+        let mut run = vec![u32::MAX; height];
+        for col in 0..width {
+            let mut g = u32::MAX;
+            for (row, r) in run.iter_mut().enumerate() {
+                g = if blocked[row * width + col] {
+                    0
+                } else {
+                    g.saturating_add(1)
+                };
+                *r = g;
+            }
+            let mut g = u32::MAX;
+            for row in (0..height).rev() {
+                g = if run[row] == 0 {
+                    0
+                } else {
+                    g.saturating_add(1)
+                };
+                let best = run[row].min(g);
+                if best != u32::MAX {
+                    let b = best as f64;
+                    sq[row * width + col] = b * b;
+                }
             }
         }
         let m = width.max(height);
@@ -72,16 +94,6 @@ impl DistanceField {
         let mut d = vec![0.0; m];
         let mut v = vec![0usize; m];
         let mut z = vec![0.0; m + 1];
-        // Columns.
-        for col in 0..width {
-            for row in 0..height {
-                f[row] = sq[row * width + col];
-            }
-            edt_1d(&f[..height], &mut d[..height], &mut v, &mut z);
-            for row in 0..height {
-                sq[row * width + col] = d[row];
-            }
-        }
         // Rows.
         for row in 0..height {
             f[..width].copy_from_slice(&sq[row * width..(row + 1) * width]);

@@ -67,9 +67,10 @@ pub struct CollisionOptions {
     /// The largest distance field built for a polygon-only world, cells; the resolution is
     /// doubled until the field fits. Default 4,000,000.
     pub max_polygon_field_cells: usize,
-    /// Each map cell is split into `k x k` distance-field cells (1..=4), which shrinks the
+    /// Each grid cell is split into `k x k` distance-field cells (1..=4), which shrinks the
     /// slack of the distance lower bound (`h/k * sqrt(2)` at most). Default 2. Lowered
-    /// automatically so that the field has at most 16 million cells.
+    /// automatically so that the field has at most 16 million cells. Polygon-only worlds
+    /// use `polygon_field_resolution_m` instead.
     pub field_subdivision: usize,
 }
 
@@ -537,7 +538,12 @@ impl CollisionChecker {
             }
         };
         // Refine the field: k x k field cells per map cell.
-        let mut k = options.field_subdivision;
+        // Polygon-only worlds are rasterised at `polygon_field_resolution_m` directly.
+        let mut k = if world.grid().is_some() {
+            options.field_subdivision
+        } else {
+            1
+        };
         while k > 1 && w * h * k * k > 16_000_000 {
             k -= 1;
         }
