@@ -1,6 +1,9 @@
-//! Exact Euclidean distance transform of blocked cells (Felzenszwalb & Huttenlocher,
-//! "Distance Transforms of Sampled Functions", Theory of Computing 8, 2012): for every cell,
-//! the distance from its centre to the nearest blocked cell centre, in metres.
+//! Exact Euclidean distance transform of blocked cells: for every cell, the distance from its
+//! centre to the nearest blocked cell centre, in metres. Columns by the linear two-scan first
+//! phase of Meijster, Roerdink & Hesselink ("A General Algorithm for Computing Distance
+//! Transforms in Linear Time", 2000), rows by the lower envelope of parabolas of
+//! Felzenszwalb & Huttenlocher ("Distance Transforms of Sampled Functions", Theory of
+//! Computing 8, 2012).
 
 /// A distance field on a `width x height` grid of square cells of edge `h_m`, local frame
 /// with cell (0, 0) at `[0, h] x [0, h]`.
