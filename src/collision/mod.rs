@@ -67,9 +67,10 @@ pub struct CollisionOptions {
     /// The largest distance field built for a polygon-only world, cells; the resolution is
     /// doubled until the field fits. Default 4,000,000.
     pub max_polygon_field_cells: usize,
-    /// Each map cell is split into `k x k` distance-field cells (1..=4), which shrinks the
+    /// Each grid cell is split into `k x k` distance-field cells (1..=4), which shrinks the
     /// slack of the distance lower bound (`h/k * sqrt(2)` at most). Default 2. Lowered
-    /// automatically so that the field has at most 16 million cells.
+    /// automatically so that the field has at most 16 million cells. Polygon-only worlds
+    /// use `polygon_field_resolution_m` instead.
     pub field_subdivision: usize,
 }
 
@@ -537,7 +538,12 @@ impl CollisionChecker {
             }
         };
         // Refine the field: k x k field cells per map cell.
-        let mut k = options.field_subdivision;
+        // Polygon-only worlds are rasterised at `polygon_field_resolution_m` directly.
+        let mut k = if world.grid().is_some() {
+            options.field_subdivision
+        } else {
+            1
+        };
         while k > 1 && w * h * k * k > 16_000_000 {
             k -= 1;
         }
@@ -601,6 +607,27 @@ impl CollisionChecker {
     /// The options in use.
     pub fn options(&self) -> &CollisionOptions {
         &self.options
+    }
+
+    /// The world frame point that internal computations subtract first (the lower-left
+    /// corner of the world's bounds).
+    pub fn local_origin_m(&self) -> [f64; 2] {
+        self.origin
+    }
+
+    /// The world's bounds `[min_x, min_y, max_x, max_y]`, metres.
+    pub fn bounds_m(&self) -> [f64; 4] {
+        [
+            self.origin[0],
+            self.origin[1],
+            self.origin[0] + self.size[0],
+            self.origin[1] + self.size[1],
+        ]
+    }
+
+    /// Cell size of the distance field, metres (the map cell divided by the subdivision).
+    pub fn field_resolution_m(&self) -> f64 {
+        self.field.h_m
     }
 
     /// The number of convex obstacle parts given to parry (cell rectangles and polygon
@@ -822,8 +849,10 @@ impl CollisionChecker {
         }
     }
 
-    /// Sound swept check of `primitive` from `start`; see the module docs. A non-finite input
-    /// is a hit at 0 with cause [`HitCause::OutOfMap`].
+    /// Sound swept check of `primitive` from `start`; see the module docs. A non-finite input,
+    /// or a curvature so large that point speeds overflow, is a hit at 0 with cause
+    /// [`HitCause::OutOfMap`]. Arcs and rotations longer than a full turn are checked over
+    /// one full turn (the poses repeat).
     pub fn check_motion(&self, start: &Pose2, primitive: &Primitive) -> MotionVerdict {
         self.motion_checks.fetch_add(1, Ordering::Relaxed);
         if !start.is_finite() || !primitive.is_finite() {
@@ -847,6 +876,14 @@ impl CollisionChecker {
         let (x0, y0, th0) = self.local(start);
         let local_start = Pose2::new(x0, y0, th0);
         let v_max = self.fp.max_speed(primitive);
+        if !(v_max.is_finite() && total.is_finite()) {
+            // Point speeds overflow (an absurd curvature): not a motion that can be checked.
+            return MotionVerdict::Hit {
+                at: 0.0,
+                pose: *start,
+                cause: HitCause::OutOfMap,
+            };
+        }
         let mut disk_speeds = [0.0; MAX_COVER];
         for (v, d) in disk_speeds.iter_mut().zip(&self.fp.cover) {
             *v = primitive.point_speed(d.c);
@@ -864,16 +901,32 @@ impl CollisionChecker {
                 0.0
             }
         };
+        let eval = PoseEval::new(primitive, local_start);
         let mut u = 0.0;
         let mut min_clear = f64::INFINITY;
         let mut steps = 0u64;
         let mut exact_steps = 0u64;
         let verdict = loop {
             steps += 1;
-            let p = primitive.pose_at(&local_start, sign * u);
-            let (s, c) = p.theta.sin_cos();
+            let (p, s, c) = eval.at(sign * u);
+            if !p.is_finite() {
+                break MotionVerdict::Hit {
+                    at: sign * u,
+                    pose: *start,
+                    cause: HitCause::OutOfMap,
+                };
+            }
             // Distance-field certificates: the circumscribed disk, or all disks of the cover.
             let circ_gap = self.lb(tf(p.x, p.y, c, s, self.fp.circ.c)) - self.fp.circ.r;
+            if circ_gap > 0.0 {
+                let circ_step = step_of(circ_gap + tol, circ_speed);
+                if u + circ_step >= total {
+                    min_clear = min_clear.min(circ_gap);
+                    break MotionVerdict::Free {
+                        min_clearance_m: min_clear,
+                    };
+                }
+            }
             let mut cover_gap = f64::INFINITY;
             let mut cover_step = f64::INFINITY;
             for (d, &v) in self.fp.cover.iter().zip(&disk_speeds) {
@@ -926,6 +979,63 @@ impl CollisionChecker {
         self.exact_motion_steps
             .fetch_add(exact_steps, Ordering::Relaxed);
         verdict
+    }
+}
+
+/// Closed-form poses along one primitive, with the heading's sine and cosine (one `sin_cos`
+/// per pose: arcs are evaluated about their instantaneous centre of rotation).
+struct PoseEval {
+    start: Pose2,
+    prim: Primitive,
+    /// `(centre_x, centre_y, 1/kappa)` for arcs with |kappa| >= 1e-3 (the centre formula
+    /// then loses at most ~1e-13 m).
+    icr: Option<(f64, f64, f64)>,
+    sc0: (f64, f64),
+}
+
+impl PoseEval {
+    fn new(prim: &Primitive, start: Pose2) -> Self {
+        let sc0 = start.theta.sin_cos();
+        let icr = match *prim {
+            Primitive::Arc {
+                curvature_per_m, ..
+            } if curvature_per_m.abs() >= 1e-3 => {
+                let r = 1.0 / curvature_per_m;
+                Some((start.x - r * sc0.0, start.y + r * sc0.1, r))
+            }
+            _ => None,
+        };
+        PoseEval {
+            start,
+            prim: *prim,
+            icr,
+            sc0,
+        }
+    }
+
+    #[inline]
+    fn at(&self, at: f64) -> (Pose2, f64, f64) {
+        match (self.prim, self.icr) {
+            (Primitive::Straight { .. }, _) => (
+                Pose2::new(
+                    self.start.x + at * self.sc0.1,
+                    self.start.y + at * self.sc0.0,
+                    self.start.theta,
+                ),
+                self.sc0.0,
+                self.sc0.1,
+            ),
+            (Primitive::Arc { .. }, Some((cx, cy, r))) => {
+                let theta = self.start.theta + at / r;
+                let (s, c) = theta.sin_cos();
+                (Pose2::new(cx + r * s, cy - r * c, theta), s, c)
+            }
+            _ => {
+                let p = self.prim.pose_at(&self.start, at);
+                let (s, c) = p.theta.sin_cos();
+                (p, s, c)
+            }
+        }
     }
 }
 
