@@ -479,8 +479,6 @@ fn segments(robot: &Robot, path: &Path, o: &ProfileOptions) -> Vec<Segment> {
             g.push(i);
         }
     }
-    let half_track = robot.as_diff_drive().map_or(0.0, |d| 0.5 * d.track_width_m);
-    let _ = half_track;
     groups
         .into_iter()
         .map(|g| {
@@ -953,7 +951,6 @@ pub fn profile_path(
     for (k, seg) in segs.iter().enumerate() {
         let p = build_problem(robot, seg, options);
         let reference = forward_backward(&p);
-        let m = p.ds.len();
         let jerk = jerk_weights(&p, &reference, options);
         let fail = |status| ProfileError::SolverFailed {
             status,

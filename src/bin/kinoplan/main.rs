@@ -5,6 +5,7 @@
 //! negative answer, 2 bad input or usage. Errors are one sentence on stderr.
 
 mod common;
+mod profile;
 mod rollout;
 
 use std::process::ExitCode;
@@ -25,11 +26,14 @@ struct Cli {
 enum Command {
     /// Integrate wheel-speed or speed/steering commands into poses (exact arcs or Euler).
     Rollout(rollout::Args),
+    /// Time-parameterise a path for a robot: a near time-optimal velocity profile.
+    Profile(profile::Args),
 }
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Rollout(args) => rollout::run(args),
+        Command::Profile(args) => profile::run(args),
     }
 }
 

@@ -1,0 +1,83 @@
+//! `kinoplan profile`: the time-parameterised trajectory of a path for a robot.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use kinoplan::path::{Path, load_path};
+use kinoplan::profile::{ProfileError, ProfileOptions, Trajectory, profile_path};
+use kinoplan::robot::load_robot;
+
+use crate::cli_err;
+use crate::common::{CliError, Output};
+
+/// The output: the trajectory and the wall time of the library call (measured here, since
+/// the core reads no clock).
+#[derive(serde::Serialize)]
+struct Record<'a> {
+    #[serde(flatten)]
+    trajectory: &'a Trajectory,
+    profile_ms: f64,
+}
+
+/// Arguments of `kinoplan profile`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Robot file (TOML, DESIGN §4).
+    #[arg(long)]
+    robot: PathBuf,
+    /// Path file: a plan record (`path` array), a JSON array of poses, or CSV
+    /// `x_m,y_m,theta_rad[,t_s]`.
+    #[arg(long)]
+    path: PathBuf,
+    /// Weight of the jerk penalty (0 = exactly time-optimal).
+    #[arg(long)]
+    jerk_weight: Option<f64>,
+    /// Longest interval between samples along a translation, metres.
+    #[arg(long)]
+    max_spacing_m: Option<f64>,
+    /// Write to this file (atomically) instead of stdout.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// Runs the subcommand: exit 0 with the trajectory JSON, 1 when the robot cannot drive the
+/// path (the reason on stderr), 2 on bad input.
+pub fn run(args: Args) -> Result<ExitCode, CliError> {
+    let robot = load_robot(&args.robot)?;
+    let timed = load_path(&args.path)?;
+    let poses: Vec<_> = timed.iter().map(|p| p.pose).collect();
+    let path = Path::from_poses(&poses).map_err(|e| cli_err!("{}: {e}", args.path.display()))?;
+    let defaults = ProfileOptions::default();
+    let options = ProfileOptions {
+        jerk_weight: args.jerk_weight.unwrap_or(defaults.jerk_weight),
+        max_spacing_m: args.max_spacing_m.unwrap_or(defaults.max_spacing_m),
+        ..defaults
+    };
+    let output = Output::new(args.out.clone(), &[&args.robot, &args.path])?;
+    let started = Instant::now();
+    let result = profile_path(&robot, &path, &options);
+    let profile_ms = started.elapsed().as_secs_f64() * 1e3;
+    let trajectory = match result {
+        Ok(t) => t,
+        Err(e @ ProfileError::InvalidOption { .. }) => return Err(cli_err!("{e}")),
+        Err(ProfileError::InvalidPath(e)) => {
+            return Err(cli_err!("{}: {e}", args.path.display()));
+        }
+        Err(e) => {
+            eprintln!(
+                "kinoplan: profile: {} cannot drive {}: {e}",
+                robot.name,
+                args.path.display()
+            );
+            return Ok(ExitCode::from(1));
+        }
+    };
+    let mut s = serde_json::to_string_pretty(&Record {
+        trajectory: &trajectory,
+        profile_ms,
+    })?;
+    s.push('\n');
+    output.write(s.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
