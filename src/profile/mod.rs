@@ -498,7 +498,7 @@ fn segments(robot: &Robot, path: &Path, o: &ProfileOptions) -> Vec<Segment> {
             };
             let mut pieces: Vec<usize> = lens
                 .iter()
-                .map(|&l| ((l / step).ceil() as usize).max(1))
+                .map(|&l| ((l / step - 1e-9).ceil() as usize).max(1))
                 .collect();
             let total: usize = pieces.iter().sum();
             if total < o.min_segment_intervals {
@@ -738,12 +738,17 @@ fn diff_drive_translation(
         } else {
             nodes[i + 1].kappa
         };
+        // A coupled term that is tiny even at the largest speed (curvature noise of a
+        // reconstructed arc) is folded into the bound on a instead: |c a| <= A - |dc| g_max / ds.
+        let ds = nodes[i + 1].s_m - nodes[i].s_m;
+        let g_max = cap[i].value.max(cap[i + 1].value);
         let mut a_bound = f64::INFINITY;
         for w in [1.0, -1.0] {
             let c = sigma * (1.0 + w * k * half);
             let dc = sigma * w * (k_next - k) * half;
-            if dc == 0.0 {
-                a_bound = a_bound.min(rim_acc / c.abs());
+            let coupled = dc.abs() * g_max / ds;
+            if coupled <= 1e-3 * rim_acc {
+                a_bound = a_bound.min((rim_acc - coupled) / c.abs());
                 continue;
             }
             for (g0, g1) in [(0.0, 0.5), (0.25, 0.75)] {
