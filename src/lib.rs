@@ -5,6 +5,9 @@
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
 //! - [`robot`]: platform models (differential drive, car-like bicycle), footprints, limits,
 //!   robot files, and exact kinematics ([`robot::kinematics`]).
+//! - [`path`]: a path as samples (pose, travelled distance, curvature, motion) and the path
+//!   files of DESIGN §4.
+//! - [`profile`]: near time-optimal velocity profiles within every platform limit (clarabel).
 //!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,
