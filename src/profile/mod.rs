@@ -889,13 +889,13 @@ fn verify(p: &SegmentProblem, seg: &Segment, b: &[f64]) -> Result<(), ProfileErr
     let a: Vec<f64> = (0..p.ds.len())
         .map(|i| (b[i + 1] - b[i]) / (2.0 * p.ds[i]))
         .collect();
-    for i in 0..p.ds.len() {
-        let scale = p.a_hi[i].value.abs().min(p.a_lo[i].value.abs()).max(1e-12);
-        if a[i] > p.a_hi[i].value + TOL * scale {
-            return Err(violated(p.a_hi[i].limit, i, a[i], p.a_hi[i].value));
+    for (i, (&ai, (lo, hi))) in a.iter().zip(p.a_lo.iter().zip(&p.a_hi)).enumerate() {
+        let scale = hi.value.abs().min(lo.value.abs()).max(1e-12);
+        if ai > hi.value + TOL * scale {
+            return Err(violated(hi.limit, i, ai, hi.value));
         }
-        if a[i] < p.a_lo[i].value - TOL * scale {
-            return Err(violated(p.a_lo[i].limit, i, a[i], p.a_lo[i].value));
+        if ai < lo.value - TOL * scale {
+            return Err(violated(lo.limit, i, ai, lo.value));
         }
     }
     for r in &p.rows {
@@ -908,26 +908,27 @@ fn verify(p: &SegmentProblem, seg: &Segment, b: &[f64]) -> Result<(), ProfileErr
     Ok(())
 }
 
-/// The limit that binds the reference profile most often in a segment, with its place.
+/// The limit that binds the reference profile at the most samples of a segment, with the
+/// first place where it binds.
 fn binding_description(p: &SegmentProblem, seg: &Segment) -> String {
     let b = forward_backward(p);
-    let mut best: Option<(usize, f64)> = None;
-    for j in 1..b.len() - 1 {
-        if p.cap[j].value.is_finite() {
-            let speed = b[j].max(0.0).sqrt();
-            if best.is_none_or(|(_, v)| speed < v) {
-                best = Some((j, speed));
+    let mut counts: Vec<(Limit, usize, usize)> = Vec::new();
+    for (j, (bj, cap)) in b.iter().zip(&p.cap).enumerate() {
+        if cap.value.is_finite() && *bj > 0.0 && *bj >= cap.value * (1.0 - 1e-9) {
+            match counts.iter_mut().find(|(l, _, _)| *l == cap.limit) {
+                Some(entry) => entry.1 += 1,
+                None => counts.push((cap.limit, 1, j)),
             }
         }
     }
-    match best {
-        Some((j, v)) => format!(
-            "{} caps the speed parameter at {v} at path sample {} (s = {} m)",
-            p.cap[j].limit.key(),
+    match counts.iter().max_by_key(|(_, n, _)| *n) {
+        Some(&(limit, n, j)) => format!(
+            "{} at {n} samples, first at path sample {} (s = {} m)",
+            limit.key(),
             seg.nodes[j].source,
             seg.nodes[j].s_m
         ),
-        None => "none (no finite cap)".to_string(),
+        None => "the acceleration limits (no speed cap is reached)".to_string(),
     }
 }
 
@@ -986,10 +987,8 @@ pub fn profile_path(
             .map(|(&b, c)| b.clamp(0.0, c.value))
             .collect();
         verify(&p, seg, &b)?;
-        for j in 1..b.len() - 1 {
-            if b[j] <= 0.0 {
-                return Err(fail("zero_speed"));
-            }
+        if b[1..b.len() - 1].iter().any(|&bj| bj <= 0.0) {
+            return Err(fail("zero_speed"));
         }
         // Emit samples.
         let n = seg.nodes.len();

@@ -132,15 +132,15 @@ pub fn broken_limits(robot: &Robot, traj: &Trajectory) -> Vec<Broken> {
                     flag("wheel_speed", i, (v - half) / r, d.max_wheel_speed_radps);
                     flag("wheel_speed", i, (v + half) / r, d.max_wheel_speed_radps);
                     let l = &d.limits;
-                    if v > 0.0 {
-                        if let Some(m) = l.max_speed_mps {
-                            flag("speed", i, v, m);
-                        }
+                    if v > 0.0
+                        && let Some(m) = l.max_speed_mps
+                    {
+                        flag("speed", i, v, m);
                     }
-                    if v < 0.0 {
-                        if let Some(m) = l.max_reverse_speed_mps {
-                            flag("reverse_speed", i, v, m);
-                        }
+                    if v < 0.0
+                        && let Some(m) = l.max_reverse_speed_mps
+                    {
+                        flag("reverse_speed", i, v, m);
                     }
                     if v < 0.0 && !d.reverse {
                         flag("reverse_forbidden", i, v, 0.0);
@@ -161,15 +161,15 @@ pub fn broken_limits(robot: &Robot, traj: &Trajectory) -> Vec<Broken> {
                     flag("wheel_accel", i, al, d.max_wheel_accel_radps2);
                     flag("wheel_accel", i, ar, d.max_wheel_accel_radps2);
                     let dv = (b.v_mps.abs() - a.v_mps.abs()) / dt;
-                    if let Some(m) = d.limits.max_accel_mps2 {
-                        if dv > 0.0 {
-                            flag("accel", i, dv, m);
-                        }
+                    if dv > 0.0
+                        && let Some(m) = d.limits.max_accel_mps2
+                    {
+                        flag("accel", i, dv, m);
                     }
-                    if let Some(m) = d.limits.max_decel_mps2 {
-                        if dv < 0.0 {
-                            flag("decel", i, dv, m);
-                        }
+                    if dv < 0.0
+                        && let Some(m) = d.limits.max_decel_mps2
+                    {
+                        flag("decel", i, dv, m);
                     }
                 }
             }
