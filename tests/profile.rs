@@ -480,3 +480,40 @@ fn trajectory_json_has_unit_keys_and_platform_commands() {
     );
     assert!(v["samples"][10].get("wheel_left_radps").is_none());
 }
+
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+        /// Arbitrary pose sequences never make the profiler panic; every profile it returns
+        /// respects every limit.
+        #[test]
+        fn arbitrary_poses_never_panic(
+            raw in proptest::collection::vec((-3.0f64..3.0, -3.0f64..3.0, -4.0f64..4.0, 0u8..4), 2..12),
+            car in any::<bool>(),
+        ) {
+            let robot = robot(if car { "tpcap-car" } else { "warehouse-amr" });
+            let mut poses = Vec::new();
+            for (x, y, th, repeat) in raw {
+                // Sometimes repeat a position (rotation) or a whole pose (duplicate).
+                poses.push(Pose2::new(x, y, th));
+                if repeat == 0 {
+                    poses.push(Pose2::new(x, y, th + 0.5));
+                } else if repeat == 1 {
+                    poses.push(Pose2::new(x, y, th));
+                }
+            }
+            if let Ok(path) = Path::from_poses(&poses) {
+                match profile_path(&robot, &path, &ProfileOptions::default()) {
+                    Ok(t) => {
+                        prop_assert!(t.duration_s.is_finite());
+                        prop_assert!(broken_limits(&robot, &t).is_empty());
+                    }
+                    Err(e) => prop_assert!(!e.to_string().is_empty()),
+                }
+            }
+        }
+    }
+}

@@ -53,7 +53,7 @@ use serde::Serialize;
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 use crate::path::{Motion, Path, PathError};
 use crate::robot::kinematics::{Command, TimedCommand, integrate_exact};
-use crate::robot::{Car, DiffDrive, Platform, Robot};
+use crate::robot::{Car, DiffDrive, Platform, Robot, RobotError};
 
 /// Options of [`profile_path`]. Every field has a documented default.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -214,6 +214,9 @@ pub enum ProfileError {
     /// The path is malformed.
     #[error("invalid path: {0}")]
     InvalidPath(#[from] PathError),
+    /// The robot's parameters are invalid.
+    #[error("invalid robot: {0}")]
+    InvalidRobot(#[from] RobotError),
     /// An option is out of range.
     #[error("invalid profile option {field} = {value}: {reason}")]
     InvalidOption {
@@ -408,8 +411,9 @@ fn check_options(o: &ProfileOptions) -> Result<(), ProfileError> {
     Ok(())
 }
 
-/// Checks the path against what the platform can drive at all.
+/// Checks the robot, and the path against what the platform can drive at all.
 fn check_path(robot: &Robot, path: &Path) -> Result<(), ProfileError> {
+    robot.validate()?;
     Path::from_samples(path.samples.clone())?;
     let n = path.samples.len();
     for (index, s) in path.samples[..n - 1].iter().enumerate() {
@@ -943,6 +947,32 @@ pub fn profile_path(
     check_options(options)?;
     check_path(robot, path)?;
     let segs = segments(robot, path, options);
+    if segs.is_empty() {
+        // Only rotations by a zero angle: the robot stays where it is.
+        let first = path.samples[0];
+        let node = Node {
+            pose: first.pose,
+            s_m: first.s_m,
+            source: 0,
+            kappa: first.kappa_per_m.unwrap_or(0.0),
+            turn: 0.0,
+        };
+        let sample = make_sample(robot, 0.0, &node, first.motion, first.kappa_per_m, 0.0, 0.0);
+        return Ok(Trajectory {
+            model: robot.platform.model_name(),
+            samples: vec![sample],
+            duration_s: 0.0,
+            solver: SolverReport {
+                solver: "clarabel",
+                status: "solved",
+                iterations: 0,
+                objective: 0.0,
+                segments: 0,
+                variables: 0,
+                constraints: 0,
+            },
+        });
+    }
     let mut report = SolverReport {
         solver: "clarabel",
         status: "solved",

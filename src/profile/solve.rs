@@ -1,16 +1,16 @@
 //! The clarabel back end: one speed program over one stop-to-stop segment. This file is the
 //! only place in the crate that names clarabel types.
 //!
-//! Variables `x = [b_0 .. b_{n-1}, a_0 .. a_{n-2}]` with `b = sdot^2` at the samples and the
-//! path acceleration `a` constant on each interval (Verscheure et al. 2009, Lipp & Boyd 2014).
-//! Problem (clarabel form `min 1/2 x'Px + q'x  s.t.  Ax + s = h, s in K`):
+//! Variables: `b = sdot^2` at the interior samples (the ends are pinned to zero and left out).
+//! The path acceleration, constant on each interval (Verscheure et al. 2009, Lipp & Boyd
+//! 2014), is eliminated through the exact coupling `a_i = (b_{i+1} - b_i) / (2 ds_i)`, so every
+//! constraint is a row in at most two neighbouring `b` (clarabel form
+//! `min 1/2 x'Px + q'x  s.t.  Ax + s = h, s in K`, here with one nonnegative cone):
 //!
-//! - zero cone: `b_{i+1} - b_i - 2 ds_i a_i = 0` (exact coupling) and `b_0 = b_{n-1} = 0`;
-//! - nonnegative cone: `0 <= b_j <= cap_j` at the interior samples, `lo_i <= a_i <= hi_i`,
-//!   and the extra linear rows of the segment;
+//! - `0 <= b_j <= cap_j`, `lo_i <= a_i <= hi_i`, and the extra linear rows of the segment;
 //! - objective: `-sum w_j b_j` (w_j = half the two neighbouring intervals: maximising it is
 //!   exactly time-optimal for these constraint sets, see the design note) plus the convex jerk
-//!   surrogate `lambda sum omega_i (a_{i+1} - a_i)^2`, with P given as its upper triangle.
+//!   surrogate `sum omega_i (a_{i+1} - a_i)^2`, a pentadiagonal P given as its upper triangle.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -54,111 +54,89 @@ fn status_name(s: SolverStatus) -> (&'static str, bool) {
     }
 }
 
-/// Solves one segment. `jerk_omega[i]` weighs `(a_{i+1} - a_i)^2` (length n-2) and is already
-/// multiplied by lambda; an empty slice means no smoothing.
+/// Solves one segment. `jerk_omega[i]` weighs `(a_{i+1} - a_i)^2` (length n-2, already
+/// scaled); an empty slice means no smoothing.
 pub(crate) fn solve_segment(
     seg: &SegmentProblem,
     jerk_omega: &[f64],
     max_iter: u32,
 ) -> Result<SolveOutput, String> {
     let n = seg.ds.len() + 1;
-    let m_int = n - 1;
-    let nv = n + m_int;
-    let ia = |i: usize| n + i;
+    if n < 3 {
+        return Err(format!("a segment needs at least 3 samples, got {n}"));
+    }
+    let nv = n - 2;
+    // Column of b_j, or None for the pinned ends.
+    let col = |j: usize| (j >= 1 && j + 1 < n).then(|| j - 1);
 
     let mut rows = Vec::new();
     let mut cols = Vec::new();
     let mut vals = Vec::new();
     let mut h = Vec::new();
     let mut r = 0usize;
-    let mut push = |row: usize, col: usize, v: f64, rows: &mut Vec<usize>| {
-        rows.push(row);
-        cols.push(col);
-        vals.push(v);
+    // One row `c0 b_i + c1 b_{i+1} <= limit` (pinned b contribute nothing).
+    let mut row2 = |i: usize, c0: f64, c1: f64, limit: f64, r: &mut usize, h: &mut Vec<f64>| {
+        for (j, c) in [(i, c0), (i + 1, c1)] {
+            if let Some(k) = col(j).filter(|_| c != 0.0) {
+                rows.push(*r);
+                cols.push(k);
+                vals.push(c);
+            }
+        }
+        h.push(limit);
+        *r += 1;
     };
-
-    // Zero cone: dynamics and pins.
-    for i in 0..m_int {
-        push(r, i + 1, 1.0, &mut rows);
-        push(r, i, -1.0, &mut rows);
-        push(r, ia(i), -2.0 * seg.ds[i], &mut rows);
-        h.push(0.0);
-        r += 1;
-    }
-    for j in [0, n - 1] {
-        push(r, j, 1.0, &mut rows);
-        h.push(0.0);
-        r += 1;
-    }
-    let n_zero = r;
-
-    // Nonnegative cone: A x <= h.
     for j in 1..n - 1 {
-        push(r, j, -1.0, &mut rows);
-        h.push(0.0);
-        r += 1;
-        push(r, j, 1.0, &mut rows);
-        h.push(seg.cap[j].value);
-        r += 1;
+        row2(j, -1.0, 0.0, 0.0, &mut r, &mut h);
+        row2(j, 1.0, 0.0, seg.cap[j].value, &mut r, &mut h);
     }
-    for i in 0..m_int {
-        push(r, ia(i), 1.0, &mut rows);
-        h.push(seg.a_hi[i].value);
-        r += 1;
-        push(r, ia(i), -1.0, &mut rows);
-        h.push(-seg.a_lo[i].value);
-        r += 1;
+    for i in 0..n - 1 {
+        let g = 0.5 / seg.ds[i];
+        row2(i, -g, g, seg.a_hi[i].value, &mut r, &mut h);
+        row2(i, g, -g, -seg.a_lo[i].value, &mut r, &mut h);
     }
     for row in &seg.rows {
         let i = row.interval;
-        if row.coef_a != 0.0 {
-            push(r, ia(i), row.coef_a, &mut rows);
-        }
-        if row.coef_b0 != 0.0 && i != 0 {
-            push(r, i, row.coef_b0, &mut rows);
-        }
-        if row.coef_b1 != 0.0 && i + 1 != n - 1 {
-            push(r, i + 1, row.coef_b1, &mut rows);
-        }
-        h.push(row.limit);
-        r += 1;
+        let g = 0.5 / seg.ds[i];
+        row2(
+            i,
+            row.coef_b0 - row.coef_a * g,
+            row.coef_b1 + row.coef_a * g,
+            row.limit,
+            &mut r,
+            &mut h,
+        );
     }
-    let n_nonneg = r - n_zero;
     let a = CscMatrix::new_from_triplets(r, nv, rows, cols, vals);
 
-    // Objective.
+    // Objective: -scale sum w_j b_j.
     let mut q = vec![0.0; nv];
-    for i in 0..m_int {
-        q[i] -= 0.5 * seg.ds[i];
-        q[i + 1] -= 0.5 * seg.ds[i];
-    }
-    let scale = seg.objective_scale;
-    for v in q.iter_mut() {
-        *v *= scale;
-    }
-    let (mut pr, mut pc, mut pv) = (Vec::new(), Vec::new(), Vec::new());
-    if !jerk_omega.is_empty() {
-        // 1/2 x'Px = sum w (a_{i+1} - a_i)^2  =>  P += 2w [[1, -1], [-1, 1]] (upper part).
-        let mut diag = vec![0.0; m_int];
-        for (i, &w) in jerk_omega.iter().enumerate() {
-            diag[i] += 2.0 * w;
-            diag[i + 1] += 2.0 * w;
-            pr.push(ia(i));
-            pc.push(ia(i + 1));
-            pv.push(-2.0 * w);
+    for i in 0..n - 1 {
+        for j in [i, i + 1] {
+            if let Some(k) = col(j) {
+                q[k] -= 0.5 * seg.ds[i] * seg.objective_scale;
+            }
         }
-        for (i, d) in diag.into_iter().enumerate() {
-            pr.push(ia(i));
-            pc.push(ia(i));
-            pv.push(d);
+    }
+    // Jerk: (a_{i+1} - a_i) = g0 b_i + g1 b_{i+1} + g2 b_{i+2}; 1/2 x'Px += w (g'b)^2.
+    let (mut pr, mut pc, mut pv) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, &w) in jerk_omega.iter().enumerate() {
+        let g0 = 0.5 / seg.ds[i];
+        let g2 = 0.5 / seg.ds[i + 1];
+        let g = [(i, g0), (i + 1, -g0 - g2), (i + 2, g2)];
+        for (x, &(jx, gx)) in g.iter().enumerate() {
+            for &(jy, gy) in &g[x..] {
+                if let (Some(kx), Some(ky)) = (col(jx), col(jy)) {
+                    pr.push(kx.min(ky));
+                    pc.push(kx.max(ky));
+                    pv.push(2.0 * w * gx * gy);
+                }
+            }
         }
     }
     let p = CscMatrix::new_from_triplets(nv, nv, pr, pc, pv);
 
-    let cones = [
-        SupportedConeT::ZeroConeT(n_zero),
-        SupportedConeT::NonnegativeConeT(n_nonneg),
-    ];
+    let cones = [SupportedConeT::NonnegativeConeT(r)];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(max_iter)
@@ -169,9 +147,8 @@ pub(crate) fn solve_segment(
     solver.solve();
     let sol = &solver.solution;
     let (status, ok) = status_name(sol.status);
-    let mut b = sol.x[..n].to_vec();
-    b[0] = 0.0;
-    b[n - 1] = 0.0;
+    let mut b = vec![0.0; n];
+    b[1..n - 1].copy_from_slice(&sol.x[..nv]);
     Ok(SolveOutput {
         b,
         status,
