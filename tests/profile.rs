@@ -517,3 +517,35 @@ mod fuzz {
         }
     }
 }
+
+/// A solver that stops early is an error that names the status, the segment and the limit
+/// that binds there; no profile is returned.
+#[test]
+fn solver_failure_names_status_segment_and_binding_limit() {
+    let robot = robot("turtlebot3-burger");
+    let path = test_path(&robot);
+    let o = ProfileOptions {
+        max_iterations: 2,
+        ..Default::default()
+    };
+    match profile_path(&robot, &path, &o) {
+        Err(
+            e @ ProfileError::SolverFailed {
+                status, segment, ..
+            },
+        ) => {
+            assert_eq!(status, "max_iterations");
+            assert_eq!(segment, 0);
+            let text = e.to_string();
+            // The first segment (5 m straight, then arcs) is capped by the wheel speed limit
+            // on the arcs, from their start at 5 m (the body limit caps the straights).
+            assert!(
+                text.contains("path samples 0..") && text.contains("s = 0.."),
+                "{text}"
+            );
+            assert!(text.contains("max_wheel_speed_radps at"), "{text}");
+            assert!(text.contains("(s = 5 m)"), "{text}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
