@@ -549,3 +549,44 @@ fn solver_failure_names_status_segment_and_binding_limit() {
         other => panic!("{other:?}"),
     }
 }
+
+/// The LP surrogate is exactly time-optimal (lattice argument): the exact minimum-time SOCP
+/// on the same constraints and grid gives the same duration, also where coupled
+/// wheel-acceleration rows are active (warehouse-amr) and the forward/backward bound is loose.
+#[test]
+fn surrogate_equals_exact_minimum_time_socp() {
+    use kinoplan::profile::Objective;
+    for name in ROBOTS {
+        let robot = robot(name);
+        let path = test_path(&robot);
+        let lp = ProfileOptions {
+            jerk_weight: 0.0,
+            ..Default::default()
+        };
+        let socp = ProfileOptions {
+            objective: Objective::MinTime,
+            ..lp
+        };
+        let t_lp = solve(&robot, &path, &lp);
+        let t_socp = solve(&robot, &path, &socp);
+        assert_eq!(t_lp.solver.program, "lp");
+        assert_eq!(t_socp.solver.program, "socp");
+        let (a, b) = (t_lp.duration_s, t_socp.duration_s);
+        assert!((a - b).abs() <= 1e-6 * b, "{name}: LP {a} s vs SOCP {b} s");
+        assert!(broken_limits(&robot, &t_socp).is_empty(), "{name}");
+        // With the jerk penalty the SOCP stays within 1 % of its own optimum too.
+        let smooth = solve(
+            &robot,
+            &path,
+            &ProfileOptions {
+                objective: Objective::MinTime,
+                ..Default::default()
+            },
+        );
+        assert!(
+            smooth.duration_s <= b * 1.01 && smooth.duration_s >= b * (1.0 - 1e-6),
+            "{name}"
+        );
+        assert!(broken_limits(&robot, &smooth).is_empty(), "{name}");
+    }
+}

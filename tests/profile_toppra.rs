@@ -4,7 +4,7 @@
 mod profile_common;
 
 use kinoplan::Pose2;
-use kinoplan::profile::{ProfileOptions, minimum_time_bound_s, profile_path};
+use kinoplan::profile::{Objective, ProfileOptions, minimum_time_bound_s, profile_path};
 use profile_common::*;
 
 fn cases() -> Vec<(String, String, Vec<Piece>, f64)> {
@@ -45,8 +45,17 @@ fn unsmoothed_profile_matches_toppra() {
             ..Default::default()
         };
         let t = profile_path(&robot, &path, &o).unwrap().duration_s;
+        let exact = ProfileOptions {
+            objective: Objective::MinTime,
+            ..o
+        };
+        let t_socp = profile_path(&robot, &path, &exact).unwrap().duration_s;
+        assert!(
+            (t_socp - golden).abs() <= 5e-7 * golden,
+            "{name}: SOCP {t_socp} s vs toppra {golden} s"
+        );
         let bound = minimum_time_bound_s(&robot, &path, &o).unwrap();
-        println!("{name}: clarabel {t} toppra {golden} bound {bound}");
+        println!("{name}: clarabel LP {t} SOCP {t_socp} toppra {golden} bound {bound}");
         assert!(
             (t - golden).abs() <= 5e-7 * golden,
             "{name}: {t} s vs toppra {golden} s"

@@ -55,6 +55,18 @@ use crate::path::{Motion, Path, PathError};
 use crate::robot::kinematics::{Command, TimedCommand, integrate_exact};
 use crate::robot::{Car, DiffDrive, Platform, Robot, RobotError};
 
+/// The objective of the speed program.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// Maximise `sum w_j b_j` (an LP, or a QP with the jerk penalty): exactly time-optimal
+    /// for these constraint sets, and the faster program. The default.
+    #[default]
+    MaxSpeed,
+    /// Minimise the exact duration (an SOCP with two 3-D cones per sample and interval).
+    MinTime,
+}
+
 /// Options of [`profile_path`]. Every field has a documented default.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ProfileOptions {
@@ -80,6 +92,8 @@ pub struct ProfileOptions {
     pub limit_margin: f64,
     /// Iteration limit of the interior-point solver per segment. Default 200.
     pub max_iterations: u32,
+    /// The objective. Default [`Objective::MaxSpeed`].
+    pub objective: Objective,
 }
 
 impl Default for ProfileOptions {
@@ -93,6 +107,7 @@ impl Default for ProfileOptions {
             speed_floor_mps: 0.05,
             limit_margin: 1e-7,
             max_iterations: 200,
+            objective: Objective::MaxSpeed,
         }
     }
 }
@@ -180,6 +195,9 @@ pub struct TrajectorySample {
 pub struct SolverReport {
     /// The solver.
     pub solver: &'static str,
+    /// The program solved: `"lp"` (time surrogate), `"qp"` (surrogate + jerk penalty) or
+    /// `"socp"` (exact time, with or without the jerk penalty).
+    pub program: &'static str,
     /// The worst status over the segments: `"solved"` or `"almost_solved"`.
     pub status: &'static str,
     /// Interior-point iterations, summed over segments.
@@ -964,6 +982,7 @@ pub fn profile_path(
             duration_s: 0.0,
             solver: SolverReport {
                 solver: "clarabel",
+                program: program_name(options),
                 status: "solved",
                 iterations: 0,
                 objective: 0.0,
@@ -975,6 +994,7 @@ pub fn profile_path(
     }
     let mut report = SolverReport {
         solver: "clarabel",
+        program: program_name(options),
         status: "solved",
         iterations: 0,
         objective: 0.0,
@@ -987,7 +1007,13 @@ pub fn profile_path(
     for (k, seg) in segs.iter().enumerate() {
         let p = build_problem(robot, seg, options);
         let reference = forward_backward(&p);
-        let jerk = jerk_weights(&p, &reference, options);
+        let mut jerk = jerk_weights(&p, &reference, options);
+        let min_time = options.objective == Objective::MinTime;
+        if min_time {
+            // The time objective is in seconds, the surrogate in metres: divide by V.
+            let v_ref = (1.0 / p.objective_scale).sqrt();
+            jerk.iter_mut().for_each(|w| *w /= v_ref);
+        }
         let fail = |status| ProfileError::SolverFailed {
             status,
             segment: k,
@@ -997,7 +1023,7 @@ pub fn profile_path(
             s_to_m: seg.nodes[seg.nodes.len() - 1].s_m,
             binding: binding_description(&p, seg),
         };
-        let out = solve::solve_segment(&p, &jerk, options.max_iterations)
+        let out = solve::solve_segment(&p, &jerk, options.max_iterations, min_time)
             .map_err(|_| fail("setup_failed"))?;
         if !out.ok {
             return Err(fail(out.status));
@@ -1073,6 +1099,14 @@ pub fn profile_path(
         samples,
         solver: report,
     })
+}
+
+fn program_name(o: &ProfileOptions) -> &'static str {
+    match (o.objective, o.jerk_weight > 0.0) {
+        (Objective::MinTime, _) => "socp",
+        (Objective::MaxSpeed, false) => "lp",
+        (Objective::MaxSpeed, true) => "qp",
+    }
 }
 
 fn make_sample(

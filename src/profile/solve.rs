@@ -56,16 +56,29 @@ fn status_name(s: SolverStatus) -> (&'static str, bool) {
 
 /// Solves one segment. `jerk_omega[i]` weighs `(a_{i+1} - a_i)^2` (length n-2, already
 /// scaled); an empty slice means no smoothing.
+///
+/// With `min_time`, the objective is the exact duration instead (the second-order-cone
+/// epigraph of Verscheure et al. / Lipp & Boyd): extra variables `c_j` (interior samples) and
+/// `d_i` (intervals), `minimise sum 2 ds_i d_i` subject to `c_j^2 <= b_j`, written as the cone
+/// `(1 + b_j, 2 c_j, b_j - 1)`, and `d_i (c_i + c_{i+1}) >= 1`, written as
+/// `(d_i + c_i + c_{i+1}, 2, d_i - c_i - c_{i+1})`. The pinned ends have `c = 0` and are left
+/// out of the program altogether, which keeps a strict interior (the b = 0 pinning pitfall of
+/// the design note).
 pub(crate) fn solve_segment(
     seg: &SegmentProblem,
     jerk_omega: &[f64],
     max_iter: u32,
+    min_time: bool,
 ) -> Result<SolveOutput, String> {
     let n = seg.ds.len() + 1;
     if n < 3 {
         return Err(format!("a segment needs at least 3 samples, got {n}"));
     }
-    let nv = n - 2;
+    let nb = n - 2;
+    let nv = if min_time { nb + nb + (n - 1) } else { nb };
+    // Columns of c_j (interior) and d_i.
+    let col_c = |j: usize| (j >= 1 && j + 1 < n).then(|| nb + j - 1);
+    let col_d = |i: usize| 2 * nb + i;
     // Column of b_j, or None for the pinned ends.
     let col = |j: usize| (j >= 1 && j + 1 < n).then(|| j - 1);
 
@@ -107,17 +120,53 @@ pub(crate) fn solve_segment(
             &mut h,
         );
     }
-    let a = CscMatrix::new_from_triplets(r, nv, rows, cols, vals);
-
-    // Objective: -scale sum w_j b_j.
+    let n_lin = r;
+    let mut cones = vec![SupportedConeT::NonnegativeConeT(n_lin)];
     let mut q = vec![0.0; nv];
-    for i in 0..n - 1 {
-        for j in [i, i + 1] {
-            if let Some(k) = col(j) {
-                q[k] -= 0.5 * seg.ds[i] * seg.objective_scale;
+    if min_time {
+        let mut entry = |row: usize, c: usize, v: f64| {
+            rows.push(row);
+            cols.push(c);
+            vals.push(v);
+        };
+        // c_j^2 <= b_j.
+        for j in 1..n - 1 {
+            let (kb, kc) = (j - 1, nb + j - 1);
+            entry(r, kb, -1.0);
+            h.push(1.0);
+            entry(r + 1, kc, -2.0);
+            h.push(0.0);
+            entry(r + 2, kb, -1.0);
+            h.push(-1.0);
+            r += 3;
+            cones.push(SupportedConeT::SecondOrderConeT(3));
+        }
+        // d_i (c_i + c_{i+1}) >= 1.
+        for i in 0..n - 1 {
+            entry(r, col_d(i), -1.0);
+            entry(r + 2, col_d(i), -1.0);
+            for j in [i, i + 1] {
+                if let Some(kc) = col_c(j) {
+                    entry(r, kc, -1.0);
+                    entry(r + 2, kc, 1.0);
+                }
+            }
+            h.extend([0.0, 2.0, 0.0]);
+            r += 3;
+            cones.push(SupportedConeT::SecondOrderConeT(3));
+            q[col_d(i)] = 2.0 * seg.ds[i];
+        }
+    } else {
+        // -scale sum w_j b_j.
+        for i in 0..n - 1 {
+            for j in [i, i + 1] {
+                if let Some(k) = col(j) {
+                    q[k] -= 0.5 * seg.ds[i] * seg.objective_scale;
+                }
             }
         }
     }
+    let a = CscMatrix::new_from_triplets(r, nv, rows, cols, vals);
     // Jerk: (a_{i+1} - a_i) = g0 b_i + g1 b_{i+1} + g2 b_{i+2}; 1/2 x'Px += w (g'b)^2.
     let (mut pr, mut pc, mut pv) = (Vec::new(), Vec::new(), Vec::new());
     for (i, &w) in jerk_omega.iter().enumerate() {
@@ -136,7 +185,6 @@ pub(crate) fn solve_segment(
     }
     let p = CscMatrix::new_from_triplets(nv, nv, pr, pc, pv);
 
-    let cones = [SupportedConeT::NonnegativeConeT(r)];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(max_iter)
@@ -148,7 +196,7 @@ pub(crate) fn solve_segment(
     let sol = &solver.solution;
     let (status, ok) = status_name(sol.status);
     let mut b = vec![0.0; n];
-    b[1..n - 1].copy_from_slice(&sol.x[..nv]);
+    b[1..n - 1].copy_from_slice(&sol.x[..nb]);
     Ok(SolveOutput {
         b,
         status,
