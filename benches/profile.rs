@@ -10,7 +10,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinoplan::Pose2;
 use kinoplan::path::Path;
-use kinoplan::profile::{ProfileOptions, minimum_time_bound_s, profile_path};
+use kinoplan::profile::{Objective, ProfileOptions, minimum_time_bound_s, profile_path};
 use kinoplan::robot::kinematics::integrate_exact;
 use kinoplan::robot::{Robot, load_robot};
 
@@ -73,6 +73,22 @@ fn bench(c: &mut Criterion) {
                     profile_path(black_box(&robot), black_box(&path), &o).map(|t| t.duration_s)
                 })
             });
+            if samples == 500 {
+                let socp = ProfileOptions {
+                    objective: Objective::MinTime,
+                    jerk_weight: 0.0,
+                    ..o
+                };
+                let exact = profile_path(&robot, &path, &socp).expect("socp");
+                assert!(exact.duration_s <= t.duration_s * (1.0 + 1e-6));
+                assert!(exact.duration_s >= bound * (1.0 - 1e-6));
+                c.bench_function(&format!("profile_path_socp/{name}/{samples}"), |b| {
+                    b.iter(|| {
+                        profile_path(black_box(&robot), black_box(&path), &socp)
+                            .map(|t| t.duration_s)
+                    })
+                });
+            }
         }
     }
 }

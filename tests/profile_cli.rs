@@ -57,6 +57,26 @@ fn csv_and_json_paths_give_a_trajectory() {
         durations.push(v["duration_s"].as_f64().unwrap());
     }
     assert_eq!(durations[0], durations[1]);
+    let out = kinoplan(&[
+        "profile",
+        "--robot",
+        &robot("warehouse-amr"),
+        "--path",
+        csv.to_str().unwrap(),
+        "--objective",
+        "min-time",
+        "--jerk-weight",
+        "0",
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["solver"]["program"], "socp");
+    let t = v["duration_s"].as_f64().unwrap();
+    assert!(
+        t <= durations[0] && t >= durations[0] * 0.99,
+        "{t} vs {}",
+        durations[0]
+    );
     // The same straight at 1.5 m/s max with 1 / 1.5 m/s^2: at least 4 / 1.5 s.
     assert!(durations[0] > 4.0 / 1.5);
 }

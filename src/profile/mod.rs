@@ -18,9 +18,11 @@
 //! (Int. J. Control 2014): `b_{i+1} - b_i = 2 ds_i a_i` exactly, so speed varies linearly in
 //! time inside each interval and `dt_i = 2 ds_i / (sqrt b_i + sqrt b_{i+1})`.
 //!
-//! The objective is the LP surrogate `max sum w_j b_j`, which is exactly time-optimal for
-//! these constraint sets (they form a lattice: the pointwise maximum of feasible profiles is
-//! feasible), plus a convex jerk surrogate `lambda sum omega_i (a_{i+1} - a_i)^2` with
+//! The default objective ([`Objective::MaxSpeed`]) is the LP surrogate `max sum w_j b_j`,
+//! which is exactly time-optimal for these constraint sets (they form a lattice: the
+//! pointwise maximum of feasible profiles is feasible); [`Objective::MinTime`] minimises the
+//! exact duration as a second-order-cone program instead (same optimum, about twice the
+//! solve time; the tests check LP = SOCP = TOPP-RA). Both add a convex jerk surrogate `lambda sum omega_i (a_{i+1} - a_i)^2` with
 //! `omega_i = (v_ref + v_floor) / ds_mid` from a forward/backward reference `v_ref`
 //! (a penalty, not a hard jerk limit).
 //!

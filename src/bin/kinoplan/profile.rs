@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use kinoplan::path::{Path, load_path};
-use kinoplan::profile::{ProfileError, ProfileOptions, Trajectory, profile_path};
+use kinoplan::profile::{Objective, ProfileError, ProfileOptions, Trajectory, profile_path};
 use kinoplan::robot::load_robot;
 
 use crate::cli_err;
@@ -18,6 +18,15 @@ struct Record<'a> {
     #[serde(flatten)]
     trajectory: &'a Trajectory,
     profile_ms: f64,
+}
+
+/// The `--objective` values.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum ObjectiveArg {
+    /// Maximise the speed profile (LP, or QP with the jerk penalty).
+    MaxSpeed,
+    /// Minimise the exact duration (SOCP).
+    MinTime,
 }
 
 /// Arguments of `kinoplan profile`.
@@ -33,6 +42,9 @@ pub struct Args {
     /// Weight of the jerk penalty (0 = exactly time-optimal).
     #[arg(long)]
     jerk_weight: Option<f64>,
+    /// Objective: `max-speed` (LP/QP surrogate, exactly time-optimal) or `min-time` (SOCP).
+    #[arg(long, value_enum, default_value = "max-speed")]
+    objective: ObjectiveArg,
     /// Longest interval between samples along a translation, metres.
     #[arg(long)]
     max_spacing_m: Option<f64>,
@@ -52,6 +64,10 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let options = ProfileOptions {
         jerk_weight: args.jerk_weight.unwrap_or(defaults.jerk_weight),
         max_spacing_m: args.max_spacing_m.unwrap_or(defaults.max_spacing_m),
+        objective: match args.objective {
+            ObjectiveArg::MaxSpeed => Objective::MaxSpeed,
+            ObjectiveArg::MinTime => Objective::MinTime,
+        },
         ..defaults
     };
     let output = Output::new(args.out.clone(), &[&args.robot, &args.path])?;
