@@ -36,7 +36,8 @@ pub struct Args {
     #[arg(long)]
     robot: PathBuf,
     /// Path file: a plan record (`path` array), a JSON array of poses, or CSV
-    /// `x_m,y_m,theta_rad[,t_s]`.
+    /// `x_m,y_m,theta_rad[,t_s]`. The motion between poses is reconstructed (arcs, rotations
+    /// in place); time stamps in the file are ignored.
     #[arg(long)]
     path: PathBuf,
     /// Weight of the jerk penalty (0 = exactly time-optimal).
