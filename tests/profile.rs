@@ -590,3 +590,31 @@ fn surrogate_equals_exact_minimum_time_socp() {
         assert!(broken_limits(&robot, &smooth).is_empty(), "{name}");
     }
 }
+
+/// Regression: a 1 mm reverse segment between two 1 m stretches stopped the solver
+/// (`insufficient_progress`) and tiny segments were over-smoothed (seconds for 10 µm) while
+/// the objective was scaled by the caps instead of what the segment can reach.
+#[test]
+fn regression_tiny_segments_are_solved_accurately() {
+    for name in ["tpcap-car", "warehouse-amr"] {
+        let robot = robot(name);
+        for tiny in [1e-3, 1e-5, 1e-8] {
+            let pieces = [
+                Piece::Arc(1.0, 0.0),
+                Piece::Arc(-tiny, 0.0),
+                Piece::Arc(1.0, 0.0),
+            ];
+            let path = path_of(&poses(Pose2::new(0.0, 0.0, 0.0), &pieces, 0.1));
+            let o = ProfileOptions::default();
+            let bound = minimum_time_bound_s(&robot, &path, &o).unwrap();
+            let t = solve(&robot, &path, &o);
+            assert!(t.duration_s >= bound * (1.0 - 1e-6), "{name} {tiny}");
+            assert!(
+                t.duration_s <= bound * 1.01,
+                "{name} {tiny}: {} vs {bound}",
+                t.duration_s
+            );
+            assert!(broken_limits(&robot, &t).is_empty(), "{name} {tiny}");
+        }
+    }
+}

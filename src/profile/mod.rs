@@ -72,8 +72,10 @@ pub enum Objective {
 /// Options of [`profile_path`]. Every field has a documented default.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ProfileOptions {
-    /// Weight lambda of the jerk surrogate (0 = exactly time-optimal, no smoothing).
-    /// Default 1e-3 (a few tenths of a percent of time on the test paths).
+    /// Weight lambda of the jerk surrogate, relative to the time surrogate (0 = exactly
+    /// time-optimal, no smoothing; the smoothing gives up at most about lambda of the time
+    /// surrogate). Default 1e-2: on the test paths it costs 0.02-0.4 % of time and lowers
+    /// the peak jerk 1.1-6x.
     pub jerk_weight: f64,
     /// Longest interval between samples along a translation, metres; longer intervals are
     /// subdivided along their exact arc. Default 0.05 m.
@@ -87,7 +89,8 @@ pub struct ProfileOptions {
     /// For a car with a steering-rate limit: steering changes between two samples larger
     /// than this are steered at standstill (the car stops there). Default 0.1 rad.
     pub steer_jump_rad: f64,
-    /// Speed floor v_floor of the jerk weights, m/s. Default 0.05 m/s.
+    /// Speed floor v_floor of the jerk weights, m/s (capped at a tenth of a segment's
+    /// reachable speed). Default 0.05 m/s.
     pub speed_floor_mps: f64,
     /// Relative margin by which every limit is shrunk inside the program, so that solver
     /// tolerances never show as violations. Default 1e-7.
@@ -101,7 +104,7 @@ pub struct ProfileOptions {
 impl Default for ProfileOptions {
     fn default() -> Self {
         Self {
-            jerk_weight: 1e-3,
+            jerk_weight: 1e-2,
             max_spacing_m: 0.05,
             max_rotation_step_rad: 0.05,
             min_segment_intervals: 8,
@@ -359,8 +362,12 @@ pub(crate) struct SegmentProblem {
     pub a_hi: Vec<Bound>,
     /// Extra linear rows.
     pub rows: Vec<LinearRow>,
-    /// Scale of the objective (1 / largest cap).
+    /// Scale of the surrogate objective: 1 / (b_ref * segment length).
     pub objective_scale: f64,
+    /// Scale of the time objective: sqrt(b_ref) / segment length.
+    pub time_scale: f64,
+    /// The largest b the segment can reach (forward/backward envelope).
+    pub b_ref: f64,
 }
 
 /// A resampled node of a segment.
@@ -686,21 +693,28 @@ fn build_problem(robot: &Robot, seg: &Segment, o: &ProfileOptions) -> SegmentPro
             }
         }
     }
-    let b_ref = cap.iter().fold(0.0f64, |m, c| {
-        if c.value.is_finite() {
-            m.max(c.value)
-        } else {
-            m
-        }
-    });
-    SegmentProblem {
+    let mut problem = SegmentProblem {
         ds,
         cap,
         a_lo,
         a_hi,
         rows,
-        objective_scale: if b_ref > 0.0 { 1.0 / b_ref } else { 1.0 },
+        objective_scale: 1.0,
+        time_scale: 1.0,
+        b_ref: 1.0,
+    };
+    // Scale the objective by what this segment can reach (not by the caps alone), so that a
+    // 1 mm segment is solved as accurately as a 100 m one.
+    let reachable = forward_backward(&problem)
+        .into_iter()
+        .fold(0.0f64, f64::max);
+    let length: f64 = problem.ds.iter().sum();
+    if reachable > 0.0 && length > 0.0 {
+        problem.b_ref = reachable;
+        problem.objective_scale = 1.0 / (reachable * length);
+        problem.time_scale = reachable.sqrt() / length;
     }
+    problem
 }
 
 fn diff_drive_translation(
@@ -820,29 +834,36 @@ fn forward_backward(p: &SegmentProblem) -> Vec<f64> {
 }
 
 /// Weights of `(a_{i+1} - a_i)^2` in the objective. The jerk surrogate
-/// `sum (v_ref + v_floor) (a_{i+1} - a_i)^2 / ds_mid` (about `integral jerk^2 dt`) is made
-/// dimensionless with the segment's reference speed `V` (largest cap), acceleration `A`
-/// (largest acceleration bound) and length `V^2 / A`, so that one `jerk_weight` means the
-/// same trade-off for a 0.2 m/s robot and a 3 m/s car; the time term is `sum w b / V^2`.
+/// `J = sum omega_i (a_{i+1} - a_i)^2` with `omega_i = (v_ref + v_floor) / ds_mid` (about
+/// `integral jerk^2 dt`, Lipp & Boyd style) is normalised by its value `J_ref` at the
+/// forward/backward reference profile, so that `jerk_weight * J / J_ref` is compared with the
+/// time surrogate `sum w b / (b_ref S)` (at most 1). The smoothing can then give up at most
+/// about `jerk_weight` of that surrogate, for a 1 mm segment as for a 100 m one, for a
+/// 0.2 m/s robot as for a 3 m/s car. `v_floor` is capped at a tenth of the segment's
+/// reachable speed.
 fn jerk_weights(p: &SegmentProblem, reference: &[f64], o: &ProfileOptions) -> Vec<f64> {
     let m = p.ds.len();
     if o.jerk_weight <= 0.0 || m < 2 {
         return Vec::new();
     }
-    let v_ref = (1.0 / p.objective_scale).sqrt();
-    let a_ref = (0..m)
-        .map(|i| p.a_hi[i].value.min(-p.a_lo[i].value))
-        .filter(|a| a.is_finite() && *a > 0.0)
-        .fold(0.0f64, f64::max);
-    if !(v_ref > 0.0 && a_ref > 0.0) {
+    let floor = o.speed_floor_mps.min(0.1 * p.b_ref.sqrt());
+    let a_ref: Vec<f64> = (0..m)
+        .map(|i| (reference[i + 1] - reference[i]) / (2.0 * p.ds[i]))
+        .collect();
+    let omega: Vec<f64> = (0..m - 1)
+        .map(|i| (reference[i + 1].max(0.0).sqrt() + floor) / (0.5 * (p.ds[i] + p.ds[i + 1])))
+        .collect();
+    let j_ref: f64 = omega
+        .iter()
+        .enumerate()
+        .map(|(i, w)| w * (a_ref[i + 1] - a_ref[i]).powi(2))
+        .sum();
+    if !(j_ref.is_finite() && j_ref > 0.0) {
         return Vec::new();
     }
-    let length = v_ref * v_ref / a_ref;
-    (0..m - 1)
-        .map(|i| {
-            let v = (reference[i + 1].max(0.0).sqrt() + o.speed_floor_mps) / v_ref;
-            o.jerk_weight * v * length / (a_ref * a_ref * 0.5 * (p.ds[i] + p.ds[i + 1]))
-        })
+    omega
+        .into_iter()
+        .map(|w| o.jerk_weight * w / j_ref)
         .collect()
 }
 
@@ -1009,13 +1030,8 @@ pub fn profile_path(
     for (k, seg) in segs.iter().enumerate() {
         let p = build_problem(robot, seg, options);
         let reference = forward_backward(&p);
-        let mut jerk = jerk_weights(&p, &reference, options);
+        let jerk = jerk_weights(&p, &reference, options);
         let min_time = options.objective == Objective::MinTime;
-        if min_time {
-            // The time objective is in seconds, the surrogate in metres: divide by V.
-            let v_ref = (1.0 / p.objective_scale).sqrt();
-            jerk.iter_mut().for_each(|w| *w /= v_ref);
-        }
         let fail = |status| ProfileError::SolverFailed {
             status,
             segment: k,
@@ -1235,6 +1251,8 @@ mod tests {
             ],
             rows: vec![],
             objective_scale: 1.0,
+            time_scale: 1.0,
+            b_ref: 1.0,
         };
         let b = forward_backward(&p);
         assert!((b[1] - 0.2).abs() < 1e-12 && (b[4] - 0.8).abs() < 1e-12);

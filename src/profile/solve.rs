@@ -154,7 +154,7 @@ pub(crate) fn solve_segment(
             h.extend([0.0, 2.0, 0.0]);
             r += 3;
             cones.push(SupportedConeT::SecondOrderConeT(3));
-            q[col_d(i)] = 2.0 * seg.ds[i];
+            q[col_d(i)] = 2.0 * seg.ds[i] * seg.time_scale;
         }
     } else {
         // -scale sum w_j b_j.
