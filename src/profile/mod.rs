@@ -21,10 +21,13 @@
 //! The default objective ([`Objective::MaxSpeed`]) is the LP surrogate `max sum w_j b_j`,
 //! which is exactly time-optimal for these constraint sets (they form a lattice: the
 //! pointwise maximum of feasible profiles is feasible); [`Objective::MinTime`] minimises the
-//! exact duration as a second-order-cone program instead (same optimum, about twice the
-//! solve time; the tests check LP = SOCP = TOPP-RA). Both add a convex jerk surrogate `lambda sum omega_i (a_{i+1} - a_i)^2` with
-//! `omega_i = (v_ref + v_floor) / ds_mid` from a forward/backward reference `v_ref`
-//! (a penalty, not a hard jerk limit).
+//! exact duration as a second-order-cone program instead (same optimum, about four times the
+//! solve time; the tests check LP = SOCP = TOPP-RA). Both add a convex jerk surrogate
+//! `lambda sum omega_i (a_{i+1} - a_i)^2 / J_ref` with `omega_i = (v_ref + v_floor) / ds_mid`
+//! from a forward/backward reference `v_ref`, normalised by its value `J_ref` at that
+//! reference (a penalty, not a hard jerk limit; see [`ProfileOptions::jerk_weight`]).
+//! Each segment's program is scaled by the largest `b` it can reach and by its length, so
+//! that a 1 mm segment is solved as accurately as a 100 m one.
 //!
 //! Constraints (all hard; a limit absent from the robot file is not imposed). Between two
 //! samples the curvature is constant (see [`crate::path`]); the limits are stated for the
