@@ -618,3 +618,21 @@ fn regression_tiny_segments_are_solved_accurately() {
         }
     }
 }
+
+#[test]
+fn absurdly_long_paths_are_refused_not_allocated() {
+    let robot = robot("tpcap-car");
+    let path = path_of(&[Pose2::new(0.0, 0.0, 0.0), Pose2::new(1e9, 0.0, 0.0)]);
+    let e = profile_path(&robot, &path, &ProfileOptions::default()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ProfileError::TooManySamples {
+                limit: 1_000_000,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("max_samples"), "{e}");
+}

@@ -102,6 +102,9 @@ pub struct ProfileOptions {
     pub max_iterations: u32,
     /// The objective. Default [`Objective::MaxSpeed`].
     pub objective: Objective,
+    /// Most samples after resampling (a guard against absurd inputs such as a 1e9 m path).
+    /// Default 1,000,000.
+    pub max_samples: usize,
 }
 
 impl Default for ProfileOptions {
@@ -116,6 +119,7 @@ impl Default for ProfileOptions {
             limit_margin: 1e-7,
             max_iterations: 200,
             objective: Objective::MaxSpeed,
+            max_samples: 1_000_000,
         }
     }
 }
@@ -252,6 +256,16 @@ pub enum ProfileError {
         value: String,
         /// The valid range.
         reason: &'static str,
+    },
+    /// Resampling would need more samples than [`ProfileOptions::max_samples`].
+    #[error(
+        "the path needs {count} samples at max_spacing_m / max_rotation_step_rad, more than max_samples = {limit}"
+    )]
+    TooManySamples {
+        /// Samples needed.
+        count: f64,
+        /// The limit.
+        limit: usize,
     },
     /// A car path contains a rotation in place.
     #[error("path sample {index} (s = {s_m} m) rotates in place, which a car cannot drive")]
@@ -441,10 +455,20 @@ fn check_options(o: &ProfileOptions) -> Result<(), ProfileError> {
     Ok(())
 }
 
-/// Checks the robot, and the path against what the platform can drive at all.
-fn check_path(robot: &Robot, path: &Path) -> Result<(), ProfileError> {
+/// Checks the robot, the size of the resampled path, and the path against what the platform
+/// can drive at all.
+fn check_path(robot: &Robot, path: &Path, o: &ProfileOptions) -> Result<(), ProfileError> {
     robot.validate()?;
     Path::from_samples(path.samples.clone())?;
+    let needed: f64 = path.length_m() / o.max_spacing_m
+        + path.rotation_rad() / o.max_rotation_step_rad
+        + path.samples.len() as f64;
+    if !(needed <= o.max_samples as f64) {
+        return Err(ProfileError::TooManySamples {
+            count: needed.ceil(),
+            limit: o.max_samples,
+        });
+    }
     let n = path.samples.len();
     for (index, s) in path.samples[..n - 1].iter().enumerate() {
         let s_m = s.s_m;
@@ -898,7 +922,7 @@ pub fn minimum_time_bound_s(
     options: &ProfileOptions,
 ) -> Result<f64, ProfileError> {
     check_options(options)?;
-    check_path(robot, path)?;
+    check_path(robot, path, options)?;
     let segs = segments(robot, path, options);
     let mut total = 0.0;
     for (k, seg) in segs.iter().enumerate() {
@@ -989,7 +1013,7 @@ pub fn profile_path(
     options: &ProfileOptions,
 ) -> Result<Trajectory, ProfileError> {
     check_options(options)?;
-    check_path(robot, path)?;
+    check_path(robot, path, options)?;
     let segs = segments(robot, path, options);
     if segs.is_empty() {
         // Only rotations by a zero angle: the robot stays where it is.
