@@ -463,7 +463,7 @@ fn check_path(robot: &Robot, path: &Path, o: &ProfileOptions) -> Result<(), Prof
     let needed: f64 = path.length_m() / o.max_spacing_m
         + path.rotation_rad() / o.max_rotation_step_rad
         + path.samples.len() as f64;
-    if !(needed <= o.max_samples as f64) {
+    if needed.is_nan() || needed > o.max_samples as f64 {
         return Err(ProfileError::TooManySamples {
             count: needed.ceil(),
             limit: o.max_samples,
