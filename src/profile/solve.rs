@@ -188,6 +188,11 @@ pub(crate) fn solve_segment(
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(max_iter)
+        // Refining each KKT solve to 1e-10 instead of the default 1e-13 / 1e-12 saves about a
+        // quarter of the time (profiled: refinement solves dominate) with no visible change
+        // in the profile (the TOPP-RA agreement stays below 2e-7).
+        .iterative_refinement_reltol(1e-10)
+        .iterative_refinement_abstol(1e-10)
         .build()
         .map_err(|e| format!("invalid solver settings: {e:?}"))?;
     let mut solver = DefaultSolver::new(&p, &q, &a, &h, &cones, settings)
