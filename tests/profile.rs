@@ -400,6 +400,12 @@ fn undrivable_paths_are_errors_naming_the_place() {
         }
         other => panic!("{other:?}"),
     }
+    assert_eq!(
+        profile_path(&car, &spin, &ProfileOptions::default())
+            .unwrap_err()
+            .label(),
+        "planning_error"
+    );
     let tight = path_of(&poses(
         Pose2::new(0.0, 0.0, 0.0),
         &[Piece::Arc(2.0, 0.5)],
@@ -411,6 +417,10 @@ fn undrivable_paths_are_errors_naming_the_place() {
         "{e}"
     );
     assert!(e.to_string().contains("0.5"), "{e}");
+    assert_eq!(
+        (e.kind(), e.label()),
+        ("curvature_exceeded", "planning_error")
+    );
     let mut forward_only = car.clone();
     if let Platform::Car(c) = &mut forward_only.platform {
         c.reverse = false;
@@ -535,6 +545,7 @@ fn solver_failure_names_status_segment_and_binding_limit() {
             },
         ) => {
             assert_eq!(status, "max_iterations");
+            assert_eq!((e.kind(), e.label()), ("solver_failed", "control_error"));
             assert_eq!(segment, 0);
             let text = e.to_string();
             // The first segment (5 m straight, then arcs) is capped by the wheel speed limit

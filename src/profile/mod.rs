@@ -339,6 +339,59 @@ pub enum ProfileError {
     },
 }
 
+impl Limit {
+    /// The violation kind of DESIGN §7 that breaking this limit is reported as.
+    pub fn violation_kind(self) -> &'static str {
+        match self {
+            Limit::WheelSpeed => "wheel_speed_exceeded",
+            Limit::Speed | Limit::ReverseSpeed | Limit::YawRate => "speed_exceeded",
+            Limit::WheelAccel | Limit::Accel | Limit::Decel => "accel_exceeded",
+            Limit::LateralAccel => "lateral_accel_exceeded",
+            Limit::SteerRate => "steer_rate_exceeded",
+        }
+    }
+}
+
+impl ProfileError {
+    /// The failure label of DESIGN §7: `planning_error` when the path itself cannot be
+    /// driven by the platform (rotation in place for a car, reverse when forbidden,
+    /// curvature beyond the steering), `control_error` when no trajectory within the limits
+    /// was produced (solver failure, a limit broken after solving), and `invalid_input` for
+    /// a malformed path, robot or option (the plan record's `status` of that name).
+    pub fn label(&self) -> &'static str {
+        match self {
+            ProfileError::InvalidPath(_)
+            | ProfileError::InvalidRobot(_)
+            | ProfileError::InvalidOption { .. }
+            | ProfileError::TooManySamples { .. } => "invalid_input",
+            ProfileError::RotationInPlaceForbidden { .. }
+            | ProfileError::ReverseForbidden { .. }
+            | ProfileError::CurvatureExceeded { .. } => "planning_error",
+            ProfileError::SolverFailed { .. } | ProfileError::LimitViolated { .. } => {
+                "control_error"
+            }
+        }
+    }
+
+    /// A machine-readable kind: the DESIGN §7 violation kind where one fits
+    /// (`rotation_in_place_forbidden`, `reverse_forbidden`, `curvature_exceeded`,
+    /// `wheel_speed_exceeded`, ...), otherwise `invalid_path`, `invalid_robot`,
+    /// `invalid_option`, `too_many_samples` or `solver_failed`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ProfileError::InvalidPath(_) => "invalid_path",
+            ProfileError::InvalidRobot(_) => "invalid_robot",
+            ProfileError::InvalidOption { .. } => "invalid_option",
+            ProfileError::TooManySamples { .. } => "too_many_samples",
+            ProfileError::RotationInPlaceForbidden { .. } => "rotation_in_place_forbidden",
+            ProfileError::ReverseForbidden { .. } => "reverse_forbidden",
+            ProfileError::CurvatureExceeded { .. } => "curvature_exceeded",
+            ProfileError::SolverFailed { .. } => "solver_failed",
+            ProfileError::LimitViolated { limit, .. } => limit.violation_kind(),
+        }
+    }
+}
+
 /// A bound with the limit it comes from.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Bound {
