@@ -400,6 +400,12 @@ fn undrivable_paths_are_errors_naming_the_place() {
         }
         other => panic!("{other:?}"),
     }
+    assert_eq!(
+        profile_path(&car, &spin, &ProfileOptions::default())
+            .unwrap_err()
+            .label(),
+        "planning_error"
+    );
     let tight = path_of(&poses(
         Pose2::new(0.0, 0.0, 0.0),
         &[Piece::Arc(2.0, 0.5)],
@@ -411,6 +417,10 @@ fn undrivable_paths_are_errors_naming_the_place() {
         "{e}"
     );
     assert!(e.to_string().contains("0.5"), "{e}");
+    assert_eq!(
+        (e.kind(), e.label()),
+        ("curvature_exceeded", "planning_error")
+    );
     let mut forward_only = car.clone();
     if let Platform::Car(c) = &mut forward_only.platform {
         c.reverse = false;
@@ -479,4 +489,161 @@ fn trajectory_json_has_unit_keys_and_platform_commands() {
             && v["samples"][10]["steer_rate_radps"].is_number()
     );
     assert!(v["samples"][10].get("wheel_left_radps").is_none());
+}
+
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+        /// Arbitrary pose sequences never make the profiler panic; every profile it returns
+        /// respects every limit.
+        #[test]
+        fn arbitrary_poses_never_panic(
+            raw in proptest::collection::vec((-3.0f64..3.0, -3.0f64..3.0, -4.0f64..4.0, 0u8..4), 2..12),
+            car in any::<bool>(),
+        ) {
+            let robot = robot(if car { "tpcap-car" } else { "warehouse-amr" });
+            let mut poses = Vec::new();
+            for (x, y, th, repeat) in raw {
+                // Sometimes repeat a position (rotation) or a whole pose (duplicate).
+                poses.push(Pose2::new(x, y, th));
+                if repeat == 0 {
+                    poses.push(Pose2::new(x, y, th + 0.5));
+                } else if repeat == 1 {
+                    poses.push(Pose2::new(x, y, th));
+                }
+            }
+            if let Ok(path) = Path::from_poses(&poses) {
+                match profile_path(&robot, &path, &ProfileOptions::default()) {
+                    Ok(t) => {
+                        prop_assert!(t.duration_s.is_finite());
+                        prop_assert!(broken_limits(&robot, &t).is_empty());
+                    }
+                    Err(e) => prop_assert!(!e.to_string().is_empty()),
+                }
+            }
+        }
+    }
+}
+
+/// A solver that stops early is an error that names the status, the segment and the limit
+/// that binds there; no profile is returned.
+#[test]
+fn solver_failure_names_status_segment_and_binding_limit() {
+    let robot = robot("turtlebot3-burger");
+    let path = test_path(&robot);
+    let o = ProfileOptions {
+        max_iterations: 2,
+        ..Default::default()
+    };
+    match profile_path(&robot, &path, &o) {
+        Err(
+            e @ ProfileError::SolverFailed {
+                status, segment, ..
+            },
+        ) => {
+            assert_eq!(status, "max_iterations");
+            assert_eq!((e.kind(), e.label()), ("solver_failed", "control_error"));
+            assert_eq!(segment, 0);
+            let text = e.to_string();
+            // The first segment (5 m straight, then arcs) is capped by the wheel speed limit
+            // on the arcs, from their start at 5 m (the body limit caps the straights).
+            assert!(
+                text.contains("path samples 0..") && text.contains("s = 0.."),
+                "{text}"
+            );
+            assert!(text.contains("max_wheel_speed_radps at"), "{text}");
+            assert!(text.contains("(s = 5 m)"), "{text}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// The LP surrogate is exactly time-optimal (lattice argument): the exact minimum-time SOCP
+/// on the same constraints and grid gives the same duration, also where coupled
+/// wheel-acceleration rows are active (warehouse-amr) and the forward/backward bound is loose.
+#[test]
+fn surrogate_equals_exact_minimum_time_socp() {
+    use kinoplan::profile::Objective;
+    for name in ROBOTS {
+        let robot = robot(name);
+        let path = test_path(&robot);
+        let lp = ProfileOptions {
+            jerk_weight: 0.0,
+            ..Default::default()
+        };
+        let socp = ProfileOptions {
+            objective: Objective::MinTime,
+            ..lp
+        };
+        let t_lp = solve(&robot, &path, &lp);
+        let t_socp = solve(&robot, &path, &socp);
+        assert_eq!(t_lp.solver.program, "lp");
+        assert_eq!(t_socp.solver.program, "socp");
+        let (a, b) = (t_lp.duration_s, t_socp.duration_s);
+        assert!((a - b).abs() <= 1e-6 * b, "{name}: LP {a} s vs SOCP {b} s");
+        assert!(broken_limits(&robot, &t_socp).is_empty(), "{name}");
+        // With the jerk penalty the SOCP stays within 1 % of its own optimum too.
+        let smooth = solve(
+            &robot,
+            &path,
+            &ProfileOptions {
+                objective: Objective::MinTime,
+                ..Default::default()
+            },
+        );
+        assert!(
+            smooth.duration_s <= b * 1.01 && smooth.duration_s >= b * (1.0 - 1e-6),
+            "{name}"
+        );
+        assert!(broken_limits(&robot, &smooth).is_empty(), "{name}");
+    }
+}
+
+/// Regression: a 1 mm reverse segment between two 1 m stretches stopped the solver
+/// (`insufficient_progress`) and tiny segments were over-smoothed (seconds for 10 µm) while
+/// the objective was scaled by the caps instead of what the segment can reach.
+#[test]
+fn regression_tiny_segments_are_solved_accurately() {
+    for name in ["tpcap-car", "warehouse-amr"] {
+        let robot = robot(name);
+        for tiny in [1e-3, 1e-5, 1e-8] {
+            let pieces = [
+                Piece::Arc(1.0, 0.0),
+                Piece::Arc(-tiny, 0.0),
+                Piece::Arc(1.0, 0.0),
+            ];
+            let path = path_of(&poses(Pose2::new(0.0, 0.0, 0.0), &pieces, 0.1));
+            let o = ProfileOptions::default();
+            let bound = minimum_time_bound_s(&robot, &path, &o).unwrap();
+            let t = solve(&robot, &path, &o);
+            assert!(t.duration_s >= bound * (1.0 - 1e-6), "{name} {tiny}");
+            assert!(
+                t.duration_s <= bound * 1.01,
+                "{name} {tiny}: {} vs {bound}",
+                t.duration_s
+            );
+            assert!(broken_limits(&robot, &t).is_empty(), "{name} {tiny}");
+        }
+    }
+}
+
+#[test]
+fn absurdly_long_paths_are_refused_not_allocated() {
+    let robot = robot("tpcap-car");
+    let path = path_of(&[Pose2::new(0.0, 0.0, 0.0), Pose2::new(1e9, 0.0, 0.0)]);
+    let e = profile_path(&robot, &path, &ProfileOptions::default()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ProfileError::TooManySamples {
+                limit: 1_000_000,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("max_samples"), "{e}");
 }

@@ -18,11 +18,16 @@
 //! (Int. J. Control 2014): `b_{i+1} - b_i = 2 ds_i a_i` exactly, so speed varies linearly in
 //! time inside each interval and `dt_i = 2 ds_i / (sqrt b_i + sqrt b_{i+1})`.
 //!
-//! The objective is the LP surrogate `max sum w_j b_j`, which is exactly time-optimal for
-//! these constraint sets (they form a lattice: the pointwise maximum of feasible profiles is
-//! feasible), plus a convex jerk surrogate `lambda sum omega_i (a_{i+1} - a_i)^2` with
-//! `omega_i = (v_ref + v_floor) / ds_mid` from a forward/backward reference `v_ref`
-//! (a penalty, not a hard jerk limit).
+//! The default objective ([`Objective::MaxSpeed`]) is the LP surrogate `max sum w_j b_j`,
+//! which is exactly time-optimal for these constraint sets (they form a lattice: the
+//! pointwise maximum of feasible profiles is feasible); [`Objective::MinTime`] minimises the
+//! exact duration as a second-order-cone program instead (same optimum, about four times the
+//! solve time; the tests check LP = SOCP = TOPP-RA). Both add a convex jerk surrogate
+//! `lambda sum omega_i (a_{i+1} - a_i)^2 / J_ref` with `omega_i = (v_ref + v_floor) / ds_mid`
+//! from a forward/backward reference `v_ref`, normalised by its value `J_ref` at that
+//! reference (a penalty, not a hard jerk limit; see [`ProfileOptions::jerk_weight`]).
+//! Each segment's program is scaled by the largest `b` it can reach and by its length, so
+//! that a 1 mm segment is solved as accurately as a 100 m one.
 //!
 //! Constraints (all hard; a limit absent from the robot file is not imposed). Between two
 //! samples the curvature is constant (see [`crate::path`]); the limits are stated for the
@@ -53,13 +58,27 @@ use serde::Serialize;
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 use crate::path::{Motion, Path, PathError};
 use crate::robot::kinematics::{Command, TimedCommand, integrate_exact};
-use crate::robot::{Car, DiffDrive, Platform, Robot};
+use crate::robot::{Car, DiffDrive, Platform, Robot, RobotError};
+
+/// The objective of the speed program.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// Maximise `sum w_j b_j` (an LP, or a QP with the jerk penalty): exactly time-optimal
+    /// for these constraint sets, and the faster program. The default.
+    #[default]
+    MaxSpeed,
+    /// Minimise the exact duration (an SOCP with two 3-D cones per sample and interval).
+    MinTime,
+}
 
 /// Options of [`profile_path`]. Every field has a documented default.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ProfileOptions {
-    /// Weight lambda of the jerk surrogate (0 = exactly time-optimal, no smoothing).
-    /// Default 1e-3 (a few tenths of a percent of time on the test paths).
+    /// Weight lambda of the jerk surrogate, relative to the time surrogate (0 = exactly
+    /// time-optimal, no smoothing; the smoothing gives up at most about lambda of the time
+    /// surrogate). Default 1e-2: on the test paths it costs 0.02-0.4 % of time and lowers
+    /// the peak jerk 1.1-6x.
     pub jerk_weight: f64,
     /// Longest interval between samples along a translation, metres; longer intervals are
     /// subdivided along their exact arc. Default 0.05 m.
@@ -73,19 +92,25 @@ pub struct ProfileOptions {
     /// For a car with a steering-rate limit: steering changes between two samples larger
     /// than this are steered at standstill (the car stops there). Default 0.1 rad.
     pub steer_jump_rad: f64,
-    /// Speed floor v_floor of the jerk weights, m/s. Default 0.05 m/s.
+    /// Speed floor v_floor of the jerk weights, m/s (capped at a tenth of a segment's
+    /// reachable speed). Default 0.05 m/s.
     pub speed_floor_mps: f64,
     /// Relative margin by which every limit is shrunk inside the program, so that solver
     /// tolerances never show as violations. Default 1e-7.
     pub limit_margin: f64,
     /// Iteration limit of the interior-point solver per segment. Default 200.
     pub max_iterations: u32,
+    /// The objective. Default [`Objective::MaxSpeed`].
+    pub objective: Objective,
+    /// Most samples after resampling (a guard against absurd inputs such as a 1e9 m path).
+    /// Default 1,000,000.
+    pub max_samples: usize,
 }
 
 impl Default for ProfileOptions {
     fn default() -> Self {
         Self {
-            jerk_weight: 1e-3,
+            jerk_weight: 1e-2,
             max_spacing_m: 0.05,
             max_rotation_step_rad: 0.05,
             min_segment_intervals: 8,
@@ -93,6 +118,8 @@ impl Default for ProfileOptions {
             speed_floor_mps: 0.05,
             limit_margin: 1e-7,
             max_iterations: 200,
+            objective: Objective::MaxSpeed,
+            max_samples: 1_000_000,
         }
     }
 }
@@ -180,6 +207,9 @@ pub struct TrajectorySample {
 pub struct SolverReport {
     /// The solver.
     pub solver: &'static str,
+    /// The program solved: `"lp"` (time surrogate), `"qp"` (surrogate + jerk penalty) or
+    /// `"socp"` (exact time, with or without the jerk penalty).
+    pub program: &'static str,
     /// The worst status over the segments: `"solved"` or `"almost_solved"`.
     pub status: &'static str,
     /// Interior-point iterations, summed over segments.
@@ -214,6 +244,9 @@ pub enum ProfileError {
     /// The path is malformed.
     #[error("invalid path: {0}")]
     InvalidPath(#[from] PathError),
+    /// The robot's parameters are invalid.
+    #[error("invalid robot: {0}")]
+    InvalidRobot(#[from] RobotError),
     /// An option is out of range.
     #[error("invalid profile option {field} = {value}: {reason}")]
     InvalidOption {
@@ -223,6 +256,16 @@ pub enum ProfileError {
         value: String,
         /// The valid range.
         reason: &'static str,
+    },
+    /// Resampling would need more samples than [`ProfileOptions::max_samples`].
+    #[error(
+        "the path needs {count} samples at max_spacing_m / max_rotation_step_rad, more than max_samples = {limit}"
+    )]
+    TooManySamples {
+        /// Samples needed.
+        count: f64,
+        /// The limit.
+        limit: usize,
     },
     /// A car path contains a rotation in place.
     #[error("path sample {index} (s = {s_m} m) rotates in place, which a car cannot drive")]
@@ -296,6 +339,59 @@ pub enum ProfileError {
     },
 }
 
+impl Limit {
+    /// The violation kind of DESIGN §7 that breaking this limit is reported as.
+    pub fn violation_kind(self) -> &'static str {
+        match self {
+            Limit::WheelSpeed => "wheel_speed_exceeded",
+            Limit::Speed | Limit::ReverseSpeed | Limit::YawRate => "speed_exceeded",
+            Limit::WheelAccel | Limit::Accel | Limit::Decel => "accel_exceeded",
+            Limit::LateralAccel => "lateral_accel_exceeded",
+            Limit::SteerRate => "steer_rate_exceeded",
+        }
+    }
+}
+
+impl ProfileError {
+    /// The failure label of DESIGN §7: `planning_error` when the path itself cannot be
+    /// driven by the platform (rotation in place for a car, reverse when forbidden,
+    /// curvature beyond the steering), `control_error` when no trajectory within the limits
+    /// was produced (solver failure, a limit broken after solving), and `invalid_input` for
+    /// a malformed path, robot or option (the plan record's `status` of that name).
+    pub fn label(&self) -> &'static str {
+        match self {
+            ProfileError::InvalidPath(_)
+            | ProfileError::InvalidRobot(_)
+            | ProfileError::InvalidOption { .. }
+            | ProfileError::TooManySamples { .. } => "invalid_input",
+            ProfileError::RotationInPlaceForbidden { .. }
+            | ProfileError::ReverseForbidden { .. }
+            | ProfileError::CurvatureExceeded { .. } => "planning_error",
+            ProfileError::SolverFailed { .. } | ProfileError::LimitViolated { .. } => {
+                "control_error"
+            }
+        }
+    }
+
+    /// A machine-readable kind: the DESIGN §7 violation kind where one fits
+    /// (`rotation_in_place_forbidden`, `reverse_forbidden`, `curvature_exceeded`,
+    /// `wheel_speed_exceeded`, ...), otherwise `invalid_path`, `invalid_robot`,
+    /// `invalid_option`, `too_many_samples` or `solver_failed`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ProfileError::InvalidPath(_) => "invalid_path",
+            ProfileError::InvalidRobot(_) => "invalid_robot",
+            ProfileError::InvalidOption { .. } => "invalid_option",
+            ProfileError::TooManySamples { .. } => "too_many_samples",
+            ProfileError::RotationInPlaceForbidden { .. } => "rotation_in_place_forbidden",
+            ProfileError::ReverseForbidden { .. } => "reverse_forbidden",
+            ProfileError::CurvatureExceeded { .. } => "curvature_exceeded",
+            ProfileError::SolverFailed { .. } => "solver_failed",
+            ProfileError::LimitViolated { limit, .. } => limit.violation_kind(),
+        }
+    }
+}
+
 /// A bound with the limit it comes from.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Bound {
@@ -336,8 +432,12 @@ pub(crate) struct SegmentProblem {
     pub a_hi: Vec<Bound>,
     /// Extra linear rows.
     pub rows: Vec<LinearRow>,
-    /// Scale of the objective (1 / largest cap).
+    /// Scale of the surrogate objective: 1 / (b_ref * segment length).
     pub objective_scale: f64,
+    /// Scale of the time objective: sqrt(b_ref) / segment length.
+    pub time_scale: f64,
+    /// The largest b the segment can reach (forward/backward envelope).
+    pub b_ref: f64,
 }
 
 /// A resampled node of a segment.
@@ -408,9 +508,20 @@ fn check_options(o: &ProfileOptions) -> Result<(), ProfileError> {
     Ok(())
 }
 
-/// Checks the path against what the platform can drive at all.
-fn check_path(robot: &Robot, path: &Path) -> Result<(), ProfileError> {
+/// Checks the robot, the size of the resampled path, and the path against what the platform
+/// can drive at all.
+fn check_path(robot: &Robot, path: &Path, o: &ProfileOptions) -> Result<(), ProfileError> {
+    robot.validate()?;
     Path::from_samples(path.samples.clone())?;
+    let needed: f64 = path.length_m() / o.max_spacing_m
+        + path.rotation_rad() / o.max_rotation_step_rad
+        + path.samples.len() as f64;
+    if needed.is_nan() || needed > o.max_samples as f64 {
+        return Err(ProfileError::TooManySamples {
+            count: needed.ceil(),
+            limit: o.max_samples,
+        });
+    }
     let n = path.samples.len();
     for (index, s) in path.samples[..n - 1].iter().enumerate() {
         let s_m = s.s_m;
@@ -479,8 +590,6 @@ fn segments(robot: &Robot, path: &Path, o: &ProfileOptions) -> Vec<Segment> {
             g.push(i);
         }
     }
-    let half_track = robot.as_diff_drive().map_or(0.0, |d| 0.5 * d.track_width_m);
-    let _ = half_track;
     groups
         .into_iter()
         .map(|g| {
@@ -500,7 +609,7 @@ fn segments(robot: &Robot, path: &Path, o: &ProfileOptions) -> Vec<Segment> {
             };
             let mut pieces: Vec<usize> = lens
                 .iter()
-                .map(|&l| ((l / step).ceil() as usize).max(1))
+                .map(|&l| ((l / step - 1e-9).ceil() as usize).max(1))
                 .collect();
             let total: usize = pieces.iter().sum();
             if total < o.min_segment_intervals {
@@ -664,21 +773,28 @@ fn build_problem(robot: &Robot, seg: &Segment, o: &ProfileOptions) -> SegmentPro
             }
         }
     }
-    let b_ref = cap.iter().fold(0.0f64, |m, c| {
-        if c.value.is_finite() {
-            m.max(c.value)
-        } else {
-            m
-        }
-    });
-    SegmentProblem {
+    let mut problem = SegmentProblem {
         ds,
         cap,
         a_lo,
         a_hi,
         rows,
-        objective_scale: if b_ref > 0.0 { 1.0 / b_ref } else { 1.0 },
+        objective_scale: 1.0,
+        time_scale: 1.0,
+        b_ref: 1.0,
+    };
+    // Scale the objective by what this segment can reach (not by the caps alone), so that a
+    // 1 mm segment is solved as accurately as a 100 m one.
+    let reachable = forward_backward(&problem)
+        .into_iter()
+        .fold(0.0f64, f64::max);
+    let length: f64 = problem.ds.iter().sum();
+    if reachable > 0.0 && length > 0.0 {
+        problem.b_ref = reachable;
+        problem.objective_scale = 1.0 / (reachable * length);
+        problem.time_scale = reachable.sqrt() / length;
     }
+    problem
 }
 
 fn diff_drive_translation(
@@ -740,12 +856,17 @@ fn diff_drive_translation(
         } else {
             nodes[i + 1].kappa
         };
+        // A coupled term that is tiny even at the largest speed (curvature noise of a
+        // reconstructed arc) is folded into the bound on a instead: |c a| <= A - |dc| g_max / ds.
+        let ds = nodes[i + 1].s_m - nodes[i].s_m;
+        let g_max = cap[i].value.max(cap[i + 1].value);
         let mut a_bound = f64::INFINITY;
         for w in [1.0, -1.0] {
             let c = sigma * (1.0 + w * k * half);
             let dc = sigma * w * (k_next - k) * half;
-            if dc == 0.0 {
-                a_bound = a_bound.min(rim_acc / c.abs());
+            let coupled = dc.abs() * g_max / ds;
+            if coupled <= 1e-3 * rim_acc {
+                a_bound = a_bound.min((rim_acc - coupled) / c.abs());
                 continue;
             }
             for (g0, g1) in [(0.0, 0.5), (0.25, 0.75)] {
@@ -793,29 +914,36 @@ fn forward_backward(p: &SegmentProblem) -> Vec<f64> {
 }
 
 /// Weights of `(a_{i+1} - a_i)^2` in the objective. The jerk surrogate
-/// `sum (v_ref + v_floor) (a_{i+1} - a_i)^2 / ds_mid` (about `integral jerk^2 dt`) is made
-/// dimensionless with the segment's reference speed `V` (largest cap), acceleration `A`
-/// (largest acceleration bound) and length `V^2 / A`, so that one `jerk_weight` means the
-/// same trade-off for a 0.2 m/s robot and a 3 m/s car; the time term is `sum w b / V^2`.
+/// `J = sum omega_i (a_{i+1} - a_i)^2` with `omega_i = (v_ref + v_floor) / ds_mid` (about
+/// `integral jerk^2 dt`, Lipp & Boyd style) is normalised by its value `J_ref` at the
+/// forward/backward reference profile, so that `jerk_weight * J / J_ref` is compared with the
+/// time surrogate `sum w b / (b_ref S)` (at most 1). The smoothing can then give up at most
+/// about `jerk_weight` of that surrogate, for a 1 mm segment as for a 100 m one, for a
+/// 0.2 m/s robot as for a 3 m/s car. `v_floor` is capped at a tenth of the segment's
+/// reachable speed.
 fn jerk_weights(p: &SegmentProblem, reference: &[f64], o: &ProfileOptions) -> Vec<f64> {
     let m = p.ds.len();
     if o.jerk_weight <= 0.0 || m < 2 {
         return Vec::new();
     }
-    let v_ref = (1.0 / p.objective_scale).sqrt();
-    let a_ref = (0..m)
-        .map(|i| p.a_hi[i].value.min(-p.a_lo[i].value))
-        .filter(|a| a.is_finite() && *a > 0.0)
-        .fold(0.0f64, f64::max);
-    if !(v_ref > 0.0 && a_ref > 0.0) {
+    let floor = o.speed_floor_mps.min(0.1 * p.b_ref.sqrt());
+    let a_ref: Vec<f64> = (0..m)
+        .map(|i| (reference[i + 1] - reference[i]) / (2.0 * p.ds[i]))
+        .collect();
+    let omega: Vec<f64> = (0..m - 1)
+        .map(|i| (reference[i + 1].max(0.0).sqrt() + floor) / (0.5 * (p.ds[i] + p.ds[i + 1])))
+        .collect();
+    let j_ref: f64 = omega
+        .iter()
+        .enumerate()
+        .map(|(i, w)| w * (a_ref[i + 1] - a_ref[i]).powi(2))
+        .sum();
+    if !(j_ref.is_finite() && j_ref > 0.0) {
         return Vec::new();
     }
-    let length = v_ref * v_ref / a_ref;
-    (0..m - 1)
-        .map(|i| {
-            let v = (reference[i + 1].max(0.0).sqrt() + o.speed_floor_mps) / v_ref;
-            o.jerk_weight * v * length / (a_ref * a_ref * 0.5 * (p.ds[i] + p.ds[i + 1]))
-        })
+    omega
+        .into_iter()
+        .map(|w| o.jerk_weight * w / j_ref)
         .collect()
 }
 
@@ -847,7 +975,7 @@ pub fn minimum_time_bound_s(
     options: &ProfileOptions,
 ) -> Result<f64, ProfileError> {
     check_options(options)?;
-    check_path(robot, path)?;
+    check_path(robot, path, options)?;
     let segs = segments(robot, path, options);
     let mut total = 0.0;
     for (k, seg) in segs.iter().enumerate() {
@@ -886,13 +1014,13 @@ fn verify(p: &SegmentProblem, seg: &Segment, b: &[f64]) -> Result<(), ProfileErr
     let a: Vec<f64> = (0..p.ds.len())
         .map(|i| (b[i + 1] - b[i]) / (2.0 * p.ds[i]))
         .collect();
-    for i in 0..p.ds.len() {
-        let scale = p.a_hi[i].value.abs().min(p.a_lo[i].value.abs()).max(1e-12);
-        if a[i] > p.a_hi[i].value + TOL * scale {
-            return Err(violated(p.a_hi[i].limit, i, a[i], p.a_hi[i].value));
+    for (i, (&ai, (lo, hi))) in a.iter().zip(p.a_lo.iter().zip(&p.a_hi)).enumerate() {
+        let scale = hi.value.abs().min(lo.value.abs()).max(1e-12);
+        if ai > hi.value + TOL * scale {
+            return Err(violated(hi.limit, i, ai, hi.value));
         }
-        if a[i] < p.a_lo[i].value - TOL * scale {
-            return Err(violated(p.a_lo[i].limit, i, a[i], p.a_lo[i].value));
+        if ai < lo.value - TOL * scale {
+            return Err(violated(lo.limit, i, ai, lo.value));
         }
     }
     for r in &p.rows {
@@ -905,26 +1033,27 @@ fn verify(p: &SegmentProblem, seg: &Segment, b: &[f64]) -> Result<(), ProfileErr
     Ok(())
 }
 
-/// The limit that binds the reference profile most often in a segment, with its place.
+/// The limit that binds the reference profile at the most samples of a segment, with the
+/// first place where it binds.
 fn binding_description(p: &SegmentProblem, seg: &Segment) -> String {
     let b = forward_backward(p);
-    let mut best: Option<(usize, f64)> = None;
-    for j in 1..b.len() - 1 {
-        if p.cap[j].value.is_finite() {
-            let speed = b[j].max(0.0).sqrt();
-            if best.is_none_or(|(_, v)| speed < v) {
-                best = Some((j, speed));
+    let mut counts: Vec<(Limit, usize, usize)> = Vec::new();
+    for (j, (bj, cap)) in b.iter().zip(&p.cap).enumerate() {
+        if cap.value.is_finite() && *bj > 0.0 && *bj >= cap.value * (1.0 - 1e-9) {
+            match counts.iter_mut().find(|(l, _, _)| *l == cap.limit) {
+                Some(entry) => entry.1 += 1,
+                None => counts.push((cap.limit, 1, j)),
             }
         }
     }
-    match best {
-        Some((j, v)) => format!(
-            "{} caps the speed parameter at {v} at path sample {} (s = {} m)",
-            p.cap[j].limit.key(),
+    match counts.iter().max_by_key(|(_, n, _)| *n) {
+        Some(&(limit, n, j)) => format!(
+            "{} at {n} samples, first at path sample {} (s = {} m)",
+            limit.key(),
             seg.nodes[j].source,
             seg.nodes[j].s_m
         ),
-        None => "none (no finite cap)".to_string(),
+        None => "the acceleration limits (no speed cap is reached)".to_string(),
     }
 }
 
@@ -937,10 +1066,38 @@ pub fn profile_path(
     options: &ProfileOptions,
 ) -> Result<Trajectory, ProfileError> {
     check_options(options)?;
-    check_path(robot, path)?;
+    check_path(robot, path, options)?;
     let segs = segments(robot, path, options);
+    if segs.is_empty() {
+        // Only rotations by a zero angle: the robot stays where it is.
+        let first = path.samples[0];
+        let node = Node {
+            pose: first.pose,
+            s_m: first.s_m,
+            source: 0,
+            kappa: first.kappa_per_m.unwrap_or(0.0),
+            turn: 0.0,
+        };
+        let sample = make_sample(robot, 0.0, &node, first.motion, first.kappa_per_m, 0.0, 0.0);
+        return Ok(Trajectory {
+            model: robot.platform.model_name(),
+            samples: vec![sample],
+            duration_s: 0.0,
+            solver: SolverReport {
+                solver: "clarabel",
+                program: program_name(options),
+                status: "solved",
+                iterations: 0,
+                objective: 0.0,
+                segments: 0,
+                variables: 0,
+                constraints: 0,
+            },
+        });
+    }
     let mut report = SolverReport {
         solver: "clarabel",
+        program: program_name(options),
         status: "solved",
         iterations: 0,
         objective: 0.0,
@@ -953,8 +1110,8 @@ pub fn profile_path(
     for (k, seg) in segs.iter().enumerate() {
         let p = build_problem(robot, seg, options);
         let reference = forward_backward(&p);
-        let m = p.ds.len();
         let jerk = jerk_weights(&p, &reference, options);
+        let min_time = options.objective == Objective::MinTime;
         let fail = |status| ProfileError::SolverFailed {
             status,
             segment: k,
@@ -964,7 +1121,7 @@ pub fn profile_path(
             s_to_m: seg.nodes[seg.nodes.len() - 1].s_m,
             binding: binding_description(&p, seg),
         };
-        let out = solve::solve_segment(&p, &jerk, options.max_iterations)
+        let out = solve::solve_segment(&p, &jerk, options.max_iterations, min_time)
             .map_err(|_| fail("setup_failed"))?;
         if !out.ok {
             return Err(fail(out.status));
@@ -984,10 +1141,8 @@ pub fn profile_path(
             .map(|(&b, c)| b.clamp(0.0, c.value))
             .collect();
         verify(&p, seg, &b)?;
-        for j in 1..b.len() - 1 {
-            if b[j] <= 0.0 {
-                return Err(fail("zero_speed"));
-            }
+        if b[1..b.len() - 1].iter().any(|&bj| bj <= 0.0) {
+            return Err(fail("zero_speed"));
         }
         // Emit samples.
         let n = seg.nodes.len();
@@ -1042,6 +1197,14 @@ pub fn profile_path(
         samples,
         solver: report,
     })
+}
+
+fn program_name(o: &ProfileOptions) -> &'static str {
+    match (o.objective, o.jerk_weight > 0.0) {
+        (Objective::MinTime, _) => "socp",
+        (Objective::MaxSpeed, false) => "lp",
+        (Objective::MaxSpeed, true) => "qp",
+    }
 }
 
 fn make_sample(
@@ -1168,6 +1331,8 @@ mod tests {
             ],
             rows: vec![],
             objective_scale: 1.0,
+            time_scale: 1.0,
+            b_ref: 1.0,
         };
         let b = forward_backward(&p);
         assert!((b[1] - 0.2).abs() < 1e-12 && (b[4] - 0.8).abs() < 1e-12);

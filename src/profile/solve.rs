@@ -1,16 +1,16 @@
 //! The clarabel back end: one speed program over one stop-to-stop segment. This file is the
 //! only place in the crate that names clarabel types.
 //!
-//! Variables `x = [b_0 .. b_{n-1}, a_0 .. a_{n-2}]` with `b = sdot^2` at the samples and the
-//! path acceleration `a` constant on each interval (Verscheure et al. 2009, Lipp & Boyd 2014).
-//! Problem (clarabel form `min 1/2 x'Px + q'x  s.t.  Ax + s = h, s in K`):
+//! Variables: `b = sdot^2` at the interior samples (the ends are pinned to zero and left out).
+//! The path acceleration, constant on each interval (Verscheure et al. 2009, Lipp & Boyd
+//! 2014), is eliminated through the exact coupling `a_i = (b_{i+1} - b_i) / (2 ds_i)`, so every
+//! constraint is a row in at most two neighbouring `b` (clarabel form
+//! `min 1/2 x'Px + q'x  s.t.  Ax + s = h, s in K`, here with one nonnegative cone):
 //!
-//! - zero cone: `b_{i+1} - b_i - 2 ds_i a_i = 0` (exact coupling) and `b_0 = b_{n-1} = 0`;
-//! - nonnegative cone: `0 <= b_j <= cap_j` at the interior samples, `lo_i <= a_i <= hi_i`,
-//!   and the extra linear rows of the segment;
+//! - `0 <= b_j <= cap_j`, `lo_i <= a_i <= hi_i`, and the extra linear rows of the segment;
 //! - objective: `-sum w_j b_j` (w_j = half the two neighbouring intervals: maximising it is
 //!   exactly time-optimal for these constraint sets, see the design note) plus the convex jerk
-//!   surrogate `lambda sum omega_i (a_{i+1} - a_i)^2`, with P given as its upper triangle.
+//!   surrogate `sum omega_i (a_{i+1} - a_i)^2`, a pentadiagonal P given as its upper triangle.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -54,114 +54,145 @@ fn status_name(s: SolverStatus) -> (&'static str, bool) {
     }
 }
 
-/// Solves one segment. `jerk_omega[i]` weighs `(a_{i+1} - a_i)^2` (length n-2) and is already
-/// multiplied by lambda; an empty slice means no smoothing.
+/// Solves one segment. `jerk_omega[i]` weighs `(a_{i+1} - a_i)^2` (length n-2, already
+/// scaled); an empty slice means no smoothing.
+///
+/// With `min_time`, the objective is the exact duration instead (the second-order-cone
+/// epigraph of Verscheure et al. / Lipp & Boyd): extra variables `c_j` (interior samples) and
+/// `d_i` (intervals), `minimise sum 2 ds_i d_i` subject to `c_j^2 <= b_j`, written as the cone
+/// `(1 + b_j, 2 c_j, b_j - 1)`, and `d_i (c_i + c_{i+1}) >= 1`, written as
+/// `(d_i + c_i + c_{i+1}, 2, d_i - c_i - c_{i+1})`. The pinned ends have `c = 0` and are left
+/// out of the program altogether, which keeps a strict interior (the b = 0 pinning pitfall of
+/// the design note).
 pub(crate) fn solve_segment(
     seg: &SegmentProblem,
     jerk_omega: &[f64],
     max_iter: u32,
+    min_time: bool,
 ) -> Result<SolveOutput, String> {
     let n = seg.ds.len() + 1;
-    let m_int = n - 1;
-    let nv = n + m_int;
-    let ia = |i: usize| n + i;
+    if n < 3 {
+        return Err(format!("a segment needs at least 3 samples, got {n}"));
+    }
+    let nb = n - 2;
+    let nv = if min_time { nb + nb + (n - 1) } else { nb };
+    // Columns of c_j (interior) and d_i.
+    let col_c = |j: usize| (j >= 1 && j + 1 < n).then(|| nb + j - 1);
+    let col_d = |i: usize| 2 * nb + i;
+    // Column of b_j, or None for the pinned ends.
+    let col = |j: usize| (j >= 1 && j + 1 < n).then(|| j - 1);
 
     let mut rows = Vec::new();
     let mut cols = Vec::new();
     let mut vals = Vec::new();
     let mut h = Vec::new();
     let mut r = 0usize;
-    let mut push = |row: usize, col: usize, v: f64, rows: &mut Vec<usize>| {
-        rows.push(row);
-        cols.push(col);
-        vals.push(v);
+    // One row `c0 b_i + c1 b_{i+1} <= limit` (pinned b contribute nothing).
+    let mut row2 = |i: usize, c0: f64, c1: f64, limit: f64, r: &mut usize, h: &mut Vec<f64>| {
+        for (j, c) in [(i, c0), (i + 1, c1)] {
+            if let Some(k) = col(j).filter(|_| c != 0.0) {
+                rows.push(*r);
+                cols.push(k);
+                vals.push(c);
+            }
+        }
+        h.push(limit);
+        *r += 1;
     };
-
-    // Zero cone: dynamics and pins.
-    for i in 0..m_int {
-        push(r, i + 1, 1.0, &mut rows);
-        push(r, i, -1.0, &mut rows);
-        push(r, ia(i), -2.0 * seg.ds[i], &mut rows);
-        h.push(0.0);
-        r += 1;
-    }
-    for j in [0, n - 1] {
-        push(r, j, 1.0, &mut rows);
-        h.push(0.0);
-        r += 1;
-    }
-    let n_zero = r;
-
-    // Nonnegative cone: A x <= h.
     for j in 1..n - 1 {
-        push(r, j, -1.0, &mut rows);
-        h.push(0.0);
-        r += 1;
-        push(r, j, 1.0, &mut rows);
-        h.push(seg.cap[j].value);
-        r += 1;
+        row2(j, -1.0, 0.0, 0.0, &mut r, &mut h);
+        row2(j, 1.0, 0.0, seg.cap[j].value, &mut r, &mut h);
     }
-    for i in 0..m_int {
-        push(r, ia(i), 1.0, &mut rows);
-        h.push(seg.a_hi[i].value);
-        r += 1;
-        push(r, ia(i), -1.0, &mut rows);
-        h.push(-seg.a_lo[i].value);
-        r += 1;
+    for i in 0..n - 1 {
+        let g = 0.5 / seg.ds[i];
+        row2(i, -g, g, seg.a_hi[i].value, &mut r, &mut h);
+        row2(i, g, -g, -seg.a_lo[i].value, &mut r, &mut h);
     }
     for row in &seg.rows {
         let i = row.interval;
-        if row.coef_a != 0.0 {
-            push(r, ia(i), row.coef_a, &mut rows);
-        }
-        if row.coef_b0 != 0.0 && i != 0 {
-            push(r, i, row.coef_b0, &mut rows);
-        }
-        if row.coef_b1 != 0.0 && i + 1 != n - 1 {
-            push(r, i + 1, row.coef_b1, &mut rows);
-        }
-        h.push(row.limit);
-        r += 1;
+        let g = 0.5 / seg.ds[i];
+        row2(
+            i,
+            row.coef_b0 - row.coef_a * g,
+            row.coef_b1 + row.coef_a * g,
+            row.limit,
+            &mut r,
+            &mut h,
+        );
     }
-    let n_nonneg = r - n_zero;
-    let a = CscMatrix::new_from_triplets(r, nv, rows, cols, vals);
-
-    // Objective.
+    let n_lin = r;
+    let mut cones = vec![SupportedConeT::NonnegativeConeT(n_lin)];
     let mut q = vec![0.0; nv];
-    for i in 0..m_int {
-        q[i] -= 0.5 * seg.ds[i];
-        q[i + 1] -= 0.5 * seg.ds[i];
-    }
-    let scale = seg.objective_scale;
-    for v in q.iter_mut() {
-        *v *= scale;
-    }
-    let (mut pr, mut pc, mut pv) = (Vec::new(), Vec::new(), Vec::new());
-    if !jerk_omega.is_empty() {
-        // 1/2 x'Px = sum w (a_{i+1} - a_i)^2  =>  P += 2w [[1, -1], [-1, 1]] (upper part).
-        let mut diag = vec![0.0; m_int];
-        for (i, &w) in jerk_omega.iter().enumerate() {
-            diag[i] += 2.0 * w;
-            diag[i + 1] += 2.0 * w;
-            pr.push(ia(i));
-            pc.push(ia(i + 1));
-            pv.push(-2.0 * w);
+    if min_time {
+        let mut entry = |row: usize, c: usize, v: f64| {
+            rows.push(row);
+            cols.push(c);
+            vals.push(v);
+        };
+        // c_j^2 <= b_j.
+        for j in 1..n - 1 {
+            let (kb, kc) = (j - 1, nb + j - 1);
+            entry(r, kb, -1.0);
+            h.push(1.0);
+            entry(r + 1, kc, -2.0);
+            h.push(0.0);
+            entry(r + 2, kb, -1.0);
+            h.push(-1.0);
+            r += 3;
+            cones.push(SupportedConeT::SecondOrderConeT(3));
         }
-        for (i, d) in diag.into_iter().enumerate() {
-            pr.push(ia(i));
-            pc.push(ia(i));
-            pv.push(d);
+        // d_i (c_i + c_{i+1}) >= 1.
+        for i in 0..n - 1 {
+            entry(r, col_d(i), -1.0);
+            entry(r + 2, col_d(i), -1.0);
+            for j in [i, i + 1] {
+                if let Some(kc) = col_c(j) {
+                    entry(r, kc, -1.0);
+                    entry(r + 2, kc, 1.0);
+                }
+            }
+            h.extend([0.0, 2.0, 0.0]);
+            r += 3;
+            cones.push(SupportedConeT::SecondOrderConeT(3));
+            q[col_d(i)] = 2.0 * seg.ds[i] * seg.time_scale;
+        }
+    } else {
+        // -scale sum w_j b_j.
+        for i in 0..n - 1 {
+            for j in [i, i + 1] {
+                if let Some(k) = col(j) {
+                    q[k] -= 0.5 * seg.ds[i] * seg.objective_scale;
+                }
+            }
+        }
+    }
+    let a = CscMatrix::new_from_triplets(r, nv, rows, cols, vals);
+    // Jerk: (a_{i+1} - a_i) = g0 b_i + g1 b_{i+1} + g2 b_{i+2}; 1/2 x'Px += w (g'b)^2.
+    let (mut pr, mut pc, mut pv) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, &w) in jerk_omega.iter().enumerate() {
+        let g0 = 0.5 / seg.ds[i];
+        let g2 = 0.5 / seg.ds[i + 1];
+        let g = [(i, g0), (i + 1, -g0 - g2), (i + 2, g2)];
+        for (x, &(jx, gx)) in g.iter().enumerate() {
+            for &(jy, gy) in &g[x..] {
+                if let (Some(kx), Some(ky)) = (col(jx), col(jy)) {
+                    pr.push(kx.min(ky));
+                    pc.push(kx.max(ky));
+                    pv.push(2.0 * w * gx * gy);
+                }
+            }
         }
     }
     let p = CscMatrix::new_from_triplets(nv, nv, pr, pc, pv);
 
-    let cones = [
-        SupportedConeT::ZeroConeT(n_zero),
-        SupportedConeT::NonnegativeConeT(n_nonneg),
-    ];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(max_iter)
+        // Refining each KKT solve to 1e-10 instead of the default 1e-13 / 1e-12 saves about a
+        // quarter of the time (profiled: refinement solves dominate) with no visible change
+        // in the profile (the TOPP-RA agreement stays below 2e-7).
+        .iterative_refinement_reltol(1e-10)
+        .iterative_refinement_abstol(1e-10)
         .build()
         .map_err(|e| format!("invalid solver settings: {e:?}"))?;
     let mut solver = DefaultSolver::new(&p, &q, &a, &h, &cones, settings)
@@ -169,9 +200,8 @@ pub(crate) fn solve_segment(
     solver.solve();
     let sol = &solver.solution;
     let (status, ok) = status_name(sol.status);
-    let mut b = sol.x[..n].to_vec();
-    b[0] = 0.0;
-    b[n - 1] = 0.0;
+    let mut b = vec![0.0; n];
+    b[1..n - 1].copy_from_slice(&sol.x[..nb]);
     Ok(SolveOutput {
         b,
         status,

@@ -6,6 +6,7 @@
 
 mod common;
 mod plan;
+mod profile;
 mod rollout;
 mod steer;
 
@@ -31,6 +32,8 @@ enum Command {
     Rollout(rollout::Args),
     /// The shortest Dubins or Reeds-Shepp curve between two poses (or a JSON Lines batch).
     Steer(steer::Args),
+    /// Time-parameterise a path for a robot: a near time-optimal velocity profile.
+    Profile(profile::Args),
 }
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
@@ -38,6 +41,7 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Plan(args) => plan::run(args),
         Command::Rollout(args) => rollout::run(args),
         Command::Steer(args) => steer::run(args),
+        Command::Profile(args) => profile::run(args),
     }
 }
 
