@@ -83,6 +83,15 @@ pub fn narrow_street() -> OccupancyGrid {
     g
 }
 
+/// A wide two-way street 60 x 20 m with 14 m between the kerbs: more than 2 R_min + width
+/// (10.2 m) of the compact car, so a forward-only (Dubins) car can make a U-turn.
+pub fn wide_street() -> OccupancyGrid {
+    let mut g = blank(60.0, 20.0);
+    wall(&mut g, 0.0, 0.0, 60.0, 3.0);
+    wall(&mut g, 0.0, 17.0, 60.0, 20.0);
+    g
+}
+
 /// A parking-deck corner 24 x 20 m: walls along the bottom and left, perpendicular bays
 /// (2.5 x 5.0 m) along both walls, 0.6 m pillars every third bay divider, parked cars in all
 /// bays but the one next to the corner pillar, and a ramp block.
@@ -199,6 +208,30 @@ fn scenarios() -> Vec<ScenarioText> {
             [9.65, 26.1, 0.0],
         ),
         scenario(
+            "parking-lot-perpendicular-forward.toml",
+            "compact car drives forward into the empty perpendicular bay",
+            "parking-lot",
+            "compact-car",
+            [4.0, 8.75, 0.0],
+            [16.3, 4.4, -FRAC_PI_2],
+        ),
+        scenario(
+            "wide-street-u-turn-dubins.toml",
+            "forward-only compact car (Dubins) makes a U-turn in a 14 m street",
+            "wide-street",
+            "compact-car-forward",
+            [10.0, 6.0, 0.0],
+            [10.0, 14.0, PI],
+        ),
+        scenario(
+            "narrow-street-forward-only-turn.toml",
+            "MUST FAIL (no_path): a forward-only car cannot turn around in the 7.5 m street; only a rotation in place or reversing would fit",
+            "narrow-street",
+            "compact-car-forward",
+            [12.0, 5.75, PI],
+            [12.0, 5.75, 0.0],
+        ),
+        scenario(
             "parking-lot-gap-too-short.toml",
             "MUST FAIL (no_path): the 4.9 m gap holds the 4.5 m car statically but cannot be entered",
             "parking-lot",
@@ -280,6 +313,7 @@ pub fn maps() -> Vec<(&'static str, OccupancyGrid)> {
         ("narrow-street", narrow_street()),
         ("garage-corner", garage_corner()),
         ("office-warehouse", office_warehouse()),
+        ("wide-street", wide_street()),
     ]
 }
 
