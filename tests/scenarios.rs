@@ -20,11 +20,26 @@ fn goldens() -> Vec<(&'static str, Expect)> {
         ("parking-lot-perpendicular.toml", Ok((20.48, 1))),
         ("parking-lot-perpendicular-forward.toml", Ok((17.59, 2))),
         ("wide-street-u-turn-dubins.toml", Ok((17.37, 0))),
-        ("narrow-street-forward-only-turn.toml", Err(("planning_error", "no_path"))),
-        ("office-turtlebot-goal-in-wall.toml", Err(("state_error", "goal_in_collision"))),
-        ("parking-lot-goal-in-car.toml", Err(("state_error", "goal_in_collision"))),
-        ("parking-lot-gap-too-short.toml", Err(("planning_error", "no_path"))),
-        ("office-amr-door-too-narrow.toml", Err(("planning_error", "no_path"))),
+        (
+            "narrow-street-forward-only-turn.toml",
+            Err(("planning_error", "no_path")),
+        ),
+        (
+            "office-turtlebot-goal-in-wall.toml",
+            Err(("state_error", "goal_in_collision")),
+        ),
+        (
+            "parking-lot-goal-in-car.toml",
+            Err(("state_error", "goal_in_collision")),
+        ),
+        (
+            "parking-lot-gap-too-short.toml",
+            Err(("planning_error", "no_path")),
+        ),
+        (
+            "office-amr-door-too-narrow.toml",
+            Err(("planning_error", "no_path")),
+        ),
     ]
 }
 
@@ -42,13 +57,17 @@ fn every_scenario_file_has_a_golden() {
     files.sort();
     let mut known: Vec<String> = goldens().iter().map(|g| g.0.to_string()).collect();
     known.sort();
-    assert_eq!(files, known, "add a golden for every scenario in maps/scenarios");
+    assert_eq!(
+        files, known,
+        "add a golden for every scenario in maps/scenarios"
+    );
 }
 
 #[test]
 fn scenarios_match_their_goldens() {
     for (file, expect) in goldens() {
-        let s = Scenario::load(&scenario_dir().join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let s =
+            Scenario::load(&scenario_dir().join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
         let config = PlannerConfig::from_toml_table(&s.planner).unwrap();
         let planner = Planner::new(s.robot.clone(), s.world.clone(), config).unwrap();
         let result = planner.plan(s.start, s.goal, s.goal_tolerance, &Budget::default());
@@ -65,16 +84,25 @@ fn scenarios_match_their_goldens() {
                     plan.path.cusps()
                 );
                 for (i, p) in plan.path.samples.iter().enumerate() {
-                    assert!(planner.checker().is_pose_free(&p.pose), "{file}: sample {i} collides");
+                    assert!(
+                        planner.checker().is_pose_free(&p.pose),
+                        "{file}: sample {i} collides"
+                    );
                 }
                 if !s.robot.platform.can_rotate_in_place() {
-                    assert!(plan.path.rotation_rad() == 0.0, "{file}: a car rotated in place");
+                    assert!(
+                        plan.path.rotation_rad() == 0.0,
+                        "{file}: a car rotated in place"
+                    );
                 }
             }
             (Err(e), Err((label, kind))) => {
                 assert_eq!((e.label(), e.kind().as_str()), (label, kind), "{file}: {e}");
             }
-            (Ok(plan), Err(want)) => panic!("{file}: expected {want:?}, got a {:.2} m path", plan.path.length_m()),
+            (Ok(plan), Err(want)) => panic!(
+                "{file}: expected {want:?}, got a {:.2} m path",
+                plan.path.length_m()
+            ),
             (Err(e), Ok(_)) => panic!("{file}: expected a path, got {e}"),
         }
     }
