@@ -25,7 +25,7 @@ fn blocked_cells(seed: u64) -> Vec<bool> {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
-            x % 4 == 0
+            x.is_multiple_of(4)
         })
         .collect();
     v[0] = false;

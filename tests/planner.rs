@@ -375,3 +375,37 @@ fn replanning_reuses_the_heuristic_table() {
     assert!(!a.stats.heuristic_cached);
     assert!(b.stats.heuristic_cached);
 }
+
+#[test]
+fn max_gear_changes_is_a_hard_budget() {
+    let s = kinoplan::scenario::Scenario::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("maps/scenarios/narrow-street-three-point-turn.toml"),
+    )
+    .unwrap();
+    let free = Planner::new(s.robot.clone(), s.world.clone(), PlannerConfig::default()).unwrap();
+    let plan = free
+        .plan(s.start, s.goal, s.goal_tolerance, &Budget::default())
+        .unwrap();
+    assert!(
+        plan.path.cusps() >= 2,
+        "turning around in the street needs cusps"
+    );
+    let limited = Planner::new(
+        s.robot.clone(),
+        s.world.clone(),
+        PlannerConfig {
+            max_gear_changes: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    match limited.plan(s.start, s.goal, s.goal_tolerance, &Budget::default()) {
+        Ok(p) => assert!(
+            p.path.cusps() <= 1,
+            "{} cusps with max_gear_changes = 1",
+            p.path.cusps()
+        ),
+        Err(e) => assert_eq!(e.label(), "planning_error", "{e}"),
+    }
+}

@@ -1,0 +1,200 @@
+//! `kinoplan plan` as a user runs it: exit codes, the record, failure labels, flags,
+//! determinism across runs and thread counts.
+
+mod common;
+
+use common::{code, kinoplan, root, stderr};
+
+fn plan_record(args: &[&str], threads: Option<&str>) -> (i32, serde_json::Value, String) {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_kinoplan"));
+    cmd.args(args).current_dir(root());
+    if let Some(t) = threads {
+        cmd.env("RAYON_NUM_THREADS", t);
+    }
+    let out = cmd.output().expect("runs");
+    let c = code(&out);
+    let v = serde_json::from_slice(&out.stdout).unwrap_or(serde_json::Value::Null);
+    (c, v, stderr(&out))
+}
+
+/// The record with every wall-clock field (`*_ms`) removed.
+fn masked(mut v: serde_json::Value) -> serde_json::Value {
+    fn walk(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.retain(|k, _| !k.ends_with("_ms"));
+                m.values_mut().for_each(walk);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(walk),
+            _ => {}
+        }
+    }
+    walk(&mut v);
+    v
+}
+
+#[test]
+fn plans_a_parking_scenario_into_a_complete_record() {
+    let (c, r, err) = plan_record(&["plan", "maps/scenarios/parking-lot-parallel.toml"], None);
+    assert_eq!(c, 0, "{err}");
+    assert_eq!(r["schema"], "kinoplan/evidence/v1");
+    assert_eq!(r["status"], "planned");
+    assert!(r["failure"].is_null());
+    let path = r["path"].as_array().unwrap();
+    assert!(path.len() > 10);
+    for s in path {
+        for k in ["x_m", "y_m", "theta_rad", "s_m", "kappa_per_m", "motion"] {
+            assert!(s.get(k).is_some(), "path sample lacks {k}");
+        }
+        assert_ne!(s["motion"], "rotate", "a car never rotates in place");
+    }
+    let traj = r["trajectory"]["samples"].as_array().unwrap();
+    assert!(
+        traj.iter()
+            .all(|s| s.get("steer_rad").is_some() && s.get("v_mps").is_some())
+    );
+    let m = &r["metrics"];
+    assert!(m["length_m"].as_f64().unwrap() > 5.0);
+    assert!(m["duration_s"].as_f64().unwrap() > 0.0);
+    assert!(m["goal_position_error_m"].as_f64().unwrap() <= 0.05);
+    assert_eq!(r["inputs"]["robot"]["name"], "compact-car");
+    assert!(r["inputs"]["robot"]["min_turn_radius_m"].as_f64().unwrap() > 4.2);
+    assert_eq!(r["inputs"]["map"]["width_cells"], 800);
+    for k in ["expansions", "search_ms", "profile_ms", "total_ms"] {
+        assert!(r["stats"].get(k).is_some(), "stats lack {k}");
+    }
+    assert!(r["units"]["_mps"].is_string());
+}
+
+#[test]
+fn same_record_on_any_run_and_thread_count() {
+    let args = ["plan", "maps/scenarios/narrow-street-three-point-turn.toml"];
+    let (_, a, _) = plan_record(&args, Some("1"));
+    let (_, b, _) = plan_record(&args, Some("2"));
+    let (_, c, _) = plan_record(&args, None);
+    let (a, b, c) = (masked(a), masked(b), masked(c));
+    assert_eq!(a["status"], "planned");
+    assert_eq!(
+        serde_json::to_string(&a["path"]).unwrap(),
+        serde_json::to_string(&b["path"]).unwrap()
+    );
+    assert_eq!(a, b, "1 vs 2 threads");
+    assert_eq!(a, c, "two runs");
+}
+
+#[test]
+fn failures_exit_1_with_label_and_reason() {
+    let (c, r, err) = plan_record(
+        &["plan", "maps/scenarios/parking-lot-goal-in-car.toml"],
+        None,
+    );
+    assert_eq!(c, 1);
+    assert_eq!(r["status"], "no_path");
+    assert_eq!(r["failure"]["label"], "state_error");
+    assert_eq!(r["failure"]["kind"], "goal_in_collision");
+    assert!(err.contains("goal pose"), "{err}");
+    let (c, r, err) = plan_record(
+        &[
+            "plan",
+            "maps/scenarios/narrow-street-forward-only-turn.toml",
+        ],
+        None,
+    );
+    assert_eq!(c, 1);
+    assert_eq!(r["failure"]["label"], "planning_error");
+    assert!(
+        err.contains("allowing reverse would have found a path"),
+        "{err}"
+    );
+}
+
+#[test]
+fn flags_override_and_stand_alone() {
+    // Override the goal of a scenario.
+    let (c, r, err) = plan_record(
+        &[
+            "plan",
+            "maps/scenarios/office-turtlebot-room.toml",
+            "--goal",
+            "3,10,0",
+        ],
+        None,
+    );
+    assert_eq!(c, 0, "{err}");
+    assert_eq!(r["inputs"]["goal"]["x_m"], 3.0);
+    // The same problem from flags alone.
+    let (c, r, err) = plan_record(
+        &[
+            "plan",
+            "--map",
+            "maps/office-warehouse.yaml",
+            "--robot",
+            "maps/robots/turtlebot3-burger.toml",
+            "--start",
+            "1,10,0",
+            "--goal",
+            "3,10,0",
+        ],
+        None,
+    );
+    assert_eq!(c, 0, "{err}");
+    assert_eq!(r["status"], "planned");
+}
+
+#[test]
+fn bad_inputs_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        "map = \"../maps/office-warehouse.yaml\"\nrobot = \"x.toml\"\nstart = [0, 0]\ngoal = [1, 1, 0]\n",
+    )
+    .unwrap();
+    let planner_bad = dir.path().join("planner.toml");
+    let text = std::fs::read_to_string(root().join("maps/scenarios/office-turtlebot-room.toml"))
+        .unwrap()
+        .replace(
+            "../office-warehouse.yaml",
+            &root()
+                .join("maps/office-warehouse.yaml")
+                .display()
+                .to_string(),
+        )
+        .replace(
+            "../robots/",
+            &format!("{}/", root().join("maps/robots").display()),
+        );
+    std::fs::write(
+        &planner_bad,
+        format!("{text}\n[planner]\nheading_bins = 0\n"),
+    )
+    .unwrap();
+    for args in [
+        vec!["plan"],
+        vec!["plan", "no-such.toml"],
+        vec!["plan", bad.to_str().unwrap()],
+        vec!["plan", planner_bad.to_str().unwrap()],
+        vec![
+            "plan",
+            "maps/scenarios/office-turtlebot-room.toml",
+            "--start",
+            "1,nan,0",
+        ],
+        vec![
+            "plan",
+            "maps/scenarios/office-turtlebot-room.toml",
+            "--max-expansions",
+            "0",
+        ],
+        vec![
+            "plan",
+            "maps/scenarios/office-turtlebot-room.toml",
+            "--out",
+            "maps/scenarios/office-turtlebot-room.toml",
+        ],
+    ] {
+        let out = kinoplan(&args, None);
+        assert_eq!(code(&out), 2, "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).trim().is_empty());
+    }
+}
