@@ -51,7 +51,7 @@ fn committed_maps_equal_the_generator_output() {
         compared += 1;
     }
     let _ = std::fs::remove_dir_all(&tmp);
-    assert_eq!(compared, 8 + 11);
+    assert_eq!(compared, 2 * 5 + 14);
 }
 
 #[test]
