@@ -4,8 +4,10 @@
 //! and writes the answer. Exit codes (DESIGN §5): 0 success, 1 a well-formed request with a
 //! negative answer, 2 bad input or usage. Errors are one sentence on stderr.
 
+mod bench;
 mod common;
 mod plan;
+mod render;
 mod rollout;
 mod steer;
 
@@ -27,6 +29,10 @@ struct Cli {
 enum Command {
     /// Plan a path for a scenario (or a problem given by flags) and write the plan record.
     Plan(plan::Args),
+    /// SVG picture of a plan record, a map, or a path with its check report.
+    Render(render::Args),
+    /// Many problems in parallel: summary table, CSV/JSON metrics; or generate a panel.
+    Bench(bench::Args),
     /// Integrate wheel-speed or speed/steering commands into poses (exact arcs or Euler).
     Rollout(rollout::Args),
     /// The shortest Dubins or Reeds-Shepp curve between two poses (or a JSON Lines batch).
@@ -36,6 +42,8 @@ enum Command {
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Plan(args) => plan::run(args),
+        Command::Render(args) => render::run(args),
+        Command::Bench(args) => bench::run(args),
         Command::Rollout(args) => rollout::run(args),
         Command::Steer(args) => steer::run(args),
     }

@@ -41,6 +41,9 @@ pub struct Args {
     /// Write the record here (atomically) instead of stdout.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Also write an SVG picture of the plan here (atomically).
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 fn absolute(p: &Path) -> Result<String, CliError> {
@@ -169,6 +172,11 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         inputs.push(m);
     }
     let output = Output::new(args.out.clone(), &inputs)?;
+    let svg_output = args
+        .svg
+        .as_ref()
+        .map(|p| Output::new(Some(p.clone()), &inputs))
+        .transpose()?;
     let mut config = PlannerConfig::from_toml_table(&scenario.planner)
         .map_err(|e| cli_err!("{}: {e}", scenario.source.display()))?;
     if let Some(n) = args.max_expansions {
@@ -203,6 +211,11 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let mut text = serde_json::to_string_pretty(&record)?;
     text.push('\n');
     output.write(text.as_bytes())?;
+    if let Some(o) = svg_output {
+        let value = serde_json::to_value(&record)?;
+        let options = kinoplan::render::RenderOptions::default();
+        o.write(crate::render::svg_of_record(&value, scenario.world.grid(), &options)?.as_bytes())?;
+    }
     if let Some(f) = &record.failure {
         eprintln!(
             "kinoplan: {}: {} ({}): {}",

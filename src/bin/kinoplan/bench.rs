@@ -1,0 +1,639 @@
+//! `kinoplan bench`: many planning problems in parallel (rayon), a progress bar on a
+//! terminal, a summary table, and the per-problem metrics as CSV and JSON; `--generate`
+//! writes a seeded random panel for a map instead.
+//!
+//! Problem order: with scenario files, the files sorted by their absolute path (so the order
+//! they are given in does not matter); with `--panel`, the panel's line order. Problem `k`
+//! belongs to shard `(k mod n) + 1` of `--shard i/n`; its index stays `k` in every output, so
+//! the union of the shards' rows, sorted by index, is the whole panel's result. Results are
+//! in index order whatever the thread count.
+
+use std::collections::{BTreeMap, HashMap};
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use kinoplan::Pose2;
+use kinoplan::evidence::{self, PlanStatus, Sources};
+use kinoplan::map::World;
+use kinoplan::panel::{
+    GenerateOptions, GeneratorRecord, PANEL_SCHEMA, Panel, PanelHeader, PanelProblem,
+    generate_pairs,
+};
+use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::profile::{ProfileOptions, profile_path};
+use kinoplan::robot::load_robot;
+use kinoplan::scenario::{GoalTolerance, Scenario};
+
+use crate::cli_err;
+use crate::common::{CliError, Output, read_text};
+use crate::render::load_grid;
+
+/// The schema name of the JSON results.
+pub const BENCH_SCHEMA: &str = "kinoplan/bench/v1";
+
+/// Arguments of `kinoplan bench`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario files (TOML) to run.
+    scenarios: Vec<PathBuf>,
+    /// A panel file (JSON Lines, `kinoplan/panel/v1`) instead of scenario files.
+    #[arg(long)]
+    panel: Option<PathBuf>,
+    /// Run only slice `i` of `n` (1-based): the problems whose index k has k mod n = i - 1.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Write per-problem metrics as CSV here (atomically).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write per-problem metrics and the summary as JSON here (atomically).
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Expansion budget of every problem (overrides the planner settings).
+    #[arg(long)]
+    max_expansions: Option<usize>,
+    /// Wall-time budget of every search, milliseconds (overrides the planner settings).
+    #[arg(long)]
+    time_budget_ms: Option<f64>,
+    /// Write a seeded random panel for --map and --robot instead of running problems.
+    #[arg(long)]
+    generate: bool,
+    /// Map of the generated panel (ROS YAML or MovingAI .map).
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Cell size of a MovingAI map, metres.
+    #[arg(long)]
+    map_resolution_m: Option<f64>,
+    /// Robot of the generated panel.
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// Start/goal pairs to generate.
+    #[arg(long, default_value_t = 20)]
+    pairs: usize,
+    /// Seed of the generator.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Minimum start-goal distance of generated pairs, metres.
+    #[arg(long, default_value_t = 0.0)]
+    min_distance_m: f64,
+    /// Generated panel output (atomically; stdout when absent).
+    #[arg(short = 'o', long)]
+    out: Option<PathBuf>,
+}
+
+/// One problem ready to plan.
+struct Job {
+    index: usize,
+    id: String,
+    planner: Arc<Planner>,
+    start: Pose2,
+    goal: Pose2,
+    tolerance: GoalTolerance,
+    sources: Sources,
+}
+
+/// The metrics of one problem (one CSV row).
+#[derive(Debug, Clone, Serialize)]
+struct Row {
+    index: usize,
+    id: String,
+    status: &'static str,
+    label: Option<String>,
+    kind: Option<String>,
+    expansions: usize,
+    generated: usize,
+    motion_checks: usize,
+    search_ms: f64,
+    profile_ms: f64,
+    total_ms: f64,
+    length_m: Option<f64>,
+    cusps: Option<usize>,
+    rotation_rad: Option<f64>,
+    duration_s: Option<f64>,
+    min_clearance_m: Option<f64>,
+    goal_position_error_m: Option<f64>,
+}
+
+/// Order statistics of one column.
+#[derive(Debug, Clone, Serialize)]
+struct Spread {
+    median: f64,
+    p95: f64,
+    max: f64,
+}
+
+fn spread(mut v: Vec<f64>) -> Option<Spread> {
+    v.retain(|x| x.is_finite());
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    // nearest rank
+    let rank = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
+    Some(Spread {
+        median: rank(0.5),
+        p95: rank(0.95),
+        max: v[v.len() - 1],
+    })
+}
+
+/// The summary table's numbers.
+#[derive(Debug, Clone, Serialize)]
+struct Summary {
+    problems: usize,
+    planned: usize,
+    success_rate: f64,
+    total_ms: Option<Spread>,
+    expansions: Option<Spread>,
+    length_m: Option<Spread>,
+    cusps: Option<Spread>,
+    duration_s: Option<Spread>,
+    failures_by_label: BTreeMap<String, usize>,
+}
+
+fn summarize(rows: &[Row]) -> Summary {
+    let planned: Vec<&Row> = rows.iter().filter(|r| r.status == "planned").collect();
+    let mut failures_by_label = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.status != "planned") {
+        *failures_by_label
+            .entry(r.label.clone().unwrap_or_else(|| "unlabelled".into()))
+            .or_insert(0) += 1;
+    }
+    Summary {
+        problems: rows.len(),
+        planned: planned.len(),
+        success_rate: if rows.is_empty() {
+            0.0
+        } else {
+            planned.len() as f64 / rows.len() as f64
+        },
+        total_ms: spread(rows.iter().map(|r| r.total_ms).collect()),
+        expansions: spread(rows.iter().map(|r| r.expansions as f64).collect()),
+        length_m: spread(planned.iter().filter_map(|r| r.length_m).collect()),
+        cusps: spread(
+            planned
+                .iter()
+                .filter_map(|r| r.cusps.map(|c| c as f64))
+                .collect(),
+        ),
+        duration_s: spread(planned.iter().filter_map(|r| r.duration_s).collect()),
+        failures_by_label,
+    }
+}
+
+fn table(s: &Summary, shard: Option<(usize, usize)>) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "kinoplan bench: {} problems{}, {} planned ({:.1} %)",
+        s.problems,
+        shard.map_or(String::new(), |(i, n)| format!(" (shard {i}/{n})")),
+        s.planned,
+        100.0 * s.success_rate
+    );
+    let _ = writeln!(
+        t,
+        "{:<22} {:>12} {:>12} {:>12}",
+        "metric", "median", "p95", "max"
+    );
+    for (name, sp, digits) in [
+        ("planning time (ms)", &s.total_ms, 1),
+        ("expansions", &s.expansions, 0),
+        ("length (m)", &s.length_m, 2),
+        ("cusps", &s.cusps, 0),
+        ("duration (s)", &s.duration_s, 2),
+    ] {
+        match sp {
+            Some(sp) => {
+                let _ = writeln!(
+                    t,
+                    "{name:<22} {:>12.digits$} {:>12.digits$} {:>12.digits$}",
+                    sp.median, sp.p95, sp.max
+                );
+            }
+            None => {
+                let _ = writeln!(t, "{name:<22} {:>12} {:>12} {:>12}", "-", "-", "-");
+            }
+        }
+    }
+    if s.failures_by_label.is_empty() {
+        let _ = writeln!(t, "failures: none");
+    } else {
+        let f: Vec<String> = s
+            .failures_by_label
+            .iter()
+            .map(|(k, v)| format!("{k} {v}"))
+            .collect();
+        let _ = writeln!(t, "failures: {}", f.join(", "));
+    }
+    t
+}
+
+fn parse_shard(text: &str) -> Result<(usize, usize), CliError> {
+    let err = || {
+        cli_err!("--shard `{text}`: expected i/n with whole numbers 1 <= i <= n (for example 2/4)")
+    };
+    let (i, n) = text.split_once('/').ok_or_else(err)?;
+    let i: usize = i.trim().parse().map_err(|_| err())?;
+    let n: usize = n.trim().parse().map_err(|_| err())?;
+    if n == 0 || i == 0 || i > n {
+        return Err(err());
+    }
+    Ok((i, n))
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn opt<T: std::fmt::Display>(v: &Option<T>) -> String {
+    v.as_ref().map_or(String::new(), |x| x.to_string())
+}
+
+fn to_csv(rows: &[Row]) -> String {
+    let mut t = String::from(
+        "index,id,status,label,kind,expansions,generated,motion_checks,search_ms,profile_ms,total_ms,length_m,cusps,rotation_rad,duration_s,min_clearance_m,goal_position_error_m\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            t,
+            "{},{},{},{},{},{},{},{},{:.3},{:.3},{:.3},{},{},{},{},{},{}",
+            r.index,
+            csv_field(&r.id),
+            r.status,
+            csv_field(&opt(&r.label)),
+            csv_field(&opt(&r.kind)),
+            r.expansions,
+            r.generated,
+            r.motion_checks,
+            r.search_ms,
+            r.profile_ms,
+            r.total_ms,
+            opt(&r.length_m),
+            opt(&r.cusps),
+            opt(&r.rotation_rad),
+            opt(&r.duration_s),
+            opt(&r.min_clearance_m),
+            opt(&r.goal_position_error_m),
+        );
+    }
+    t
+}
+
+fn absolute(p: &Path) -> PathBuf {
+    std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+fn config_for(args: &Args, table: &toml::Table, source: &Path) -> Result<PlannerConfig, CliError> {
+    let mut c = PlannerConfig::from_toml_table(table)
+        .map_err(|e| cli_err!("{}: {e}", source.display()))?;
+    if let Some(n) = args.max_expansions {
+        c.max_expansions = n;
+    }
+    if let Some(t) = args.time_budget_ms {
+        c.time_budget_ms = t;
+    }
+    c.validate()?;
+    Ok(c)
+}
+
+fn job_of_scenario(
+    args: &Args,
+    index: usize,
+    id: String,
+    s: Scenario,
+) -> Result<Job, CliError> {
+    let config = config_for(args, &s.planner, &s.source)?;
+    let sources = Sources {
+        scenario: Some(s.source.display().to_string()),
+        map: s.map_path.as_ref().map(|p| p.display().to_string()),
+        robot: Some(s.robot_path.display().to_string()),
+    };
+    let planner = Planner::new(s.robot, s.world, config)
+        .map_err(|e| cli_err!("{}: {e}", s.source.display()))?;
+    Ok(Job {
+        index,
+        id,
+        planner: Arc::new(planner),
+        start: s.start,
+        goal: s.goal,
+        tolerance: s.goal_tolerance,
+        sources,
+    })
+}
+
+fn load_scenario(path: &Path, robot: Option<&Path>) -> Result<Scenario, CliError> {
+    let is_csv = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+    if is_csv {
+        let robot = robot.ok_or_else(|| cli_err!("{}: a TPCAP case needs a robot", path.display()))?;
+        Ok(Scenario::from_tpcap(path, robot)?)
+    } else {
+        Ok(Scenario::load(path)?)
+    }
+}
+
+type PlannerKey = (PathBuf, Option<u64>, PathBuf, bool);
+
+/// Builds the jobs of the selected problems; planners over the same map and robot are shared.
+fn panel_jobs(
+    args: &Args,
+    panel_path: &Path,
+    panel: &Panel,
+    selected: &[usize],
+) -> Result<Vec<Job>, CliError> {
+    let base = panel_path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut planners: HashMap<PlannerKey, Arc<Planner>> = HashMap::new();
+    let mut jobs = Vec::with_capacity(selected.len());
+    for &k in selected {
+        let p: &PanelProblem = &panel.problems[k];
+        let id = p.id.clone().unwrap_or_else(|| k.to_string());
+        let label = format!("{} problem {k} ({id})", panel_path.display());
+        let at = |e: CliError| cli_err!("{label}: {e}");
+        let pose = |v: [f64; 3]| Pose2::new(v[0], v[1], v[2]).normalized();
+        if let Some(s) = &p.scenario {
+            let robot = p.robot.as_ref().map(|r| base.join(r));
+            let mut sc = load_scenario(&base.join(s), robot.as_deref()).map_err(at)?;
+            if let Some(v) = p.start {
+                sc.start = pose(v);
+            }
+            if let Some(v) = p.goal {
+                sc.goal = pose(v);
+            }
+            if let Some(t) = p.goal_tolerance {
+                sc.goal_tolerance = t;
+            }
+            jobs.push(job_of_scenario(args, k, id, sc).map_err(at)?);
+            continue;
+        }
+        let (Some(map), Some(robot), Some(start), Some(goal)) = (&p.map, &p.robot, p.start, p.goal)
+        else {
+            return Err(at(cli_err!("needs `scenario`, or `map` + `robot` + `start` + `goal`")));
+        };
+        let (map_path, robot_path) = (absolute(&base.join(map)), absolute(&base.join(robot)));
+        let allow = p.allow_unknown.unwrap_or(false);
+        let key = (
+            map_path.clone(),
+            p.map_resolution_m.map(f64::to_bits),
+            robot_path.clone(),
+            allow,
+        );
+        let planner = match planners.get(&key) {
+            Some(pl) => pl.clone(),
+            None => {
+                let grid = load_grid(&map_path, p.map_resolution_m).map_err(at)?;
+                let robot = load_robot(&robot_path).map_err(|e| at(e.into()))?;
+                let config = config_for(args, &toml::Table::new(), panel_path)?;
+                let world = World::from_grid(grid).with_allow_unknown(allow);
+                let pl = Arc::new(Planner::new(robot, world, config).map_err(|e| at(e.into()))?);
+                planners.insert(key, pl.clone());
+                pl
+            }
+        };
+        jobs.push(Job {
+            index: k,
+            id,
+            planner,
+            start: pose(start),
+            goal: pose(goal),
+            tolerance: p.goal_tolerance.unwrap_or_default(),
+            sources: Sources {
+                scenario: Some(panel_path.display().to_string()),
+                map: Some(map_path.display().to_string()),
+                robot: Some(robot_path.display().to_string()),
+            },
+        });
+    }
+    Ok(jobs)
+}
+
+fn run_job(job: &Job) -> Row {
+    let t0 = Instant::now();
+    let result = job
+        .planner
+        .plan(job.start, job.goal, job.tolerance, &Budget::default());
+    let mut profile_ms = 0.0;
+    let record = match &result {
+        Ok(plan) => {
+            let t1 = Instant::now();
+            let tr = profile_path(job.planner.robot(), &plan.path, &ProfileOptions::default());
+            profile_ms = t1.elapsed().as_secs_f64() * 1e3;
+            evidence::record_plan(&job.planner, &job.sources, plan, job.tolerance, tr)
+        }
+        Err(e) => evidence::record_failure(
+            &job.planner,
+            &job.sources,
+            job.start,
+            job.goal,
+            job.tolerance,
+            e,
+        ),
+    };
+    let total_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let m = record.metrics.as_ref();
+    Row {
+        index: job.index,
+        id: job.id.clone(),
+        status: match record.status {
+            PlanStatus::Planned => "planned",
+            PlanStatus::NoPath => "no_path",
+            PlanStatus::InvalidInput => "invalid_input",
+        },
+        label: record.failure.as_ref().map(|f| f.label.clone()),
+        kind: record.failure.as_ref().map(|f| f.kind.clone()),
+        expansions: record.stats.plan.expansions,
+        generated: record.stats.plan.generated,
+        motion_checks: record.stats.plan.motion_checks,
+        search_ms: record.stats.plan.search_ms,
+        profile_ms,
+        total_ms,
+        length_m: m.map(|m| m.length_m),
+        cusps: m.map(|m| m.cusps),
+        rotation_rad: m.map(|m| m.rotation_rad),
+        duration_s: m.and_then(|m| m.duration_s),
+        min_clearance_m: m.map(|m| m.min_clearance_m),
+        goal_position_error_m: m.map(|m| m.goal_position_error_m),
+    }
+}
+
+fn generate(args: &Args) -> Result<ExitCode, CliError> {
+    let (Some(map), Some(robot_path)) = (&args.map, &args.robot) else {
+        return Err(cli_err!("--generate needs --map and --robot"));
+    };
+    if !args.scenarios.is_empty() || args.panel.is_some() {
+        return Err(cli_err!(
+            "--generate writes a panel; it takes no scenario files and no --panel"
+        ));
+    }
+    let out = Output::new(args.out.clone(), &[map, robot_path])?;
+    let grid = load_grid(map, args.map_resolution_m)?;
+    let robot = load_robot(robot_path)?;
+    let planner = Planner::new(robot, World::from_grid(grid), PlannerConfig::default())?;
+    let options = GenerateOptions::new(args.pairs, args.seed, args.min_distance_m);
+    let (pairs, attempts) = generate_pairs(&planner, &options)?;
+    // paths in the panel are relative to the panel file when it is written to a file
+    let rel = |p: &Path| -> String {
+        let abs = absolute(p);
+        let dir = args
+            .out
+            .as_ref()
+            .map(|o| absolute(o))
+            .and_then(|o| o.parent().map(Path::to_path_buf));
+        match dir.and_then(|d| abs.strip_prefix(&d).ok().map(Path::to_path_buf)) {
+            Some(r) => r.display().to_string(),
+            None => abs.display().to_string(),
+        }
+    };
+    let round = |v: f64| (v * 1e6).round() / 1e6;
+    let (map_s, robot_s) = (rel(map), rel(robot_path));
+    let panel = Panel {
+        header: PanelHeader {
+            schema: PANEL_SCHEMA.to_string(),
+            description: Some(format!(
+                "{} random start/goal pairs in free space, seed {}",
+                args.pairs, args.seed
+            )),
+            generator: Some(GeneratorRecord {
+                map: map.display().to_string(),
+                robot: robot_path.display().to_string(),
+                pairs: args.pairs,
+                seed: args.seed,
+                min_distance_m: args.min_distance_m,
+                attempts,
+            }),
+        },
+        problems: pairs
+            .iter()
+            .enumerate()
+            .map(|(k, (s, g))| PanelProblem {
+                id: Some(format!("pair{k:04}")),
+                map: Some(map_s.clone()),
+                map_resolution_m: args.map_resolution_m,
+                robot: Some(robot_s.clone()),
+                start: Some([round(s.x), round(s.y), round(s.theta)]),
+                goal: Some([round(g.x), round(g.y), round(g.theta)]),
+                ..Default::default()
+            })
+            .collect(),
+    };
+    out.write(panel.to_jsonl().as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs the subcommand: exit 0 when every selected problem planned, 1 when one or more did
+/// not (the table and files still list them), 2 on bad input.
+pub fn run(args: Args) -> Result<ExitCode, CliError> {
+    if args.generate {
+        return generate(&args);
+    }
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    let (n_shards, this) = shard.map_or((1, 0), |(i, n)| (n, i - 1));
+    let select = |total: usize| -> Vec<usize> { (0..total).filter(|k| k % n_shards == this).collect() };
+    let mut inputs: Vec<&Path> = args.scenarios.iter().map(PathBuf::as_path).collect();
+    if let Some(p) = &args.panel {
+        inputs.push(p);
+    }
+    let csv_out = args.csv.as_ref().map(|p| Output::new(Some(p.clone()), &inputs)).transpose()?;
+    let json_out = args.json.as_ref().map(|p| Output::new(Some(p.clone()), &inputs)).transpose()?;
+    let jobs = match (&args.panel, args.scenarios.is_empty()) {
+        (Some(_), false) => {
+            return Err(cli_err!("give scenario files or --panel, not both"));
+        }
+        (None, true) => {
+            return Err(cli_err!(
+                "nothing to run: give scenario files or --panel FILE (or --generate)"
+            ));
+        }
+        (Some(p), true) => {
+            let text = read_text(p, "panel file")?;
+            let panel = Panel::parse(&text, &p.display().to_string())?;
+            panel_jobs(&args, p, &panel, &select(panel.problems.len()))?
+        }
+        (None, false) => {
+            let mut files: Vec<(String, &PathBuf)> = args
+                .scenarios
+                .iter()
+                .map(|p| (absolute(p).display().to_string(), p))
+                .collect();
+            files.sort();
+            files.dedup_by(|a, b| a.0 == b.0);
+            let mut jobs = Vec::new();
+            for k in select(files.len()) {
+                let p = files[k].1;
+                let id = p
+                    .file_stem()
+                    .map_or_else(|| k.to_string(), |s| s.to_string_lossy().into_owned());
+                let sc = load_scenario(p, args.robot.as_deref())?;
+                jobs.push(job_of_scenario(&args, k, id, sc)?);
+            }
+            jobs
+        }
+    };
+    let bar = ProgressBar::with_draw_target(
+        Some(jobs.len() as u64),
+        if std::io::stderr().is_terminal() {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        },
+    );
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} problems  {elapsed_precise} (eta {eta})")
+    {
+        bar.set_style(style);
+    }
+    let mut rows: Vec<Row> = jobs
+        .par_iter()
+        .map(|j| {
+            let r = run_job(j);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    rows.sort_by_key(|r| r.index);
+    let summary = summarize(&rows);
+    print!("{}", table(&summary, shard));
+    if let Some(o) = csv_out {
+        o.write(to_csv(&rows).as_bytes())?;
+    }
+    if let Some(o) = json_out {
+        #[derive(Serialize)]
+        struct Out<'a> {
+            schema: &'static str,
+            version: &'static str,
+            shard: Option<String>,
+            summary: &'a Summary,
+            results: &'a [Row],
+        }
+        let mut text = serde_json::to_string_pretty(&Out {
+            schema: BENCH_SCHEMA,
+            version: env!("CARGO_PKG_VERSION"),
+            shard: shard.map(|(i, n)| format!("{i}/{n}")),
+            summary: &summary,
+            results: &rows,
+        })?;
+        text.push('\n');
+        o.write(text.as_bytes())?;
+    }
+    Ok(if summary.planned == summary.problems {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

@@ -1,0 +1,218 @@
+//! `kinoplan render`: SVG pictures of a plan record, a map alone, or a path with its check
+//! report.
+//!
+//! Inputs, combined as given: a plan record (positional), `--map` (replaces the record's map,
+//! or draws a map alone), `--robot` (footprint and limits), `--path` (a path file: replaces
+//! the record's path), `--check` (a check report, or a plan record whose `check` is filled:
+//! its first violation is marked).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use kinoplan::map::{OccupancyGrid, load_movingai, load_ros_map};
+use kinoplan::path::{Path as KPath, load_path};
+use kinoplan::render::{self, CheckReport, Raster, RenderOptions, Scene};
+use kinoplan::robot::load_robot;
+
+use crate::cli_err;
+use crate::common::{CliError, Output, read_text};
+
+/// Arguments of `kinoplan render`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Plan record (JSON, DESIGN §6) written by `kinoplan plan`.
+    plan: Option<PathBuf>,
+    /// Map to draw (ROS YAML or MovingAI .map); replaces the map the record names.
+    #[arg(long)]
+    map: Option<PathBuf>,
+    /// Cell size of a MovingAI map, metres.
+    #[arg(long)]
+    map_resolution_m: Option<f64>,
+    /// Robot file: footprint outlines and the limits in the plots.
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// Path file (plan record, JSON array or CSV of x_m,y_m,theta_rad) to draw.
+    #[arg(long)]
+    path: Option<PathBuf>,
+    /// Check report (or a plan record with `check`): marks the first violation.
+    #[arg(long)]
+    check: Option<PathBuf>,
+    /// Footprint outlines along the path besides start, goal and cusps.
+    #[arg(long, default_value_t = 10)]
+    footprints: usize,
+    /// Largest side of the map panel, pixels.
+    #[arg(long, default_value_t = 900.0)]
+    size_px: f64,
+    /// Write the SVG here (atomically) instead of stdout.
+    #[arg(short = 'o', long)]
+    out: Option<PathBuf>,
+}
+
+/// Loads a grid map by extension.
+pub fn load_grid(path: &Path, resolution_m: Option<f64>) -> Result<OccupancyGrid, CliError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    match ext.as_str() {
+        "yaml" | "yml" => Ok(load_ros_map(path)?.0),
+        "map" => {
+            let r = resolution_m.ok_or_else(|| {
+                cli_err!(
+                    "{}: a MovingAI map needs --map-resolution-m (metres per cell)",
+                    path.display()
+                )
+            })?;
+            Ok(load_movingai(path, r)?)
+        }
+        _ => Err(cli_err!(
+            "map {}: expected a ROS map YAML (.yaml/.yml) or a MovingAI grid (.map)",
+            path.display()
+        )),
+    }
+}
+
+fn read_json(path: &Path, what: &str) -> Result<serde_json::Value, CliError> {
+    let text = read_text(path, what)?;
+    serde_json::from_str(&text).map_err(|e| cli_err!("{what} {}: {e}", path.display()))
+}
+
+/// The SVG of a plan record (as JSON) over `grid`.
+pub fn svg_of_record(
+    record: &serde_json::Value,
+    grid: Option<&OccupancyGrid>,
+    options: &RenderOptions,
+) -> Result<String, CliError> {
+    let mut scene = Scene::from_record(record)?;
+    scene.raster = grid.map(|g| Raster::from_grid(g, options.max_raster_side_px));
+    Ok(render::render_svg(&scene, options)?)
+}
+
+/// Runs the subcommand: exit 0 with the picture written, 2 on bad input.
+pub fn run(args: Args) -> Result<ExitCode, CliError> {
+    let options = RenderOptions {
+        footprints: args.footprints,
+        map_side_px: if args.size_px.is_finite() && args.size_px >= 100.0 {
+            args.size_px
+        } else {
+            return Err(cli_err!(
+                "--size-px {}: must be a number of pixels >= 100",
+                args.size_px
+            ));
+        },
+        ..RenderOptions::default()
+    };
+    if args.plan.is_none() && args.map.is_none() && args.path.is_none() {
+        return Err(cli_err!(
+            "nothing to draw: give a plan record, --map, or --path (see kinoplan render --help)"
+        ));
+    }
+    let inputs: Vec<&Path> = [&args.plan, &args.map, &args.robot, &args.path, &args.check]
+        .into_iter()
+        .flatten()
+        .map(|p| p.as_path())
+        .collect();
+    let output = Output::new(args.out.clone(), &inputs)?;
+    let mut scene = Scene::default();
+    let mut record_map: Option<PathBuf> = None;
+    let mut record_res = None;
+    if let Some(p) = &args.plan {
+        let v = read_json(p, "plan record")?;
+        scene = Scene::from_record(&v).map_err(|e| cli_err!("{}: {e}", p.display()))?;
+        let (map, res) = render::record_map_source(&v);
+        record_res = res;
+        if let Some(m) = map {
+            let mp = PathBuf::from(&m);
+            let beside = p.parent().map(|d| d.join(&mp));
+            record_map = Some(if mp.exists() {
+                mp
+            } else {
+                match beside.filter(|b| b.exists()) {
+                    Some(b) => b,
+                    None if args.map.is_none() => {
+                        return Err(cli_err!(
+                            "{}: inputs.map.path {m} does not exist (from here or beside the record); give the map with --map",
+                            p.display()
+                        ));
+                    }
+                    None => mp,
+                }
+            });
+        }
+    }
+    let map_file = args.map.clone().or(record_map);
+    if let Some(m) = &map_file {
+        let grid = load_grid(m, args.map_resolution_m.or(record_res))?;
+        if args.plan.is_none() {
+            scene.bounds_m = grid.bounds_m();
+            scene.title = format!("map {}", m.display());
+            let (f, o, u) = grid.counts();
+            scene.notes.push(format!(
+                "{} x {} cells at {} m · free {f} · occupied {o} · unknown {u}",
+                grid.width(),
+                grid.height(),
+                grid.resolution_m()
+            ));
+        }
+        scene.raster = Some(Raster::from_grid(&grid, options.max_raster_side_px));
+    }
+    if let Some(r) = &args.robot {
+        let robot = load_robot(r)?;
+        let v = serde_json::to_value(&robot)?;
+        let (shape, limits) = render::robot_view(&v);
+        scene.footprint = shape;
+        scene.limits = limits;
+    }
+    if let Some(p) = &args.path {
+        let poses: Vec<_> = load_path(p)?.into_iter().map(|t| t.pose).collect();
+        let path = KPath::from_poses(&poses).map_err(|e| cli_err!("{}: {e}", p.display()))?;
+        scene.path = path.samples;
+        if args.plan.is_none() {
+            scene.start = scene.path.first().map(|s| s.pose);
+            scene.goal = scene.path.last().map(|s| s.pose);
+            if scene.title.is_empty() {
+                scene.title = format!("path {}", p.display());
+            } else {
+                scene.title = format!("{} · path {}", scene.title, p.display());
+            }
+        }
+        if map_file.is_none() && args.plan.is_none() {
+            // no map: frame the path with a margin
+            let (mut b, pad) = ([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], 1.0);
+            for s in &scene.path {
+                b = [b[0].min(s.pose.x), b[1].min(s.pose.y), b[2].max(s.pose.x), b[3].max(s.pose.y)];
+            }
+            scene.bounds_m = [b[0] - pad, b[1] - pad, b[2] + pad, b[3] + pad];
+        }
+    }
+    if let Some(c) = &args.check {
+        let v = read_json(c, "check report")?;
+        let report = if v.get("violations").is_some() {
+            v
+        } else {
+            v.get("check").cloned().unwrap_or(serde_json::Value::Null)
+        };
+        if report.is_null() {
+            return Err(cli_err!(
+                "check report {}: no `violations` (and no filled `check` of a plan record)",
+                c.display()
+            ));
+        }
+        let report: CheckReport = serde_json::from_value(report)
+            .map_err(|e| cli_err!("check report {}: {e}", c.display()))?;
+        scene.check = Some(report);
+    }
+    if let Some((v, _)) = scene.first_violation()
+        && let Some(i) = v.index
+        && i >= scene.path.len()
+    {
+        eprintln!(
+            "kinoplan: warning: violation index {i} is past the path ({} samples); not marked",
+            scene.path.len()
+        );
+    }
+    let svg = render::render_svg(&scene, &options)?;
+    output.write(svg.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
