@@ -2,7 +2,7 @@
 //! versioned JSON Lines file, and a seeded generator of random panels for a map.
 //!
 //! Entry points: [`Panel`], [`Panel::parse`], [`Panel::to_jsonl`], [`PanelProblem`],
-//! [`generate_pairs`], [`GenerateOptions`]. Randomness: [`rand_chacha::ChaCha8Rng`], seeded.
+//! [`generate_pairs`], [`GenerateOptions`].
 //!
 //! Format (`kinoplan/panel/v1`): the first non-blank line is the header, every other
 //! non-blank line one problem, in problem-index order (0-based). Paths are relative to the
@@ -21,16 +21,16 @@
 //! (optional `map_resolution_m` for MovingAI grids, `goal_tolerance`, `allow_unknown`).
 //!
 //! The generator draws poses uniformly in the map bounds (x, y) and in (-pi, pi] (heading)
-//! from a ChaCha8 stream seeded with the panel seed, keeps a pose when the planner's
+//! from the project's SplitMix64 stream
+//! ([`crate::map::synthetic::SplitMix64`], Steele, Lea & Flood 2014) seeded with the panel seed, keeps a pose when the planner's
 //! [`crate::planner::Planner::pose_problem`] finds nothing wrong with it, and pairs each
 //! start with the next goal at least `min_distance_m` away: same seed, same map, same robot
 //! -> the same panel, on any machine.
 
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::geom::Pose2;
+use crate::map::synthetic::SplitMix64;
 use crate::planner::Planner;
 use crate::scenario::GoalTolerance;
 
@@ -100,7 +100,7 @@ pub struct GeneratorRecord {
     pub robot: String,
     /// Pairs asked for.
     pub pairs: usize,
-    /// RNG seed (ChaCha8).
+    /// RNG seed (SplitMix64).
     pub seed: u64,
     /// Minimum start-goal distance, metres.
     pub min_distance_m: f64,
@@ -311,15 +311,15 @@ pub fn generate_pairs(
             reason: "is not below the diagonal of the map",
         });
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
+    let mut rng = SplitMix64::new(options.seed);
     let mut attempts = 0usize;
-    let mut draw = |rng: &mut ChaCha8Rng| -> Option<Pose2> {
+    let mut draw = |rng: &mut SplitMix64| -> Option<Pose2> {
         while attempts < options.max_attempts {
             attempts += 1;
-            let x = b[0] + rng.random::<f64>() * (b[2] - b[0]);
-            let y = b[1] + rng.random::<f64>() * (b[3] - b[1]);
+            let x = b[0] + rng.next_f64() * (b[2] - b[0]);
+            let y = b[1] + rng.next_f64() * (b[3] - b[1]);
             // (-pi, pi]: pi - 2 pi u with u in [0, 1)
-            let theta = std::f64::consts::PI - std::f64::consts::TAU * rng.random::<f64>();
+            let theta = std::f64::consts::PI - std::f64::consts::TAU * rng.next_f64();
             let p = Pose2::new(x, y, theta);
             if planner.pose_problem(&p).is_none() {
                 return Some(p);

@@ -89,6 +89,9 @@ pub struct RenderOptions {
     pub footprints: usize,
     /// Height of each time plot, pixels (default 170; 0 = no plots).
     pub plot_height_px: f64,
+    /// When set, the map panel shows only the box around the path, start, goal and their
+    /// footprints, grown by this margin (metres), instead of the whole world.
+    pub crop_margin_m: Option<f64>,
 }
 
 impl Default for RenderOptions {
@@ -98,6 +101,7 @@ impl Default for RenderOptions {
             max_raster_side_px: 1600,
             footprints: 10,
             plot_height_px: 170.0,
+            crop_margin_m: None,
         }
     }
 }
@@ -642,12 +646,49 @@ fn arrow_svg(out: &mut String, view: &View, pose: &Pose2, len_m: f64, colour: &s
     );
 }
 
+/// The box around the path, start and goal (grown by the footprint radius and `margin_m`),
+/// inside `bounds`; `bounds` itself when there is nothing to frame.
+fn crop(scene: &Scene, bounds: [f64; 4], margin_m: f64) -> [f64; 4] {
+    let r = match &scene.footprint {
+        Some(Shape::Polygon(v)) => v.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max),
+        Some(Shape::Circle(r)) => *r,
+        None => 0.0,
+    };
+    let pts = scene
+        .path
+        .iter()
+        .map(|s| s.pose)
+        .chain(scene.start)
+        .chain(scene.goal)
+        .filter(|p| p.is_finite());
+    let mut c = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for p in pts {
+        c = [c[0].min(p.x), c[1].min(p.y), c[2].max(p.x), c[3].max(p.y)];
+    }
+    let g = r + margin_m;
+    let c = [
+        (c[0] - g).max(bounds[0]),
+        (c[1] - g).max(bounds[1]),
+        (c[2] + g).min(bounds[2]),
+        (c[3] + g).min(bounds[3]),
+    ];
+    if c.iter().all(|v| v.is_finite()) && c[2] > c[0] && c[3] > c[1] {
+        c
+    } else {
+        bounds
+    }
+}
+
 /// Writes the picture of `scene` as one SVG document.
 pub fn render_svg(scene: &Scene, options: &RenderOptions) -> Result<String, RenderError> {
     let b = scene.bounds_m;
     if !(b.iter().all(|v| v.is_finite()) && b[2] > b[0] && b[3] > b[1]) {
         return Err(RenderError::Bounds(b));
     }
+    let b = match options.crop_margin_m {
+        Some(m) if m.is_finite() && m >= 0.0 => crop(scene, b, m),
+        _ => b,
+    };
     let (w_m, h_m) = (b[2] - b[0], b[3] - b[1]);
     let side = options.map_side_px.max(100.0);
     let scale = (side / w_m).min(side / h_m);
@@ -668,7 +709,7 @@ pub fn render_svg(scene: &Scene, options: &RenderOptions) -> Result<String, Rend
     let plot_h = options.plot_height_px.max(60.0);
     let plots_top = legend_y + 22.0;
     let height = if has_plots {
-        plots_top + 2.0 * (plot_h + 40.0) + 10.0
+        plots_top + 2.0 * (plot_h + 62.0)
     } else {
         legend_y + 20.0
     };
@@ -1082,8 +1123,8 @@ fn plot(
     }
     let _ = writeln!(
         o,
-        "<text x=\"{ax1:.1}\" y=\"{:.1}\" text-anchor=\"end\" font-size=\"11\">t_s</text>",
-        ay1 + 30.0
+        "<text x=\"{ax1:.1}\" y=\"{:.1}\" text-anchor=\"end\" font-size=\"11\">time t_s</text>",
+        ay1 + 31.0
     );
     let mut legend_x = x0 + w - pr - 10.0;
     for (l, label) in limits {
@@ -1164,7 +1205,7 @@ fn plots(o: &mut String, scene: &Scene, x0: f64, y0: f64, w: f64, h: f64) {
         }],
         &speed_limits,
     );
-    let y1 = y0 + h + 40.0;
+    let y1 = y0 + h + 62.0;
     if tr.iter().any(|p| p.steer_rad.is_some()) {
         let mut l = Vec::new();
         if let Some(d) = lim.max_steer_rad {

@@ -43,6 +43,9 @@ pub struct Args {
     /// Largest side of the map panel, pixels.
     #[arg(long, default_value_t = 900.0)]
     size_px: f64,
+    /// Show only the box around the path, start and goal, grown by this margin (metres).
+    #[arg(long)]
+    crop_m: Option<f64>,
     /// Write the SVG here (atomically) instead of stdout.
     #[arg(short = 'o', long)]
     out: Option<PathBuf>,
@@ -100,6 +103,12 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
                 "--size-px {}: must be a number of pixels >= 100",
                 args.size_px
             ));
+        },
+        crop_margin_m: match args.crop_m {
+            Some(m) if !(m.is_finite() && m >= 0.0) => {
+                return Err(cli_err!("--crop-m {m}: must be a finite number of metres >= 0"));
+            }
+            m => m,
         },
         ..RenderOptions::default()
     };
