@@ -546,6 +546,26 @@ fn esc(s: &str) -> String {
     o
 }
 
+/// Splits `text` into lines of at most `width` characters at spaces (a longer word stays
+/// whole).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width.max(10) {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
 /// World -> pixel mapping of the map panel.
 #[derive(Clone, Copy)]
 struct View {
@@ -694,8 +714,13 @@ pub fn render_svg(scene: &Scene, options: &RenderOptions) -> Result<String, Rend
     let scale = (side / w_m).min(side / h_m);
     let (map_w, map_h) = (w_m * scale, h_m * scale);
     let margin = 20.0;
-    let header_h = 28.0 + 18.0 * scene.notes.len() as f64;
-    let width = (map_w + 2.0 * margin).max(720.0);
+    let width = (map_w + 2.0 * margin).max(840.0);
+    let notes: Vec<String> = scene
+        .notes
+        .iter()
+        .flat_map(|n| wrap(n, ((width - 2.0 * margin) / 7.0) as usize))
+        .collect();
+    let header_h = 28.0 + 18.0 * notes.len() as f64;
     let left = (width - map_w) / 2.0;
     let view = View {
         min_x: b[0],
@@ -725,7 +750,7 @@ font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\" font-size=\"13\">"
         "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{margin}\" y=\"22\" font-size=\"16\" font-weight=\"bold\">{}</text>",
         esc(&scene.title)
     );
-    for (i, n) in scene.notes.iter().enumerate() {
+    for (i, n) in notes.iter().enumerate() {
         let _ = writeln!(
             o,
             "<text x=\"{margin}\" y=\"{:.0}\" fill=\"#333\">{}</text>",
@@ -780,7 +805,7 @@ style=\"image-rendering:pixelated\" data-cells=\"{}x{}\" data-downsample=\"{}\" 
         Some(Shape::Circle(r)) => *r,
         None => 0.0,
     };
-    let arrow_m = (robot_len_m * 1.2).max(0.04 * w_m.max(h_m).min(40.0)).max(18.0 / scale);
+    let arrow_m = (robot_len_m * 0.6).max(24.0 / scale);
     // footprints: evenly in distance, and at cusps, start and goal
     if let (Some(shape), false) = (&scene.footprint, path.is_empty()) {
         let total = path.last().map_or(0.0, |s| s.s_m) - path[0].s_m;
@@ -987,6 +1012,10 @@ style=\"image-rendering:pixelated\" data-cells=\"{}x{}\" data-downsample=\"{}\" 
         ("occupied", Swatch::Box(colour::OCCUPIED)),
         ("unknown", Swatch::Box(colour::UNKNOWN)),
     ] {
+        let path_item = !matches!(label, "occupied" | "unknown");
+        if path_item && scene.path.is_empty() && scene.start.is_none() {
+            continue;
+        }
         let y = legend_y;
         let svg = match swatch {
             Swatch::Line(c, dash) => format!(
@@ -1281,6 +1310,8 @@ mod tests {
         assert_eq!(ticks(0.0, 10.0, 5), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
         assert_eq!(fmt_tick(-0.0), "0");
         assert_eq!(fmt_tick(2.5), "2.5");
+        assert_eq!(wrap("aaaa bbbb cccc dddd", 10), vec!["aaaa bbbb", "cccc dddd"]);
+        assert_eq!(wrap("x", 10), vec!["x"]);
     }
 
     #[test]

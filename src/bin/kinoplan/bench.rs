@@ -151,6 +151,7 @@ struct Summary {
     planned: usize,
     success_rate: f64,
     total_ms: Option<Spread>,
+    search_ms: Option<Spread>,
     expansions: Option<Spread>,
     length_m: Option<Spread>,
     cusps: Option<Spread>,
@@ -175,6 +176,7 @@ fn summarize(rows: &[Row]) -> Summary {
             planned.len() as f64 / rows.len() as f64
         },
         total_ms: spread(rows.iter().map(|r| r.total_ms).collect()),
+        search_ms: spread(rows.iter().map(|r| r.search_ms).collect()),
         expansions: spread(rows.iter().map(|r| r.expansions as f64).collect()),
         length_m: spread(planned.iter().filter_map(|r| r.length_m).collect()),
         cusps: spread(
@@ -205,6 +207,7 @@ fn table(s: &Summary, shard: Option<(usize, usize)>) -> String {
     );
     for (name, sp, digits) in [
         ("planning time (ms)", &s.total_ms, 1),
+        ("  of it search (ms)", &s.search_ms, 1),
         ("expansions", &s.expansions, 0),
         ("length (m)", &s.length_m, 2),
         ("cusps", &s.cusps, 0),

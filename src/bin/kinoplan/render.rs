@@ -156,7 +156,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         if args.plan.is_none() {
             scene.bounds_m = grid.bounds_m();
             scene.title = format!("map {}", m.display());
-            let (f, o, u) = grid.counts();
+            let (o, f, u) = grid.counts();
             scene.notes.push(format!(
                 "{} x {} cells at {} m · free {f} · occupied {o} · unknown {u}",
                 grid.width(),
