@@ -15,6 +15,8 @@
 //! - [`profile`]: the velocity profile, a convex program solved with clarabel.
 //! - [`planner`]: the facade: robot + world + config -> plan or the reason there is none.
 //! - [`evidence`]: the plan record (DESIGN §6).
+//! - [`render`]: SVG pictures of plans, maps and check reports.
+//! - [`panel`]: benchmark panels (JSON Lines) and a seeded generator of random panels.
 //!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,

@@ -51,7 +51,9 @@ pub enum PanelError {
         message: String,
     },
     /// The header is missing or names another schema.
-    #[error("{file}: the first line must be the header {{\"schema\":\"{PANEL_SCHEMA}\"}}, got {found}")]
+    #[error(
+        "{file}: the first line must be the header {{\"schema\":\"{PANEL_SCHEMA}\"}}, got {found}"
+    )]
     Header {
         /// The panel file.
         file: String,
@@ -168,7 +170,9 @@ impl PanelProblem {
         finite("goal", &self.goal)?;
         match (&self.scenario, &self.map) {
             (Some(_), Some(_)) => Err("give either `scenario` or `map`, not both".into()),
-            (None, None) => Err("a problem needs `scenario`, or `map` + `robot` + `start` + `goal`".into()),
+            (None, None) => {
+                Err("a problem needs `scenario`, or `map` + `robot` + `start` + `goal`".into())
+            }
             (Some(s), None) => {
                 if s.to_ascii_lowercase().ends_with(".csv") && self.robot.is_none() {
                     Err(format!("`scenario` {s} is a TPCAP case: it needs `robot`"))
@@ -214,7 +218,9 @@ impl Panel {
             file: file.to_string(),
             found,
         };
-        let (hl, first) = lines.next().ok_or_else(|| header_err("an empty file".into()))?;
+        let (hl, first) = lines
+            .next()
+            .ok_or_else(|| header_err("an empty file".into()))?;
         let header: PanelHeader = serde_json::from_str(first).map_err(|e| PanelError::Line {
             file: file.to_string(),
             line: hl + 1,
@@ -230,8 +236,7 @@ impl Panel {
                 line: i + 1,
                 message,
             };
-            let p: PanelProblem =
-                serde_json::from_str(l).map_err(|e| line_err(e.to_string()))?;
+            let p: PanelProblem = serde_json::from_str(l).map_err(|e| line_err(e.to_string()))?;
             p.validate().map_err(line_err)?;
             problems.push(p);
         }
@@ -246,7 +251,8 @@ impl Panel {
     /// The panel as JSON Lines (header first), ending with a newline.
     pub fn to_jsonl(&self) -> String {
         let mut out = String::new();
-        let line = |v: serde_json::Result<String>| v.unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"));
+        let line =
+            |v: serde_json::Result<String>| v.unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"));
         out.push_str(&line(serde_json::to_string(&self.header)));
         out.push('\n');
         for p in &self.problems {
@@ -366,11 +372,16 @@ mod tests {
         let bad = "{\"schema\":\"kinoplan/panel/v1\"}\n{\"map\":\"m.yaml\",\"robot\":\"r.toml\",\"start\":[0,0,0]}\n";
         let e = Panel::parse(bad, "p.jsonl").unwrap_err().to_string();
         assert!(e.contains("line 2") && e.contains("`goal`"), "{e}");
-        let e = Panel::parse("{\"schema\":\"other/v9\"}\n", "p").unwrap_err().to_string();
-        assert!(e.contains("other/v9"), "{e}");
-        let e = Panel::parse("{\"schema\":\"kinoplan/panel/v1\"}\n{\"scenario\":\"a\",\"speed\":1}", "p")
+        let e = Panel::parse("{\"schema\":\"other/v9\"}\n", "p")
             .unwrap_err()
             .to_string();
+        assert!(e.contains("other/v9"), "{e}");
+        let e = Panel::parse(
+            "{\"schema\":\"kinoplan/panel/v1\"}\n{\"scenario\":\"a\",\"speed\":1}",
+            "p",
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("speed"), "{e}");
         assert!(matches!(
             Panel::parse("{\"schema\":\"kinoplan/panel/v1\"}\n", "p"),

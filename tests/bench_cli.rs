@@ -114,8 +114,16 @@ fn generated_panels_are_seeded_valid_and_far_enough_apart() {
     // an impossible distance is a clear error
     let out = run(
         &[
-            "bench", "--generate", "--map", "room.yaml", "--robot", &robot(), "--pairs", "2",
-            "--min-distance-m", "50",
+            "bench",
+            "--generate",
+            "--map",
+            "room.yaml",
+            "--robot",
+            &robot(),
+            "--pairs",
+            "2",
+            "--min-distance-m",
+            "50",
         ],
         1,
         dir.path(),
@@ -134,7 +142,15 @@ fn results_are_in_index_order_on_any_thread_count_and_shards_add_up() {
     for threads in [1, 2] {
         let (json, csv) = (format!("r{threads}.json"), format!("r{threads}.csv"));
         let out = run(
-            &["bench", "--panel", "panel.jsonl", "--json", &json, "--csv", &csv],
+            &[
+                "bench",
+                "--panel",
+                "panel.jsonl",
+                "--json",
+                &json,
+                "--csv",
+                &csv,
+            ],
             threads,
             dir.path(),
         );
@@ -157,7 +173,15 @@ fn results_are_in_index_order_on_any_thread_count_and_shards_add_up() {
     let mut union = Vec::new();
     for shard in ["1/3", "2/3", "3/3"] {
         let out = run(
-            &["bench", "--panel", "panel.jsonl", "--shard", shard, "--json", "s.json"],
+            &[
+                "bench",
+                "--panel",
+                "panel.jsonl",
+                "--shard",
+                shard,
+                "--json",
+                "s.json",
+            ],
             2,
             dir.path(),
         );
@@ -187,14 +211,20 @@ fn scenario_files_run_in_path_order_and_failures_are_labelled() {
     // start inside the box: a state_error
     write("c.toml", "[3.0, 2.0, 0.0]", "[5.0, 3.0, 0.0]");
     let mut outs = Vec::new();
-    for order in [["c.toml", "a.toml", "b.toml"], ["b.toml", "c.toml", "a.toml"]] {
+    for order in [
+        ["c.toml", "a.toml", "b.toml"],
+        ["b.toml", "c.toml", "a.toml"],
+    ] {
         let mut args = vec!["bench"];
         args.extend(order);
         args.extend(["--json", "o.json"]);
         let out = run(&args, 2, dir.path());
         assert_eq!(code(&out), 1, "{}", stderr(&out));
         let table = stdout(&out);
-        assert!(table.contains("2 planned") && table.contains("state_error 1"), "{table}");
+        assert!(
+            table.contains("2 planned") && table.contains("state_error 1"),
+            "{table}"
+        );
         let rows = results(&dir.path().join("o.json"));
         let ids: Vec<&str> = rows.iter().map(|x| x["id"].as_str().unwrap()).collect();
         assert_eq!(ids, ["a", "b", "c"]);

@@ -135,7 +135,12 @@ fn plan_svg_has_one_path_point_per_record_sample_and_the_plots() {
     // render from the record gives the same picture
     let again = dir.path().join("again.svg");
     let out = kinoplan(
-        &["render", rec.to_str().unwrap(), "-o", again.to_str().unwrap()],
+        &[
+            "render",
+            rec.to_str().unwrap(),
+            "-o",
+            again.to_str().unwrap(),
+        ],
         None,
     );
     assert_eq!(code(&out), 0, "{}", stderr(&out));
@@ -223,7 +228,13 @@ fn map_alone_and_large_maps_are_downsampled() {
     let map = room(dir.path());
     let svg = dir.path().join("m.svg");
     let out = kinoplan(
-        &["render", "--map", map.to_str().unwrap(), "-o", svg.to_str().unwrap()],
+        &[
+            "render",
+            "--map",
+            map.to_str().unwrap(),
+            "-o",
+            svg.to_str().unwrap(),
+        ],
         None,
     );
     assert_eq!(code(&out), 0, "{}", stderr(&out));
@@ -238,7 +249,13 @@ fn map_alone_and_large_maps_are_downsampled() {
     write_ros_map(&g, &big, "big.pgm").unwrap();
     let svg = dir.path().join("big.svg");
     let out = kinoplan(
-        &["render", "--map", big.to_str().unwrap(), "-o", svg.to_str().unwrap()],
+        &[
+            "render",
+            "--map",
+            big.to_str().unwrap(),
+            "-o",
+            svg.to_str().unwrap(),
+        ],
         None,
     );
     assert_eq!(code(&out), 0, "{}", stderr(&out));
@@ -264,9 +281,17 @@ fn bad_inputs_exit_2_with_one_sentence() {
     std::fs::write(&junk, "{\"path\": []}").unwrap();
     let out = kinoplan(&["render", junk.to_str().unwrap()], None);
     assert_eq!(code(&out), 2);
-    assert!(stderr(&out).contains("not a plan record"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("not a plan record"),
+        "{}",
+        stderr(&out)
+    );
     let out = kinoplan(
-        &["render", "--map", dir.path().join("none.yaml").to_str().unwrap()],
+        &[
+            "render",
+            "--map",
+            dir.path().join("none.yaml").to_str().unwrap(),
+        ],
         None,
     );
     assert_eq!(code(&out), 2);
@@ -274,9 +299,19 @@ fn bad_inputs_exit_2_with_one_sentence() {
     // refuses to overwrite its input
     let map = room(dir.path());
     let out = kinoplan(
-        &["render", "--map", map.to_str().unwrap(), "-o", map.to_str().unwrap()],
+        &[
+            "render",
+            "--map",
+            map.to_str().unwrap(),
+            "-o",
+            map.to_str().unwrap(),
+        ],
         None,
     );
     assert_eq!(code(&out), 2);
-    assert!(std::fs::read_to_string(&map).unwrap().contains("image: room.pgm"));
+    assert!(
+        std::fs::read_to_string(&map)
+            .unwrap()
+            .contains("image: room.pgm")
+    );
 }

@@ -426,7 +426,8 @@ impl Scene {
     /// The scene of a plan record (its JSON). The map raster is not in the record: set
     /// [`Scene::raster`] from the map file the record names ([`record_map_source`]).
     pub fn from_record(record: &serde_json::Value) -> Result<Scene, RenderError> {
-        let view = RecordView::deserialize(record).map_err(|e| RenderError::Record(e.to_string()))?;
+        let view =
+            RecordView::deserialize(record).map_err(|e| RenderError::Record(e.to_string()))?;
         let (footprint, limits) = view
             .inputs
             .robot
@@ -622,10 +623,7 @@ fn footprint_svg(out: &mut String, view: &View, shape: &Shape, pose: &Pose2, att
             let _ = write!(out, "<polygon class=\"footprint\" points=\"");
             for v in vs {
                 let (c, s) = (pose.theta.cos(), pose.theta.sin());
-                let (x, y) = (
-                    pose.x + c * v[0] - s * v[1],
-                    pose.y + s * v[0] + c * v[1],
-                );
+                let (x, y) = (pose.x + c * v[0] - s * v[1], pose.y + s * v[0] + c * v[1]);
                 let (px, py) = view.px(x, y);
                 let _ = write!(out, "{px:.1},{py:.1} ");
             }
@@ -681,7 +679,12 @@ fn crop(scene: &Scene, bounds: [f64; 4], margin_m: f64) -> [f64; 4] {
         .chain(scene.start)
         .chain(scene.goal)
         .filter(|p| p.is_finite());
-    let mut c = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    let mut c = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for p in pts {
         c = [c[0].min(p.x), c[1].min(p.y), c[2].max(p.x), c[3].max(p.y)];
     }
@@ -785,7 +788,10 @@ style=\"image-rendering:pixelated\" data-cells=\"{}x{}\" data-downsample=\"{}\" 
         );
     }
     for (i, poly) in scene.obstacles_m.iter().enumerate() {
-        let _ = write!(o, "<polygon class=\"obstacle\" data-index=\"{i}\" points=\"");
+        let _ = write!(
+            o,
+            "<polygon class=\"obstacle\" data-index=\"{i}\" points=\""
+        );
         for v in poly {
             let (x, y) = view.px(v[0], v[1]);
             let _ = write!(o, "{x:.1},{y:.1} ");
@@ -798,10 +804,7 @@ style=\"image-rendering:pixelated\" data-cells=\"{}x{}\" data-downsample=\"{}\" 
     }
     let path = &scene.path;
     let robot_len_m = match &scene.footprint {
-        Some(Shape::Polygon(v)) => v
-            .iter()
-            .map(|p| p[0].hypot(p[1]))
-            .fold(0.0, f64::max),
+        Some(Shape::Polygon(v)) => v.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max),
         Some(Shape::Circle(r)) => *r,
         None => 0.0,
     };
@@ -1001,7 +1004,10 @@ style=\"image-rendering:pixelated\" data-cells=\"{}x{}\" data-downsample=\"{}\" 
     let mut lx = margin;
     for (label, swatch) in [
         ("forward", Swatch::Line(colour::FORWARD, "")),
-        ("reverse", Swatch::Line(colour::REVERSE, " stroke-dasharray=\"8,4\"")),
+        (
+            "reverse",
+            Swatch::Line(colour::REVERSE, " stroke-dasharray=\"8,4\""),
+        ),
         ("rotate in place", Swatch::Ring(colour::ROTATE)),
         ("start", Swatch::Line(colour::START, "")),
         ("goal", Swatch::Line(colour::GOAL, "")),
@@ -1044,7 +1050,9 @@ style=\"image-rendering:pixelated\" data-cells=\"{}x{}\" data-downsample=\"{}\" 
         let text = format!(
             "first violation: {}{}{}",
             v.kind,
-            v.s_m.map(|s| format!(" at s = {s:.2} m")).unwrap_or_default(),
+            v.s_m
+                .map(|s| format!(" at s = {s:.2} m"))
+                .unwrap_or_default(),
             v.message
                 .as_deref()
                 .map(|m| format!(": {m}"))
@@ -1072,7 +1080,14 @@ style=\"image-rendering:pixelated\" data-cells=\"{}x{}\" data-downsample=\"{}\" 
         );
     }
     if has_plots {
-        plots(&mut o, scene, margin, plots_top, width - 2.0 * margin, plot_h);
+        plots(
+            &mut o,
+            scene,
+            margin,
+            plots_top,
+            width - 2.0 * margin,
+            plot_h,
+        );
     }
     let _ = writeln!(o, "</svg>");
     Ok(o)
@@ -1310,7 +1325,10 @@ mod tests {
         assert_eq!(ticks(0.0, 10.0, 5), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
         assert_eq!(fmt_tick(-0.0), "0");
         assert_eq!(fmt_tick(2.5), "2.5");
-        assert_eq!(wrap("aaaa bbbb cccc dddd", 10), vec!["aaaa bbbb", "cccc dddd"]);
+        assert_eq!(
+            wrap("aaaa bbbb cccc dddd", 10),
+            vec!["aaaa bbbb", "cccc dddd"]
+        );
         assert_eq!(wrap("x", 10), vec!["x"]);
     }
 

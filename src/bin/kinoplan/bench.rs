@@ -299,8 +299,8 @@ fn absolute(p: &Path) -> PathBuf {
 }
 
 fn config_for(args: &Args, table: &toml::Table, source: &Path) -> Result<PlannerConfig, CliError> {
-    let mut c = PlannerConfig::from_toml_table(table)
-        .map_err(|e| cli_err!("{}: {e}", source.display()))?;
+    let mut c =
+        PlannerConfig::from_toml_table(table).map_err(|e| cli_err!("{}: {e}", source.display()))?;
     if let Some(n) = args.max_expansions {
         c.max_expansions = n;
     }
@@ -311,12 +311,7 @@ fn config_for(args: &Args, table: &toml::Table, source: &Path) -> Result<Planner
     Ok(c)
 }
 
-fn job_of_scenario(
-    args: &Args,
-    index: usize,
-    id: String,
-    s: Scenario,
-) -> Result<Job, CliError> {
+fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result<Job, CliError> {
     let config = config_for(args, &s.planner, &s.source)?;
     let sources = Sources {
         scenario: Some(s.source.display().to_string()),
@@ -341,7 +336,8 @@ fn load_scenario(path: &Path, robot: Option<&Path>) -> Result<Scenario, CliError
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
     if is_csv {
-        let robot = robot.ok_or_else(|| cli_err!("{}: a TPCAP case needs a robot", path.display()))?;
+        let robot =
+            robot.ok_or_else(|| cli_err!("{}: a TPCAP case needs a robot", path.display()))?;
         Ok(Scenario::from_tpcap(path, robot)?)
     } else {
         Ok(Scenario::load(path)?)
@@ -386,7 +382,9 @@ fn panel_jobs(
         }
         let (Some(map), Some(robot), Some(start), Some(goal)) = (&p.map, &p.robot, p.start, p.goal)
         else {
-            return Err(at(cli_err!("needs `scenario`, or `map` + `robot` + `start` + `goal`")));
+            return Err(at(cli_err!(
+                "needs `scenario`, or `map` + `robot` + `start` + `goal`"
+            )));
         };
         let (map_path, robot_path) = (absolute(&base.join(map)), absolute(&base.join(robot)));
         let allow = p.allow_unknown.unwrap_or(false);
@@ -546,13 +544,22 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     }
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     let (n_shards, this) = shard.map_or((1, 0), |(i, n)| (n, i - 1));
-    let select = |total: usize| -> Vec<usize> { (0..total).filter(|k| k % n_shards == this).collect() };
+    let select =
+        |total: usize| -> Vec<usize> { (0..total).filter(|k| k % n_shards == this).collect() };
     let mut inputs: Vec<&Path> = args.scenarios.iter().map(PathBuf::as_path).collect();
     if let Some(p) = &args.panel {
         inputs.push(p);
     }
-    let csv_out = args.csv.as_ref().map(|p| Output::new(Some(p.clone()), &inputs)).transpose()?;
-    let json_out = args.json.as_ref().map(|p| Output::new(Some(p.clone()), &inputs)).transpose()?;
+    let csv_out = args
+        .csv
+        .as_ref()
+        .map(|p| Output::new(Some(p.clone()), &inputs))
+        .transpose()?;
+    let json_out = args
+        .json
+        .as_ref()
+        .map(|p| Output::new(Some(p.clone()), &inputs))
+        .transpose()?;
     let jobs = match (&args.panel, args.scenarios.is_empty()) {
         (Some(_), false) => {
             return Err(cli_err!("give scenario files or --panel, not both"));

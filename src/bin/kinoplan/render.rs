@@ -106,7 +106,9 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         },
         crop_margin_m: match args.crop_m {
             Some(m) if !(m.is_finite() && m >= 0.0) => {
-                return Err(cli_err!("--crop-m {m}: must be a finite number of metres >= 0"));
+                return Err(cli_err!(
+                    "--crop-m {m}: must be a finite number of metres >= 0"
+                ));
             }
             m => m,
         },
@@ -188,9 +190,22 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         }
         if map_file.is_none() && args.plan.is_none() {
             // no map: frame the path with a margin
-            let (mut b, pad) = ([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], 1.0);
+            let (mut b, pad) = (
+                [
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ],
+                1.0,
+            );
             for s in &scene.path {
-                b = [b[0].min(s.pose.x), b[1].min(s.pose.y), b[2].max(s.pose.x), b[3].max(s.pose.y)];
+                b = [
+                    b[0].min(s.pose.x),
+                    b[1].min(s.pose.y),
+                    b[2].max(s.pose.x),
+                    b[3].max(s.pose.y),
+                ];
             }
             scene.bounds_m = [b[0] - pad, b[1] - pad, b[2] + pad, b[3] + pad];
         }
