@@ -158,6 +158,11 @@ fn results_are_in_index_order_on_any_thread_count_and_shards_add_up() {
         assert!(c == 0 || c == 1, "{}", stderr(&out));
         let table = stdout(&out);
         assert!(table.contains("6 problems"), "{table}");
+        assert_eq!(
+            stderr(&out),
+            "",
+            "no progress bar when stderr is not a terminal"
+        );
         assert!(table.contains("planning time (ms)") && table.contains("expansions"));
         let r = results(&dir.path().join(&json));
         let idx: Vec<u64> = r.iter().map(|x| x["index"].as_u64().unwrap()).collect();

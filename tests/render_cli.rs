@@ -89,6 +89,31 @@ fn plan_svg_has_one_path_point_per_record_sample_and_the_plots() {
         .map(|s| s["y_m"].as_f64().unwrap())
         .fold(f64::MIN, f64::max);
     assert!(max_y > 3.0, "path top at {max_y} m");
+    // world y up is pixel y down: the northmost sample is the topmost point
+    let ys: Vec<f64> = record["path"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["y_m"].as_f64().unwrap())
+        .collect();
+    let north = ys
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .unwrap()
+        .0;
+    let px = points(path);
+    let top = px
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
+        .unwrap()
+        .0;
+    assert!(
+        (ys[north] - ys[top]).abs() < 1e-9,
+        "the picture is mirrored"
+    );
+    assert!(px[0].0 < px[n - 1].0, "west-east flipped");
     let raster = by_id(&doc, "raster").expect("the map raster");
     assert_eq!(raster.attribute("data-cells"), Some("80x50"));
     assert!(
