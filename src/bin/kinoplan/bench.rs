@@ -7,6 +7,13 @@
 //! belongs to shard `(k mod n) + 1` of `--shard i/n`; its index stays `k` in every output, so
 //! the union of the shards' rows, sorted by index, is the whole panel's result. Results are
 //! in index order whatever the thread count.
+//!
+//! Each problem runs as `kinoplan plan` does: search, velocity profile, the record's
+//! metrics. Its "planning time" (`total_ms`) is the wall time of all three; `search_ms` is the
+//! search alone. The table gives the median, 95th percentile and maximum (nearest rank) over
+//! all problems for times and expansions, and over planned problems for length, cusps and
+//! duration. The progress bar draws on stderr only when stderr is a terminal. Problems on the
+//! same map and robot (panel `map` form) share one planner, so its heuristic cache is reused.
 
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;

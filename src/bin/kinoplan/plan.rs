@@ -172,10 +172,14 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         inputs.push(m);
     }
     let output = Output::new(args.out.clone(), &inputs)?;
+    let mut svg_inputs = inputs.clone();
+    if let Some(o) = &args.out {
+        svg_inputs.push(o);
+    }
     let svg_output = args
         .svg
         .as_ref()
-        .map(|p| Output::new(Some(p.clone()), &inputs))
+        .map(|p| Output::new(Some(p.clone()), &svg_inputs))
         .transpose()?;
     let mut config = PlannerConfig::from_toml_table(&scenario.planner)
         .map_err(|e| cli_err!("{}: {e}", scenario.source.display()))?;
