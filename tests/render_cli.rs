@@ -340,3 +340,99 @@ fn bad_inputs_exit_2_with_one_sentence() {
             .contains("image: room.pgm")
     );
 }
+
+#[test]
+fn a_plan_record_with_a_filled_check_marks_its_first_violation() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = room(dir.path());
+    let robot = common::root().join("maps/robots/warehouse-amr.toml");
+    let rec = dir.path().join("plan.json");
+    let out = kinoplan(
+        &[
+            "plan",
+            "--map",
+            map.to_str().unwrap(),
+            "--robot",
+            robot.to_str().unwrap(),
+            "--start",
+            "1.0,1.0,0",
+            "--goal",
+            "3.0,1.0,0",
+            "--out",
+            rec.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let mut record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&rec).unwrap()).unwrap();
+    let n = record["path"].as_array().unwrap().len();
+    let k = n / 2;
+    let (x, y) = (
+        record["path"][k]["x_m"].as_f64().unwrap(),
+        record["path"][k]["y_m"].as_f64().unwrap(),
+    );
+    record["check"] = serde_json::json!({
+        "feasible": false,
+        "violations": [{"kind": "speed_exceeded", "label": "control_error", "index": k,
+                        "s_m": record["path"][k]["s_m"], "value": 2.0, "limit": 1.5,
+                        "message": "2.0 m/s > 1.5 m/s"}]
+    });
+    let checked = dir.path().join("checked.json");
+    std::fs::write(&checked, serde_json::to_string(&record).unwrap()).unwrap();
+    let svg = dir.path().join("c.svg");
+    let out = kinoplan(
+        &[
+            "render",
+            checked.to_str().unwrap(),
+            "-o",
+            svg.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = parse(&text);
+    let v = by_id(&doc, "violation").expect("violation marked");
+    assert_eq!(v.attribute("data-kind"), Some("speed_exceeded"));
+    let ring = v
+        .descendants()
+        .find(|n| n.tag_name().name() == "circle")
+        .unwrap();
+    let cx: f64 = ring.attribute("cx").unwrap().parse().unwrap();
+    let (px, _) = points(by_id(&doc, "path").unwrap())[k];
+    assert!(
+        (cx - px).abs() < 0.2,
+        "marked at {cx}, sample {k} at {px} ({x}, {y})"
+    );
+    // the same report given with --check over the record without one
+    let out = kinoplan(
+        &[
+            "render",
+            rec.to_str().unwrap(),
+            "--check",
+            checked.to_str().unwrap(),
+            "-o",
+            svg.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert_eq!(std::fs::read_to_string(&svg).unwrap(), text);
+    // a record whose check passed: no mark
+    record["check"] = serde_json::json!({"feasible": true, "violations": []});
+    std::fs::write(&checked, serde_json::to_string(&record).unwrap()).unwrap();
+    let out = kinoplan(
+        &[
+            "render",
+            checked.to_str().unwrap(),
+            "-o",
+            svg.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(by_id(&parse(&text), "violation").is_none());
+    assert!(text.contains("check: feasible"));
+}
