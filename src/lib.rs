@@ -13,6 +13,7 @@
 //! - [`search`]: generic deterministic A* with budgets, analytic finishing edges and stats.
 //! - [`lattice`]: motion primitives per platform, costs, heuristics, analytic expansion.
 //! - [`profile`]: the velocity profile, a convex program solved with clarabel.
+//! - [`check`]: the independent feasibility checker of paths and trajectories.
 //! - [`planner`]: the facade: robot + world + config -> plan or the reason there is none.
 //! - [`evidence`]: the plan record (DESIGN §6).
 //!
@@ -21,6 +22,7 @@
 //! y north, heading counter-clockwise from +x in (-pi, pi]. Robot base frame: x forward,
 //! y left.
 
+pub mod check;
 pub mod collision;
 pub mod curves;
 pub mod evidence;
