@@ -4,6 +4,7 @@
 //! and writes the answer. Exit codes (DESIGN §5): 0 success, 1 a well-formed request with a
 //! negative answer, 2 bad input or usage. Errors are one sentence on stderr.
 
+mod check;
 mod common;
 mod plan;
 mod rollout;
@@ -25,6 +26,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Check whether a robot can drive a path in a map: the feasibility report.
+    Check(check::Args),
     /// Plan a path for a scenario (or a problem given by flags) and write the plan record.
     Plan(plan::Args),
     /// Integrate wheel-speed or speed/steering commands into poses (exact arcs or Euler).
@@ -35,6 +38,7 @@ enum Command {
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
+        Command::Check(args) => check::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Rollout(args) => rollout::run(args),
         Command::Steer(args) => steer::run(args),
