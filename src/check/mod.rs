@@ -28,10 +28,13 @@
 //!   A coarse step along a consistent straight or arc is therefore never a jump.
 //!
 //! Ambiguity: from two poses alone, an arc turning by `dtheta` in one gear and the rest of the
-//! same circle (turning by `dtheta -+ 2 pi`) in the other gear are both possible. The short
-//! reading is used, except when it turns by more than 90 degrees *and* changes the gear of the
-//! previous translation (or drives in reverse on a forward-only robot): then the long reading,
-//! which keeps the gear, is used. Both readings have the same curvature.
+//! same circle (turning by `dtheta -+ 2 pi`) in the other gear are both possible, with the
+//! same curvature. The short reading (`|dtheta| <= pi`) is used, except on a forward-only
+//! robot when it drives in reverse and either turns by more than 90 degrees or lies on a
+//! circle of radius at most [`LOOP_RADIUS_FACTOR`] `R_min`: then the forward long reading is
+//! used. So a Dubins arc of any turn sampled in one step is read forward, while a reverse
+//! stretch of a forward-only car (nearly straight: a huge circle) stays `reverse_forbidden`.
+//! (Reeds-Shepp arcs turn by at most pi, so the short reading is right for them.)
 //!
 //! Each motion is checked against the platform (curvature `<= tan(delta_max)/L` within
 //! [`CheckOptions::curvature_tolerance`], no rotation in place for a car, no reverse where the
@@ -554,8 +557,17 @@ impl Step {
     }
 }
 
-/// Reconstructs the motion from `a` to `b`; `hint` is the gear of the previous translation.
-fn reconstruct(a: &Pose2, b: &Pose2, hint: Option<Motion>, o: &CheckOptions) -> Step {
+/// Reconstructs the motion from `a` to `b`; `hint` is the gear the robot must keep, if any.
+/// `loop_radius_m`: for a forward-only robot, a backward-looking step is read as a forward
+/// arc around the rest of the circle when that circle's radius is at most this (0 = never,
+/// unless the heading turns by more than 90 degrees).
+fn reconstruct(
+    a: &Pose2,
+    b: &Pose2,
+    hint: Option<Motion>,
+    loop_radius_m: f64,
+    o: &CheckOptions,
+) -> Step {
     let r = a.relative(b);
     let chord = r.x.hypot(r.y);
     let dth = angle_diff(b.theta, a.theta);
@@ -591,13 +603,23 @@ fn reconstruct(a: &Pose2, b: &Pose2, hint: Option<Motion>, o: &CheckOptions) -> 
     let short = reading(dth);
     if let (Step::Drive { sigma, .. }, Some(gear)) = (short, hint) {
         let gear_sign = gear.sign();
-        if gear_sign != 0.0 && sigma != gear_sign && dth.abs() > std::f64::consts::FRAC_PI_2 {
-            let long = dth - std::f64::consts::TAU * dth.signum();
-            return reading(long);
+        if gear_sign != 0.0 && sigma != gear_sign && dth.abs() > o.heading_noise_rad {
+            let long = reading(dth - std::f64::consts::TAU * dth.signum());
+            let loop_ok = match long {
+                Step::Drive { kappa_per_m, .. } => kappa_per_m.abs() * loop_radius_m >= 1.0,
+                _ => false,
+            };
+            if dth.abs() > std::f64::consts::FRAC_PI_2 || loop_ok {
+                return long;
+            }
         }
     }
     short
 }
+
+/// A forward-only robot's backward-looking step is read as a forward arc around the rest of
+/// the circle when that circle's radius is at most this many `R_min` (see the module docs).
+pub const LOOP_RADIUS_FACTOR: f64 = 10.0;
 
 /// A raw violation before grouping.
 #[derive(Debug, Clone)]
@@ -874,22 +896,18 @@ impl<'a> Context<'a> {
         let mut steps = Vec::with_capacity(poses.len().saturating_sub(1));
         let mut s = Vec::with_capacity(poses.len());
         s.push(0.0);
-        let mut hint = if robot.platform.allows_reverse() {
+        let loop_radius_m = if robot.platform.allows_reverse() {
+            0.0
+        } else {
+            LOOP_RADIUS_FACTOR * robot.min_turn_radius_m()
+        };
+        let hint = if robot.platform.allows_reverse() {
             None
         } else {
             Some(Motion::Forward)
         };
         for w in poses.windows(2) {
-            let step = reconstruct(&w[0].pose, &w[1].pose, hint, o);
-            if let Step::Drive { sigma, .. } = step {
-                if robot.platform.allows_reverse() {
-                    hint = Some(if sigma > 0.0 {
-                        Motion::Forward
-                    } else {
-                        Motion::Reverse
-                    });
-                }
-            }
+            let step = reconstruct(&w[0].pose, &w[1].pose, hint, loop_radius_m, o);
             let last = s[s.len() - 1];
             s.push(last + step.length());
             steps.push(step);
@@ -1821,7 +1839,7 @@ mod tests {
         let a = Pose2::new(0.0, 0.0, 0.0);
         // Forward left arc of 4 rad (229 degrees).
         let b = Pose2::new(r * 4f64.sin(), r * (1.0 - 4f64.cos()), 4.0).normalized();
-        match reconstruct(&a, &b, None, &o) {
+        match reconstruct(&a, &b, None, 0.0, &o) {
             Step::Drive {
                 sigma,
                 kappa_per_m,
@@ -1837,7 +1855,7 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
-        match reconstruct(&a, &b, Some(Motion::Forward), &o) {
+        match reconstruct(&a, &b, Some(Motion::Forward), 0.0, &o) {
             Step::Drive {
                 sigma,
                 kappa_per_m,
