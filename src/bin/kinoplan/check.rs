@@ -38,7 +38,7 @@ pub struct Args {
     #[arg(long)]
     map: Option<PathBuf>,
     /// Cell size of a MovingAI map, metres.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     map_resolution_m: Option<f64>,
     /// Treat unknown cells as free space.
     #[arg(long)]
@@ -50,7 +50,7 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true)]
     goal: Option<String>,
     /// Steps longer than this that no straight or arc explains are pose jumps, metres.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     max_step_m: Option<f64>,
     /// `text` adds a human-readable summary on stderr.
     #[arg(long, value_enum, default_value = "json")]

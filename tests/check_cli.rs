@@ -1,0 +1,227 @@
+//! `kinoplan check` as a user runs it: exit codes, the report, the summary, bad inputs.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{code, kinoplan, stderr, stdout};
+use kinoplan::map::{Cell, OccupancyGrid, write_ros_map};
+
+struct Fixture {
+    dir: tempfile::TempDir,
+}
+
+impl Fixture {
+    /// A 10 m x 5 m map at 5 cm with a one-cell wall at x = 5.0 .. 5.05 for y < 4 m, and
+    /// path files: along y = 4.5 (free), along y = 2.5 (through the wall).
+    fn new() -> Fixture {
+        let dir = tempfile::tempdir().unwrap();
+        let mut g = OccupancyGrid::new(200, 100, 0.05, [0.0, 0.0], Cell::Free).unwrap();
+        for r in 0..80 {
+            g.set_cell(100, r, Cell::Occupied);
+        }
+        write_ros_map(&g, &dir.path().join("map.yaml"), "map.pgm").unwrap();
+        let line = |y: f64| {
+            let mut s = String::from("x_m,y_m,theta_rad\n");
+            for i in 0..=100 {
+                s.push_str(&format!("{},{y},0\n", 2.0 + 0.05 * i as f64));
+            }
+            s
+        };
+        std::fs::write(dir.path().join("free.csv"), line(4.5)).unwrap();
+        std::fs::write(dir.path().join("wall.csv"), line(2.5)).unwrap();
+        let f = Fixture { dir };
+        f.write(
+            "scenario.toml",
+            &format!(
+                "map = \"map.yaml\"\nrobot = \"{}\"\nstart = [2.0, 4.5, 0.0]\ngoal = [7.0, 4.5, 0.0]\n",
+                robot_file().display()
+            ),
+        );
+        f
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    fn p(&self, name: &str) -> String {
+        self.path(name).display().to_string()
+    }
+
+    fn write(&self, name: &str, text: &str) -> String {
+        std::fs::write(self.path(name), text).unwrap();
+        self.p(name)
+    }
+}
+
+fn robot_file() -> PathBuf {
+    common::root().join("maps/robots/turtlebot3-burger.toml")
+}
+
+fn robot() -> String {
+    robot_file().display().to_string()
+}
+
+fn report(out: &std::process::Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).expect("a JSON report on stdout")
+}
+
+#[test]
+fn feasible_path_exits_0_with_a_json_report() {
+    let f = Fixture::new();
+    let out = kinoplan(
+        &["check", "--robot", &robot(), "--map", &f.p("map.yaml"), "--path", &f.p("free.csv")],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let r = report(&out);
+    assert_eq!(r["schema"], "kinoplan/check/v1");
+    assert_eq!(r["feasible"], true);
+    assert_eq!(r["poses"], 101);
+    assert!((r["length_m"].as_f64().unwrap() - 5.0).abs() < 1e-9);
+    assert!(r["violations"].as_array().unwrap().is_empty());
+    assert!(r["margins"]["min_clearance_m"].as_f64().unwrap() > 0.3);
+    assert!(stderr(&out).is_empty(), "{}", stderr(&out));
+}
+
+#[test]
+fn wall_crossing_exits_1_with_the_violation_and_a_text_summary() {
+    let f = Fixture::new();
+    let out = kinoplan(
+        &[
+            "check", "--robot", &robot(), "--map", &f.p("map.yaml"), "--path", &f.p("wall.csv"),
+            "--format", "text",
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    let r = report(&out);
+    assert_eq!(r["feasible"], false);
+    let v = &r["violations"][0];
+    assert_eq!(v["kind"], "collision");
+    assert_eq!(v["label"], "planning_error");
+    // The footprint (radius 0.105 m) first touches the wall at x = 5.0 - 0.105.
+    let first_touch = ((5.0 - 0.105 - 2.0) / 0.05f64).floor() as u64;
+    assert_eq!(v["index"].as_u64().unwrap(), first_touch);
+    assert!(v["count"].as_u64().unwrap() >= 4);
+    let err = stderr(&out);
+    assert!(err.contains("INFEASIBLE"), "{err}");
+    assert!(err.contains(&format!("planning_error collision at pose {first_touch}")), "{err}");
+}
+
+#[test]
+fn scenario_gives_robot_map_and_start_goal() {
+    let f = Fixture::new();
+    let out = kinoplan(&["check", "--scenario", &f.p("scenario.toml"), "--path", &f.p("free.csv")], None);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    // The path ends at x = 7.0: a goal 1 m further is not reached.
+    let out = kinoplan(
+        &[
+            "check", "--scenario", &f.p("scenario.toml"), "--path", &f.p("free.csv"), "--goal",
+            "8,4.5,0",
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    let r = report(&out);
+    assert_eq!(r["violations"][0]["kind"], "goal_mismatch");
+    assert_eq!(r["violations"][0]["index"], 100);
+    assert!((r["violations"][0]["value"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn nav_msgs_path_json_and_out_file() {
+    let f = Fixture::new();
+    let mut poses = Vec::new();
+    for i in 0..=40 {
+        let yaw = 0.0f64;
+        poses.push(format!(
+            r#"{{"header": {{"stamp": {{"sec": {}, "nanosec": 0}}}}, "pose": {{"position": {{"x": {}, "y": 4.5, "z": 0}}, "orientation": {{"x": 0, "y": 0, "z": {}, "w": {}}}}}}}"#,
+            100 + i,
+            2.0 + 0.05 * i as f64,
+            (0.5 * yaw).sin(),
+            (0.5 * yaw).cos()
+        ));
+    }
+    // One pose a second apart at 0.05 m: slow, but timed; the accelerations are tiny.
+    let path = f.write(
+        "nav.json",
+        &format!(r#"{{"header": {{"frame_id": "map"}}, "poses": [{}]}}"#, poses.join(",")),
+    );
+    let out_file = f.p("report.json");
+    let out = kinoplan(
+        &["check", "--robot", &robot(), "--map", &f.p("map.yaml"), "--path", &path, "--out", &out_file],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(stdout(&out).is_empty());
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    assert_eq!(r["timed"], true);
+    assert!((r["duration_s"].as_f64().unwrap() - 40.0).abs() < 1e-9);
+    assert!((r["margins"]["max_speed_fraction"].as_f64().unwrap() - 0.05 / 0.22).abs() < 1e-6);
+}
+
+#[test]
+fn movingai_map_needs_its_resolution() {
+    let f = Fixture::new();
+    let mut text = String::from("type octile\nheight 20\nwidth 40\nmap\n");
+    for _ in 0..20 {
+        text.push_str(&".".repeat(40));
+        text.push('\n');
+    }
+    let map = f.write("grid.map", &text);
+    let path = f.write("short.csv", "x_m,y_m,theta_rad\n0.5,0.5,0\n1.0,0.5,0\n");
+    let out = kinoplan(&["check", "--robot", &robot(), "--map", &map, "--path", &path], None);
+    assert_eq!(code(&out), 2);
+    assert!(stderr(&out).contains("--map-resolution-m"), "{}", stderr(&out));
+    let out = kinoplan(
+        &["check", "--robot", &robot(), "--map", &map, "--map-resolution-m", "0.1", "--path", &path],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+}
+
+/// Runs `check` with `args`: exit 2, no report, and `needle` in the error.
+fn bad(args: &[&str], needle: &str) {
+    let mut all = vec!["check"];
+    all.extend_from_slice(args);
+    let out = kinoplan(&all, None);
+    assert_eq!(code(&out), 2, "{args:?}: {}", stderr(&out));
+    let err = stderr(&out);
+    assert!(err.contains(needle), "{args:?}: expected `{needle}` in: {err}");
+    assert!(stdout(&out).is_empty(), "{args:?}: no report on bad input");
+}
+
+#[test]
+fn a_bad_input_per_flag_exits_2_naming_it() {
+    let f = Fixture::new();
+    let (r, m, p) = (robot(), f.p("map.yaml"), f.p("free.csv"));
+    let nan = f.write("nan.json", r#"[{"x_m": 1, "y_m": 1, "theta_rad": 0}, {"x_m": "x", "y_m": 1, "theta_rad": 0}]"#);
+    let partial = f.write(
+        "partial.json",
+        r#"[{"x_m": 2, "y_m": 4.5, "theta_rad": 0, "t_s": 0}, {"x_m": 2.1, "y_m": 4.5, "theta_rad": 0}]"#,
+    );
+    let txt = f.write("path.txt", "x_m,y_m,theta_rad\n");
+    let bad_robot = f.write("robot.toml", "name = \"x\"\nmodel = \"boat\"\n");
+    bad(&["--robot", &r, "--map", &m], "--path");
+    bad(&["--robot", &r, "--map", &m, "--path", &f.p("missing.csv")], "missing.csv");
+    bad(&["--robot", &r, "--map", &m, "--path", &txt], "unknown path format");
+    bad(&["--robot", &r, "--map", &m, "--path", &nan], "x_m");
+    bad(&["--robot", &r, "--map", &m, "--path", &partial], "time stamp");
+    bad(&["--map", &m, "--path", &p], "--robot is required");
+    bad(&["--robot", &bad_robot, "--map", &m, "--path", &p], "robot.toml");
+    bad(&["--robot", &r, "--path", &p], "--map is required");
+    bad(&["--robot", &r, "--map", &f.p("nope.yaml"), "--path", &p], "nope.yaml");
+    bad(&["--robot", &r, "--map", &p, "--path", &p], "expected a ROS map YAML");
+    bad(&["--robot", &r, "--map", &m, "--map-resolution-m", "0.1", "--path", &p], "--map-resolution-m");
+    bad(&["--robot", &r, "--map", &m, "--path", &p, "--start", "1,2", "--goal", "1,2,3"], "--start");
+    bad(&["--robot", &r, "--map", &m, "--path", &p, "--start", "1,2,0"], "--start and --goal");
+    bad(&["--robot", &r, "--map", &m, "--path", &p, "--max-step-m", "-1"], "max_step_m");
+    bad(&["--robot", &r, "--map", &m, "--path", &p, "--out", &p], "refusing to overwrite");
+    bad(&["--robot", &r, "--map", &m, "--path", &p, "--format", "xml"], "xml");
+    bad(&["--scenario", &f.p("none.toml"), "--path", &p], "none.toml");
+    // The input was not touched by the refused --out.
+    assert!(std::fs::read_to_string(Path::new(&p)).unwrap().starts_with("x_m,y_m,theta_rad\n2,4.5,0"));
+}
