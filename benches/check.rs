@@ -72,7 +72,10 @@ fn bench(c: &mut Criterion) {
     .unwrap();
     let poses = path();
     assert_eq!(poses.len(), 1000);
-    let untimed: Vec<TimedPose> = poses.iter().map(|&pose| TimedPose { pose, t_s: None }).collect();
+    let untimed: Vec<TimedPose> = poses
+        .iter()
+        .map(|&pose| TimedPose { pose, t_s: None })
+        .collect();
     // 1 m/s cruise with 0.5 m/s^2 ramps at both ends.
     let total = 0.05 * 999.0;
     let timed: Vec<TimedPose> = poses
@@ -92,7 +95,8 @@ fn bench(c: &mut Criterion) {
         .collect();
     let options = CheckOptions::default();
     let free = world(&poses, false);
-    let checker = CollisionChecker::new(&free, &robot.footprint, CollisionOptions::default()).unwrap();
+    let checker =
+        CollisionChecker::new(&free, &robot.footprint, CollisionOptions::default()).unwrap();
     let r = check_path(&robot, &checker, &untimed, None, &options).unwrap();
     assert!(r.feasible, "{}", r.summary());
     assert!(r.margins.min_clearance_m.unwrap() > 0.5);

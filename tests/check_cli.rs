@@ -71,7 +71,15 @@ fn report(out: &std::process::Output) -> serde_json::Value {
 fn feasible_path_exits_0_with_a_json_report() {
     let f = Fixture::new();
     let out = kinoplan(
-        &["check", "--robot", &robot(), "--map", &f.p("map.yaml"), "--path", &f.p("free.csv")],
+        &[
+            "check",
+            "--robot",
+            &robot(),
+            "--map",
+            &f.p("map.yaml"),
+            "--path",
+            &f.p("free.csv"),
+        ],
         None,
     );
     assert_eq!(code(&out), 0, "{}", stderr(&out));
@@ -90,8 +98,15 @@ fn wall_crossing_exits_1_with_the_violation_and_a_text_summary() {
     let f = Fixture::new();
     let out = kinoplan(
         &[
-            "check", "--robot", &robot(), "--map", &f.p("map.yaml"), "--path", &f.p("wall.csv"),
-            "--format", "text",
+            "check",
+            "--robot",
+            &robot(),
+            "--map",
+            &f.p("map.yaml"),
+            "--path",
+            &f.p("wall.csv"),
+            "--format",
+            "text",
         ],
         None,
     );
@@ -107,18 +122,35 @@ fn wall_crossing_exits_1_with_the_violation_and_a_text_summary() {
     assert!(v["count"].as_u64().unwrap() >= 4);
     let err = stderr(&out);
     assert!(err.contains("INFEASIBLE"), "{err}");
-    assert!(err.contains(&format!("planning_error collision at pose {first_touch}")), "{err}");
+    assert!(
+        err.contains(&format!("planning_error collision at pose {first_touch}")),
+        "{err}"
+    );
 }
 
 #[test]
 fn scenario_gives_robot_map_and_start_goal() {
     let f = Fixture::new();
-    let out = kinoplan(&["check", "--scenario", &f.p("scenario.toml"), "--path", &f.p("free.csv")], None);
+    let out = kinoplan(
+        &[
+            "check",
+            "--scenario",
+            &f.p("scenario.toml"),
+            "--path",
+            &f.p("free.csv"),
+        ],
+        None,
+    );
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     // The path ends at x = 7.0: a goal 1 m further is not reached.
     let out = kinoplan(
         &[
-            "check", "--scenario", &f.p("scenario.toml"), "--path", &f.p("free.csv"), "--goal",
+            "check",
+            "--scenario",
+            &f.p("scenario.toml"),
+            "--path",
+            &f.p("free.csv"),
+            "--goal",
             "8,4.5,0",
         ],
         None,
@@ -147,11 +179,24 @@ fn nav_msgs_path_json_and_out_file() {
     // One pose a second apart at 0.05 m: slow, but timed; the accelerations are tiny.
     let path = f.write(
         "nav.json",
-        &format!(r#"{{"header": {{"frame_id": "map"}}, "poses": [{}]}}"#, poses.join(",")),
+        &format!(
+            r#"{{"header": {{"frame_id": "map"}}, "poses": [{}]}}"#,
+            poses.join(",")
+        ),
     );
     let out_file = f.p("report.json");
     let out = kinoplan(
-        &["check", "--robot", &robot(), "--map", &f.p("map.yaml"), "--path", &path, "--out", &out_file],
+        &[
+            "check",
+            "--robot",
+            &robot(),
+            "--map",
+            &f.p("map.yaml"),
+            "--path",
+            &path,
+            "--out",
+            &out_file,
+        ],
         None,
     );
     assert_eq!(code(&out), 0, "{}", stderr(&out));
@@ -173,11 +218,28 @@ fn movingai_map_needs_its_resolution() {
     }
     let map = f.write("grid.map", &text);
     let path = f.write("short.csv", "x_m,y_m,theta_rad\n0.5,0.5,0\n1.0,0.5,0\n");
-    let out = kinoplan(&["check", "--robot", &robot(), "--map", &map, "--path", &path], None);
-    assert_eq!(code(&out), 2);
-    assert!(stderr(&out).contains("--map-resolution-m"), "{}", stderr(&out));
     let out = kinoplan(
-        &["check", "--robot", &robot(), "--map", &map, "--map-resolution-m", "0.1", "--path", &path],
+        &["check", "--robot", &robot(), "--map", &map, "--path", &path],
+        None,
+    );
+    assert_eq!(code(&out), 2);
+    assert!(
+        stderr(&out).contains("--map-resolution-m"),
+        "{}",
+        stderr(&out)
+    );
+    let out = kinoplan(
+        &[
+            "check",
+            "--robot",
+            &robot(),
+            "--map",
+            &map,
+            "--map-resolution-m",
+            "0.1",
+            "--path",
+            &path,
+        ],
         None,
     );
     assert_eq!(code(&out), 0, "{}", stderr(&out));
@@ -190,7 +252,10 @@ fn bad(args: &[&str], needle: &str) {
     let out = kinoplan(&all, None);
     assert_eq!(code(&out), 2, "{args:?}: {}", stderr(&out));
     let err = stderr(&out);
-    assert!(err.contains(needle), "{args:?}: expected `{needle}` in: {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: expected `{needle}` in: {err}"
+    );
     assert!(stdout(&out).is_empty(), "{args:?}: no report on bad input");
 }
 
@@ -198,7 +263,10 @@ fn bad(args: &[&str], needle: &str) {
 fn a_bad_input_per_flag_exits_2_naming_it() {
     let f = Fixture::new();
     let (r, m, p) = (robot(), f.p("map.yaml"), f.p("free.csv"));
-    let nan = f.write("nan.json", r#"[{"x_m": 1, "y_m": 1, "theta_rad": 0}, {"x_m": "x", "y_m": 1, "theta_rad": 0}]"#);
+    let nan = f.write(
+        "nan.json",
+        r#"[{"x_m": 1, "y_m": 1, "theta_rad": 0}, {"x_m": "x", "y_m": 1, "theta_rad": 0}]"#,
+    );
     let partial = f.write(
         "partial.json",
         r#"[{"x_m": 2, "y_m": 4.5, "theta_rad": 0, "t_s": 0}, {"x_m": 2.1, "y_m": 4.5, "theta_rad": 0}]"#,
@@ -206,22 +274,85 @@ fn a_bad_input_per_flag_exits_2_naming_it() {
     let txt = f.write("path.txt", "x_m,y_m,theta_rad\n");
     let bad_robot = f.write("robot.toml", "name = \"x\"\nmodel = \"boat\"\n");
     bad(&["--robot", &r, "--map", &m], "--path");
-    bad(&["--robot", &r, "--map", &m, "--path", &f.p("missing.csv")], "missing.csv");
-    bad(&["--robot", &r, "--map", &m, "--path", &txt], "unknown path format");
+    bad(
+        &["--robot", &r, "--map", &m, "--path", &f.p("missing.csv")],
+        "missing.csv",
+    );
+    bad(
+        &["--robot", &r, "--map", &m, "--path", &txt],
+        "unknown path format",
+    );
     bad(&["--robot", &r, "--map", &m, "--path", &nan], "x_m");
-    bad(&["--robot", &r, "--map", &m, "--path", &partial], "time stamp");
+    bad(
+        &["--robot", &r, "--map", &m, "--path", &partial],
+        "time stamp",
+    );
     bad(&["--map", &m, "--path", &p], "--robot is required");
-    bad(&["--robot", &bad_robot, "--map", &m, "--path", &p], "robot.toml");
+    bad(
+        &["--robot", &bad_robot, "--map", &m, "--path", &p],
+        "robot.toml",
+    );
     bad(&["--robot", &r, "--path", &p], "--map is required");
-    bad(&["--robot", &r, "--map", &f.p("nope.yaml"), "--path", &p], "nope.yaml");
-    bad(&["--robot", &r, "--map", &p, "--path", &p], "expected a ROS map YAML");
-    bad(&["--robot", &r, "--map", &m, "--map-resolution-m", "0.1", "--path", &p], "--map-resolution-m");
-    bad(&["--robot", &r, "--map", &m, "--path", &p, "--start", "1,2", "--goal", "1,2,3"], "--start");
-    bad(&["--robot", &r, "--map", &m, "--path", &p, "--start", "1,2,0"], "--start and --goal");
-    bad(&["--robot", &r, "--map", &m, "--path", &p, "--max-step-m", "-1"], "max_step_m");
-    bad(&["--robot", &r, "--map", &m, "--path", &p, "--out", &p], "refusing to overwrite");
-    bad(&["--robot", &r, "--map", &m, "--path", &p, "--format", "xml"], "xml");
-    bad(&["--scenario", &f.p("none.toml"), "--path", &p], "none.toml");
+    bad(
+        &["--robot", &r, "--map", &f.p("nope.yaml"), "--path", &p],
+        "nope.yaml",
+    );
+    bad(
+        &["--robot", &r, "--map", &p, "--path", &p],
+        "expected a ROS map YAML",
+    );
+    bad(
+        &[
+            "--robot",
+            &r,
+            "--map",
+            &m,
+            "--map-resolution-m",
+            "0.1",
+            "--path",
+            &p,
+        ],
+        "--map-resolution-m",
+    );
+    bad(
+        &[
+            "--robot", &r, "--map", &m, "--path", &p, "--start", "1,2", "--goal", "1,2,3",
+        ],
+        "--start",
+    );
+    bad(
+        &["--robot", &r, "--map", &m, "--path", &p, "--start", "1,2,0"],
+        "--start and --goal",
+    );
+    bad(
+        &[
+            "--robot",
+            &r,
+            "--map",
+            &m,
+            "--path",
+            &p,
+            "--max-step-m",
+            "-1",
+        ],
+        "max_step_m",
+    );
+    bad(
+        &["--robot", &r, "--map", &m, "--path", &p, "--out", &p],
+        "refusing to overwrite",
+    );
+    bad(
+        &["--robot", &r, "--map", &m, "--path", &p, "--format", "xml"],
+        "xml",
+    );
+    bad(
+        &["--scenario", &f.p("none.toml"), "--path", &p],
+        "none.toml",
+    );
     // The input was not touched by the refused --out.
-    assert!(std::fs::read_to_string(Path::new(&p)).unwrap().starts_with("x_m,y_m,theta_rad\n2,4.5,0"));
+    assert!(
+        std::fs::read_to_string(Path::new(&p))
+            .unwrap()
+            .starts_with("x_m,y_m,theta_rad\n2,4.5,0")
+    );
 }

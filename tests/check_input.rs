@@ -15,18 +15,30 @@ fn every_format_gives_the_same_report() {
     let c = checker(&dd, &world);
     let p = poses(
         Pose2::new(3.0, 3.0, 0.2),
-        &[Piece::Arc(2.0, 0.0), Piece::Arc(1.5, 0.6), Piece::Turn(-0.7), Piece::Arc(-1.0, 0.0)],
+        &[
+            Piece::Arc(2.0, 0.0),
+            Piece::Arc(1.5, 0.6),
+            Piece::Turn(-0.7),
+            Piece::Arc(-1.0, 0.0),
+        ],
         0.1,
     );
     let t: Vec<f64> = (0..p.len()).map(|i| 0.5 * i as f64).collect();
     let csv: String = std::iter::once("x_m,y_m,theta_rad,t_s".to_string())
-        .chain(p.iter().zip(&t).map(|(q, t)| format!("{:?},{:?},{:?},{t:?}", q.x, q.y, q.theta)))
+        .chain(
+            p.iter()
+                .zip(&t)
+                .map(|(q, t)| format!("{:?},{:?},{:?},{t:?}", q.x, q.y, q.theta)),
+        )
         .collect::<Vec<_>>()
         .join("\n");
     let array = serde_json::to_string(
         &p.iter()
             .zip(&t)
-            .map(|(q, t)| TimedPose { pose: *q, t_s: Some(*t) })
+            .map(|(q, t)| TimedPose {
+                pose: *q,
+                t_s: Some(*t),
+            })
             .collect::<Vec<_>>(),
     )
     .unwrap();
@@ -48,24 +60,44 @@ fn every_format_gives_the_same_report() {
     let from_array = parse_path_any_json(&array).unwrap();
     let from_record = parse_path_any_json(&record).unwrap();
     let from_nav = parse_path_any_json(&nav).unwrap();
-    assert!(from_record.iter().all(|q| q.t_s.is_none()), "a plan record's path is untimed");
-    for (name, got) in [("csv", &from_csv), ("array", &from_array), ("nav", &from_nav)] {
+    assert!(
+        from_record.iter().all(|q| q.t_s.is_none()),
+        "a plan record's path is untimed"
+    );
+    for (name, got) in [
+        ("csv", &from_csv),
+        ("array", &from_array),
+        ("nav", &from_nav),
+    ] {
         assert_eq!(got.len(), p.len(), "{name}");
         for (a, b) in got.iter().zip(&p) {
             assert!(a.pose.distance_m(b) < 1e-12, "{name}");
-            assert!(kinoplan::geom::angle_diff(a.pose.theta, b.theta).abs() < 1e-9, "{name}");
+            assert!(
+                kinoplan::geom::angle_diff(a.pose.theta, b.theta).abs() < 1e-9,
+                "{name}"
+            );
         }
         let r = check_path(&dd, &c, got, None, &CheckOptions::default()).unwrap();
         assert!(r.timed && r.feasible, "{name}: {}", r.summary());
-        assert!((r.duration_s.unwrap() - t[t.len() - 1]).abs() < 1e-9, "{name}");
+        assert!(
+            (r.duration_s.unwrap() - t[t.len() - 1]).abs() < 1e-9,
+            "{name}"
+        );
     }
     let r = check_path(&dd, &c, &from_record, None, &CheckOptions::default()).unwrap();
     assert!(!r.timed && r.feasible, "{}", r.summary());
     // Too fast: the same poses at 0.05 s per step exceed the wheel limit.
     let fast: Vec<TimedPose> = from_csv
         .iter()
-        .map(|q| TimedPose { pose: q.pose, t_s: q.t_s.map(|t| 0.1 * t) })
+        .map(|q| TimedPose {
+            pose: q.pose,
+            t_s: q.t_s.map(|t| 0.1 * t),
+        })
         .collect();
     let r = check_path(&dd, &c, &fast, None, &CheckOptions::default()).unwrap();
-    assert!(r.has(ViolationKind::SpeedExceeded) && r.has(ViolationKind::WheelSpeedExceeded), "{}", r.summary());
+    assert!(
+        r.has(ViolationKind::SpeedExceeded) && r.has(ViolationKind::WheelSpeedExceeded),
+        "{}",
+        r.summary()
+    );
 }

@@ -18,12 +18,15 @@ use kinoplan::scenario::GoalTolerance;
 
 /// A 14 m x 8 m room with a wall from the bottom, leaving a passage at the top.
 fn room() -> World {
-    box_world([0.0, 0.0, 14.0, 8.0], &[[6.5, 0.0, 7.5, 4.5], [10.5, 5.5, 11.5, 8.0]])
+    box_world(
+        [0.0, 0.0, 14.0, 8.0],
+        &[[6.5, 0.0, 7.5, 4.5], [10.5, 5.5, 11.5, 8.0]],
+    )
 }
 
 fn plan(robot: &Robot, world: &World, start: Pose2, goal: Pose2) -> Path {
-    let planner = Planner::new(robot.clone(), world.clone(), PlannerConfig::default())
-        .expect("planner");
+    let planner =
+        Planner::new(robot.clone(), world.clone(), PlannerConfig::default()).expect("planner");
     let plan = planner
         .plan(start, goal, GoalTolerance::default(), &Budget::default())
         .expect("a plan in the room");
@@ -41,7 +44,14 @@ fn untimed(path: &Path) -> Vec<TimedPose> {
 }
 
 fn check(robot: &Robot, world: &World, poses: &[TimedPose]) -> FeasibilityReport {
-    check_path(robot, &checker(robot, world), poses, None, &CheckOptions::default()).unwrap()
+    check_path(
+        robot,
+        &checker(robot, world),
+        poses,
+        None,
+        &CheckOptions::default(),
+    )
+    .unwrap()
 }
 
 fn first_kind(r: &FeasibilityReport) -> ViolationKind {
@@ -74,14 +84,24 @@ fn scale_curvature(path: &Path, factor: f64) -> Vec<TimedPose> {
 fn car_case() -> (Robot, World, Path) {
     let car = robot("small-ackermann");
     let world = room();
-    let path = plan(&car, &world, Pose2::new(2.0, 2.0, 0.0), Pose2::new(12.5, 2.0, std::f64::consts::PI));
+    let path = plan(
+        &car,
+        &world,
+        Pose2::new(2.0, 2.0, 0.0),
+        Pose2::new(12.5, 2.0, std::f64::consts::PI),
+    );
     (car, world, path)
 }
 
 fn diff_case() -> (Robot, World, Path) {
     let dd = robot("warehouse-amr");
     let world = room();
-    let path = plan(&dd, &world, Pose2::new(2.0, 2.0, 0.0), Pose2::new(12.5, 2.0, -std::f64::consts::FRAC_PI_2));
+    let path = plan(
+        &dd,
+        &world,
+        Pose2::new(2.0, 2.0, 0.0),
+        Pose2::new(12.5, 2.0, -std::f64::consts::FRAC_PI_2),
+    );
     (dd, world, path)
 }
 
@@ -105,12 +125,20 @@ fn assert_plan_and_profile_pass(robot: &Robot, world: &World, path: &Path) -> Tr
 #[test]
 fn planned_car_path_and_profile_pass_and_perturbations_are_caught() {
     let (car, world, path) = car_case();
-    assert!(path.max_abs_kappa_per_m() > 0.9 * car.platform.max_curvature_per_m(), "the plan turns tightly");
+    assert!(
+        path.max_abs_kappa_per_m() > 0.9 * car.platform.max_curvature_per_m(),
+        "the plan turns tightly"
+    );
     assert_plan_and_profile_pass(&car, &world, &path);
 
     // Curvature scaled by 1.1.
     let r = check(&car, &world, &scale_curvature(&path, 1.1));
-    assert_eq!(first_kind(&r), ViolationKind::CurvatureExceeded, "{}", r.summary());
+    assert_eq!(
+        first_kind(&r),
+        ViolationKind::CurvatureExceeded,
+        "{}",
+        r.summary()
+    );
     // Scaled by 0.98 it is still drivable kinematically (it may end elsewhere).
     let r = check(&car, &world, &scale_curvature(&path, 0.98));
     assert!(!r.has(ViolationKind::CurvatureExceeded), "{}", r.summary());
@@ -121,7 +149,12 @@ fn planned_car_path_and_profile_pass_and_perturbations_are_caught() {
         c.wheelbase_m *= 1.1;
     }
     let r = check(&longer, &world, &untimed(&path));
-    assert_eq!(first_kind(&r), ViolationKind::CurvatureExceeded, "{}", r.summary());
+    assert_eq!(
+        first_kind(&r),
+        ViolationKind::CurvatureExceeded,
+        "{}",
+        r.summary()
+    );
     assert_eq!(r.first().unwrap().label, Label::PlanningError);
 
     // One pose 5 cm sideways.
@@ -131,7 +164,12 @@ fn planned_car_path_and_profile_pass_and_perturbations_are_caught() {
     shifted[k].pose.x -= 0.05 * th.sin();
     shifted[k].pose.y += 0.05 * th.cos();
     let r = check(&car, &world, &shifted);
-    assert_eq!(first_kind(&r), ViolationKind::LateralMotion, "{}", r.summary());
+    assert_eq!(
+        first_kind(&r),
+        ViolationKind::LateralMotion,
+        "{}",
+        r.summary()
+    );
     assert_eq!(r.first().unwrap().index, k - 1);
 }
 
@@ -148,7 +186,12 @@ fn planned_diff_drive_path_and_profile_pass_and_perturbations_are_caught() {
     shifted[k].pose.x += 0.05 * th.sin();
     shifted[k].pose.y -= 0.05 * th.cos();
     let r = check(&dd, &world, &shifted);
-    assert_eq!(first_kind(&r), ViolationKind::LateralMotion, "{}", r.summary());
+    assert_eq!(
+        first_kind(&r),
+        ViolationKind::LateralMotion,
+        "{}",
+        r.summary()
+    );
     assert_eq!(r.first().unwrap().index, k - 1);
 
     // Left and right wheel commands swapped.
@@ -158,9 +201,18 @@ fn planned_diff_drive_path_and_profile_pass_and_perturbations_are_caught() {
     }
     let c = checker(&dd, &world);
     let r = check_trajectory(&dd, &c, &swapped, None, &CheckOptions::default()).unwrap();
-    assert_eq!(first_kind(&r), ViolationKind::CommandMismatch, "{}", r.summary());
+    assert_eq!(
+        first_kind(&r),
+        ViolationKind::CommandMismatch,
+        "{}",
+        r.summary()
+    );
     assert_eq!(r.first().unwrap().label, Label::ControlError);
-    assert!(r.violations.iter().all(|v| v.kind == ViolationKind::CommandMismatch));
+    assert!(
+        r.violations
+            .iter()
+            .all(|v| v.kind == ViolationKind::CommandMismatch)
+    );
 
     // A wheel radius 10 % too small in the robot file: the same commands drive slower, so the
     // profile's wheel speeds no longer match its speeds.
@@ -169,7 +221,11 @@ fn planned_diff_drive_path_and_profile_pass_and_perturbations_are_caught() {
         d.wheel_radius_m *= 0.9;
     }
     let r = check_trajectory(&small, &c, &traj, None, &CheckOptions::default()).unwrap();
-    assert!(r.has(ViolationKind::CommandMismatch) || r.has(ViolationKind::WheelSpeedExceeded), "{}", r.summary());
+    assert!(
+        r.has(ViolationKind::CommandMismatch) || r.has(ViolationKind::WheelSpeedExceeded),
+        "{}",
+        r.summary()
+    );
 }
 
 /// Velocity profiles of hand-made paths with arcs, S-bends, rotations, cusps and steering
@@ -192,7 +248,11 @@ fn profiles_of_hand_made_paths_pass() {
         let r = robot(name);
         let path = Path::from_poses(&poses(Pose2::new(0.0, 0.0, 0.0), &diff, 0.05)).unwrap();
         let traj = assert_plan_and_profile_pass(&r, &world, &path);
-        assert!(traj.samples.iter().any(|s| s.kappa_per_m.is_some_and(|k| k.abs() > 0.7)));
+        assert!(
+            traj.samples
+                .iter()
+                .any(|s| s.kappa_per_m.is_some_and(|k| k.abs() > 0.7))
+        );
     }
     for name in ["compact-car", "small-ackermann", "tpcap-car"] {
         let r = robot(name);
@@ -227,7 +287,11 @@ fn tightened_limits_are_caught() {
     let k = 0.9 * car.platform.max_curvature_per_m();
     let path = Path::from_poses(&poses(
         Pose2::new(0.0, 0.0, 0.0),
-        &[Piece::Arc(8.0, 0.0), Piece::Arc(12.0, k), Piece::Arc(8.0, 0.0)],
+        &[
+            Piece::Arc(8.0, 0.0),
+            Piece::Arc(12.0, k),
+            Piece::Arc(8.0, 0.0),
+        ],
         0.05,
     ))
     .unwrap();
@@ -241,9 +305,18 @@ fn tightened_limits_are_caught() {
         r
     };
     let cases: Vec<(Robot, ViolationKind)> = vec![
-        (tighter(&|c| c.max_speed_mps *= 0.9), ViolationKind::SpeedExceeded),
-        (tighter(&|c| c.max_accel_mps2 *= 0.9), ViolationKind::AccelExceeded),
-        (tighter(&|c| c.max_decel_mps2 *= 0.9), ViolationKind::AccelExceeded),
+        (
+            tighter(&|c| c.max_speed_mps *= 0.9),
+            ViolationKind::SpeedExceeded,
+        ),
+        (
+            tighter(&|c| c.max_accel_mps2 *= 0.9),
+            ViolationKind::AccelExceeded,
+        ),
+        (
+            tighter(&|c| c.max_decel_mps2 *= 0.9),
+            ViolationKind::AccelExceeded,
+        ),
         (
             tighter(&|c| c.max_steer_rate_radps = c.max_steer_rate_radps.map(|r| 0.9 * r)),
             ViolationKind::SteerRateExceeded,
@@ -261,7 +334,12 @@ fn tightened_limits_are_caught() {
     let dd = robot("turtlebot3-burger");
     let path = Path::from_poses(&poses(
         Pose2::new(0.0, 0.0, 0.0),
-        &[Piece::Arc(1.0, 0.0), Piece::Arc(1.0, 4.0), Piece::Arc(1.0, 0.0), Piece::Turn(1.0)],
+        &[
+            Piece::Arc(1.0, 0.0),
+            Piece::Arc(1.0, 4.0),
+            Piece::Arc(1.0, 0.0),
+            Piece::Turn(1.0),
+        ],
         0.02,
     ))
     .unwrap();
@@ -275,10 +353,18 @@ fn tightened_limits_are_caught() {
         r
     };
     let cases: Vec<(Robot, ViolationKind)> = vec![
-        (tighter(&|d| d.max_wheel_speed_radps *= 0.9), ViolationKind::WheelSpeedExceeded),
-        (tighter(&|d| d.max_wheel_accel_radps2 *= 0.9), ViolationKind::WheelAccelExceeded),
         (
-            tighter(&|d| d.limits.max_yaw_rate_radps = d.limits.max_yaw_rate_radps.map(|y| 0.5 * y)),
+            tighter(&|d| d.max_wheel_speed_radps *= 0.9),
+            ViolationKind::WheelSpeedExceeded,
+        ),
+        (
+            tighter(&|d| d.max_wheel_accel_radps2 *= 0.9),
+            ViolationKind::WheelAccelExceeded,
+        ),
+        (
+            tighter(&|d| {
+                d.limits.max_yaw_rate_radps = d.limits.max_yaw_rate_radps.map(|y| 0.5 * y)
+            }),
             ViolationKind::YawRateExceeded,
         ),
     ];

@@ -70,7 +70,7 @@ proptest! {
             let curve = curve.expect("a curve between finite poses");
             let path = samples(&curve, &a, step);
             let c = world_checker();
-            let r = check_path(car, &c, &path, Some(&request), &CheckOptions::default()).unwrap();
+            let r = check_path(car, c, &path, Some(&request), &CheckOptions::default()).unwrap();
             prop_assert!(r.feasible, "{} r = {radius} step {step}: {}", curve.word, r.summary());
             // Forward-only: every step is read forward, so the length is the curve's. (With
             // reverse, a forward arc of more than pi in one step reads as the rest of its
@@ -97,7 +97,7 @@ proptest! {
             prop_assume!(turn > 1e-3);
             let path = samples(&curve, &a, step);
             let c = world_checker();
-            let r = check_path(car, &c, &path, None, &CheckOptions::default()).unwrap();
+            let r = check_path(car, c, &path, None, &CheckOptions::default()).unwrap();
             prop_assert!(r.has(ViolationKind::CurvatureExceeded), "{}: {}", curve.word, r.summary());
         }
     }

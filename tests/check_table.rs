@@ -5,22 +5,27 @@ mod check_common;
 
 use std::f64::consts::FRAC_PI_2;
 
-use check_common::{Piece, box_world, checker, grid_world, open_world, poses, robot, timed, untimed};
+use check_common::{
+    Piece, box_world, checker, grid_world, open_world, poses, robot, timed, untimed,
+};
 use kinoplan::Pose2;
 use kinoplan::check::{
     CheckOptions, FeasibilityReport, Label, ViolationKind, check_path, check_trajectory,
 };
+use kinoplan::map::World;
 use kinoplan::path::{Motion, TimedPose};
 use kinoplan::profile::{SolverReport, Trajectory, TrajectorySample};
 use kinoplan::robot::{Platform, Robot};
-use kinoplan::map::World;
 
 fn run(robot: &Robot, world: &World, path: &[TimedPose], o: &CheckOptions) -> FeasibilityReport {
     check_path(robot, &checker(robot, world), path, None, o).expect("well-formed input")
 }
 
 fn expect_first(r: &FeasibilityReport, kind: ViolationKind, index: usize) {
-    assert!(!r.feasible, "expected {kind} at {index}, got a feasible report");
+    assert!(
+        !r.feasible,
+        "expected {kind} at {index}, got a feasible report"
+    );
     let v = r.first().expect("a violation");
     assert_eq!(
         (v.kind, v.index),
@@ -64,13 +69,25 @@ fn car_rotation_in_place() {
     let world = open_world([0.0, 0.0, 10.0, 10.0]);
     let start = Pose2::new(3.0, 5.0, 0.0);
     let clean = poses(start, &[Piece::Arc(1.0, 0.0), Piece::Arc(1.0, 0.0)], 0.05);
-    expect_feasible(&run(&car, &world, &untimed(&clean), &CheckOptions::default()));
-    let bad = poses(start, &[Piece::Arc(1.0, 0.0), Piece::Turn(0.5), Piece::Arc(1.0, 0.0)], 0.05);
+    expect_feasible(&run(
+        &car,
+        &world,
+        &untimed(&clean),
+        &CheckOptions::default(),
+    ));
+    let bad = poses(
+        start,
+        &[Piece::Arc(1.0, 0.0), Piece::Turn(0.5), Piece::Arc(1.0, 0.0)],
+        0.05,
+    );
     let r = run(&car, &world, &untimed(&bad), &CheckOptions::default());
     expect_first(&r, ViolationKind::RotationInPlaceForbidden, 20);
     let v = r.first().unwrap();
     assert_eq!(v.label, Label::PlanningError);
-    assert_eq!(v.count, 5, "0.5 rad in 0.1 rad steps: 5 rotation steps grouped");
+    assert_eq!(
+        v.count, 5,
+        "0.5 rad in 0.1 rad steps: 5 rotation steps grouped"
+    );
     assert!((v.value - 0.1).abs() < 1e-9);
     // The same path is fine for a differential drive.
     let dd = robot("warehouse-amr");
@@ -83,16 +100,37 @@ fn car_arc_of_radius_090_r_min() {
     let r_min = car.min_turn_radius_m();
     let world = open_world([0.0, 0.0, 10.0, 10.0]);
     let start = Pose2::new(3.0, 3.0, 0.0);
-    let at = |radius: f64| poses(start, &[Piece::Arc(1.0, 0.0), Piece::Arc(1.5, 1.0 / radius)], 0.05);
-    expect_feasible(&run(&car, &world, &untimed(&at(r_min)), &CheckOptions::default()));
-    let r = run(&car, &world, &untimed(&at(0.9 * r_min)), &CheckOptions::default());
+    let at = |radius: f64| {
+        poses(
+            start,
+            &[Piece::Arc(1.0, 0.0), Piece::Arc(1.5, 1.0 / radius)],
+            0.05,
+        )
+    };
+    expect_feasible(&run(
+        &car,
+        &world,
+        &untimed(&at(r_min)),
+        &CheckOptions::default(),
+    ));
+    let r = run(
+        &car,
+        &world,
+        &untimed(&at(0.9 * r_min)),
+        &CheckOptions::default(),
+    );
     expect_first(&r, ViolationKind::CurvatureExceeded, 20);
     let v = r.first().unwrap();
     assert!((v.value - 1.0 / (0.9 * r_min)).abs() < 1e-6, "{}", v.value);
     assert!((v.limit - 1.0 / r_min).abs() < 1e-12);
     assert_eq!(v.count, 30);
     // 5 % too tight fails too; the margin of the exact R_min arc is ~0.
-    let r = run(&car, &world, &untimed(&at(r_min / 1.05)), &CheckOptions::default());
+    let r = run(
+        &car,
+        &world,
+        &untimed(&at(r_min / 1.05)),
+        &CheckOptions::default(),
+    );
     expect_first(&r, ViolationKind::CurvatureExceeded, 20);
 }
 
@@ -120,7 +158,11 @@ fn reverse_for_a_forward_only_robot() {
     let world = open_world([0.0, 0.0, 10.0, 10.0]);
     let p = poses(
         Pose2::new(3.0, 3.0, 0.0),
-        &[Piece::Arc(1.0, 0.0), Piece::Arc(-0.5, 0.0), Piece::Arc(1.0, 1.0)],
+        &[
+            Piece::Arc(1.0, 0.0),
+            Piece::Arc(-0.5, 0.0),
+            Piece::Arc(1.0, 1.0),
+        ],
         0.05,
     );
     expect_feasible(&run(&car, &world, &untimed(&p), &CheckOptions::default()));
@@ -138,7 +180,9 @@ fn one_cell_wall_crossed_between_two_poses() {
     // 10 m x 5 m at 5 cm; a wall one cell thick at x in [5.0, 5.05].
     let wall: Vec<(usize, usize)> = (0..100).map(|r| (100, r)).collect();
     let world = grid_world(200, 100, 0.05, &wall);
-    let p: Vec<Pose2> = (0..10).map(|i| Pose2::new(3.2 + 0.4 * i as f64, 2.5, 0.0)).collect();
+    let p: Vec<Pose2> = (0..10)
+        .map(|i| Pose2::new(3.2 + 0.4 * i as f64, 2.5, 0.0))
+        .collect();
     let c = checker(&tb, &world);
     assert!(p.iter().all(|q| c.is_pose_free(q)), "every pose is free");
     let r = run(&tb, &world, &untimed(&p), &CheckOptions::default());
@@ -150,7 +194,12 @@ fn one_cell_wall_crossed_between_two_poses() {
     assert!(hit.x > 4.8 && hit.x < 5.0, "first contact at {hit:?}");
     assert!((v.s_m - (1.6 + hit.x - 4.8)).abs() < 1e-9);
     // Without the wall the same path passes.
-    expect_feasible(&run(&tb, &grid_world(200, 100, 0.05, &[]), &untimed(&p), &CheckOptions::default()));
+    expect_feasible(&run(
+        &tb,
+        &grid_world(200, 100, 0.05, &[]),
+        &untimed(&p),
+        &CheckOptions::default(),
+    ));
 }
 
 #[test]
@@ -182,11 +231,20 @@ fn pose_jump() {
     expect_first(&r, ViolationKind::PoseJump, 20);
     assert!((r.first().unwrap().value - (1.0f64 + 0.05 * 0.05).sqrt()).abs() < 1e-9);
     // A coarse but consistent step is no jump: 2 m straight in one step.
-    let coarse = vec![Pose2::new(2.0, 4.0, 0.0), Pose2::new(4.0, 4.0, 0.0), Pose2::new(4.0 + 2.0f64.sqrt(), 4.0 + 2.0f64.sqrt(), 0.0)];
+    let coarse = vec![
+        Pose2::new(2.0, 4.0, 0.0),
+        Pose2::new(4.0, 4.0, 0.0),
+        Pose2::new(4.0 + 2.0f64.sqrt(), 4.0 + 2.0f64.sqrt(), 0.0),
+    ];
     let r = run(&dd, &world, &untimed(&coarse), &CheckOptions::default());
     // The second step moves at 45 degrees while the heading stays 0: a jump.
     expect_first(&r, ViolationKind::PoseJump, 1);
-    expect_feasible(&run(&dd, &world, &untimed(&coarse[..2]), &CheckOptions::default()));
+    expect_feasible(&run(
+        &dd,
+        &world,
+        &untimed(&coarse[..2]),
+        &CheckOptions::default(),
+    ));
 }
 
 #[test]
@@ -213,7 +271,11 @@ fn outer_wheel_over_its_limit_in_a_tight_turn() {
     let kappa = 5.0;
     let v = 0.2; // below max_speed_mps 0.22
     assert!(v < d.max_speed_mps());
-    let p = poses(Pose2::new(3.0, 3.0, 0.0), &[Piece::Arc(1.0, 0.0), Piece::Arc(0.5, kappa)], 0.05);
+    let p = poses(
+        Pose2::new(3.0, 3.0, 0.0),
+        &[Piece::Arc(1.0, 0.0), Piece::Arc(0.5, kappa)],
+        0.05,
+    );
     let samples: Vec<TrajectorySample> = p
         .iter()
         .enumerate()

@@ -69,12 +69,12 @@ pub fn parse_path_nav_msgs(value: &Value) -> Result<Vec<TimedPose>, PathError> {
         let pose = item
             .get("pose")
             .ok_or_else(|| PathError::Json(format!("{} is missing", at("pose"))))?;
-        let position = pose.get("position").ok_or_else(|| {
-            PathError::Json(format!("{} is missing", at("pose.position")))
-        })?;
-        let orientation = pose.get("orientation").ok_or_else(|| {
-            PathError::Json(format!("{} is missing", at("pose.orientation")))
-        })?;
+        let position = pose
+            .get("position")
+            .ok_or_else(|| PathError::Json(format!("{} is missing", at("pose.position"))))?;
+        let orientation = pose
+            .get("orientation")
+            .ok_or_else(|| PathError::Json(format!("{} is missing", at("pose.orientation"))))?;
         let x = number(position.get("x"), &at("pose.position.x"))?;
         let y = number(position.get("y"), &at("pose.position.y"))?;
         let q: Vec<f64> = ["x", "y", "z", "w"]
@@ -100,13 +100,12 @@ pub fn parse_path_nav_msgs(value: &Value) -> Result<Vec<TimedPose>, PathError> {
         });
     }
     let all: Option<Vec<f64>> = stamps.iter().copied().collect();
-    if let Some(all) = all {
-        if let Some(&t0) = all.first() {
-            if all.iter().any(|&t| t != t0) {
-                for (p, t) in out.iter_mut().zip(&all) {
-                    p.t_s = Some(t - t0);
-                }
-            }
+    if let Some(all) = all
+        && let Some(&t0) = all.first()
+        && all.iter().any(|&t| t != t0)
+    {
+        for (p, t) in out.iter_mut().zip(&all) {
+            p.t_s = Some(t - t0);
         }
     }
     Ok(out)

@@ -338,8 +338,15 @@ impl ViolationKind {
     pub fn label(self) -> Label {
         use ViolationKind::*;
         match self {
-            StartMismatch | LateralMotion | PoseJump | RotationInPlaceForbidden
-            | ReverseForbidden | CurvatureExceeded | Collision | OutOfMap | UnknownSpace
+            StartMismatch
+            | LateralMotion
+            | PoseJump
+            | RotationInPlaceForbidden
+            | ReverseForbidden
+            | CurvatureExceeded
+            | Collision
+            | OutOfMap
+            | UnknownSpace
             | GoalMismatch => Label::PlanningError,
             TimeNotIncreasing | SpeedExceeded | AccelExceeded | WheelSpeedExceeded
             | WheelAccelExceeded | YawRateExceeded | SteerRateExceeded | LateralAccelExceeded
@@ -676,7 +683,8 @@ impl Collector {
 
     /// Groups runs of the same kind on consecutive (or equal) indices; path order.
     fn finish(mut self, own_plan: bool) -> Vec<Violation> {
-        self.raw.sort_by(|a, b| a.index.cmp(&b.index).then(a.kind.cmp(&b.kind)));
+        self.raw
+            .sort_by(|a, b| a.index.cmp(&b.index).then(a.kind.cmp(&b.kind)));
         let mut out: Vec<Violation> = Vec::new();
         for r in self.raw {
             let open = out
@@ -1432,10 +1440,14 @@ impl<'a> Context<'a> {
         };
         // rest[j]: the robot is at rest at pose j.
         let mut rest = vec![false; n + 1];
-        for j in 0..=n {
-            let before = if j > 0 { Some(&self.steps[j - 1]) } else { None };
+        for (j, r) in rest.iter_mut().enumerate() {
+            let before = if j > 0 {
+                Some(&self.steps[j - 1])
+            } else {
+                None
+            };
             let after = self.steps.get(j);
-            rest[j] = match (before, after) {
+            *r = match (before, after) {
                 (None, _) | (_, None) => o.rest_at_ends,
                 (Some(b), Some(a)) => mode(b) != mode(a) || mode(a) == 0,
             };
@@ -1447,31 +1459,31 @@ impl<'a> Context<'a> {
             let m = speed[i].abs();
             // From or to rest within one step.
             let need = 2.0 * m / dt[i];
-            if rest[i] {
-                if let Some(a) = acc {
-                    self.limit_check(
-                        ViolationKind::AccelExceeded,
-                        i,
-                        need,
-                        a,
-                        "m/s^2",
-                        "max_accel_mps2",
-                        "the acceleration from rest needed",
-                    );
-                }
+            if rest[i]
+                && let Some(a) = acc
+            {
+                self.limit_check(
+                    ViolationKind::AccelExceeded,
+                    i,
+                    need,
+                    a,
+                    "m/s^2",
+                    "max_accel_mps2",
+                    "the acceleration from rest needed",
+                );
             }
-            if rest[i + 1] {
-                if let Some(d) = dec {
-                    self.limit_check(
-                        ViolationKind::AccelExceeded,
-                        i,
-                        need,
-                        d,
-                        "m/s^2",
-                        "max_decel_mps2",
-                        "the deceleration to rest needed",
-                    );
-                }
+            if rest[i + 1]
+                && let Some(d) = dec
+            {
+                self.limit_check(
+                    ViolationKind::AccelExceeded,
+                    i,
+                    need,
+                    d,
+                    "m/s^2",
+                    "max_decel_mps2",
+                    "the deceleration to rest needed",
+                );
             }
             if let (Some(alpha), Some((wl, wr))) = (wheel_acc, wheels[i]) {
                 let w = wl.abs().max(wr.abs());
@@ -1545,42 +1557,40 @@ impl<'a> Context<'a> {
             }
         }
         // Steering rate (car).
-        if let Platform::Car(c) = platform {
-            if let Some(rate) = c.max_steer_rate_radps {
-                let drives: Vec<(usize, f64)> = self
-                    .steps
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(i, st)| match *st {
-                        Step::Drive { kappa_per_m, .. } => {
-                            Some((i, c.steer_of_curvature(kappa_per_m)))
-                        }
-                        _ => None,
-                    })
-                    .collect();
-                for w in drives.windows(2) {
-                    let ((i, d0), (j, d1)) = (w[0], w[1]);
-                    let span = self.t(j) - self.t(i);
-                    let dd = (d1 - d0).abs();
-                    if dd <= o.heading_noise_rad {
-                        continue;
-                    }
-                    if span <= 0.0 {
-                        continue; // reported as time_not_increasing
-                    }
-                    self.limit_check(
-                        ViolationKind::SteerRateExceeded,
-                        i,
-                        dd / span,
-                        rate,
-                        "rad/s",
-                        "max_steer_rate_radps",
-                        &format!(
-                            "the steering rate ({:.4} rad to {:.4} rad in {span:.4} s)",
-                            d0, d1
-                        ),
-                    );
+        if let Platform::Car(c) = platform
+            && let Some(rate) = c.max_steer_rate_radps
+        {
+            let drives: Vec<(usize, f64)> = self
+                .steps
+                .iter()
+                .enumerate()
+                .filter_map(|(i, st)| match *st {
+                    Step::Drive { kappa_per_m, .. } => Some((i, c.steer_of_curvature(kappa_per_m))),
+                    _ => None,
+                })
+                .collect();
+            for w in drives.windows(2) {
+                let ((i, d0), (j, d1)) = (w[0], w[1]);
+                let span = self.t(j) - self.t(i);
+                let dd = (d1 - d0).abs();
+                if dd <= o.heading_noise_rad {
+                    continue;
                 }
+                if span <= 0.0 {
+                    continue; // reported as time_not_increasing
+                }
+                self.limit_check(
+                    ViolationKind::SteerRateExceeded,
+                    i,
+                    dd / span,
+                    rate,
+                    "rad/s",
+                    "max_steer_rate_radps",
+                    &format!(
+                        "the steering rate ({:.4} rad to {:.4} rad in {span:.4} s)",
+                        d0, d1
+                    ),
+                );
             }
         }
     }
@@ -1652,8 +1662,7 @@ impl<'a> Context<'a> {
             let adjacent = self.adjacent(j);
             match platform {
                 Platform::DiffDrive(d) => {
-                    let (Some(wl), Some(wr)) = (smp.wheel_left_radps, smp.wheel_right_radps)
-                    else {
+                    let (Some(wl), Some(wr)) = (smp.wheel_left_radps, smp.wheel_right_radps) else {
                         continue;
                     };
                     let w = wl.abs().max(wr.abs());
@@ -1680,8 +1689,7 @@ impl<'a> Context<'a> {
                     let fits = adjacent.iter().any(|st| match *st {
                         Step::Still => false,
                         Step::Rotate { angle_rad } => {
-                            vc.abs() <= o.command_tolerance * scale + 1e-9
-                                && wc * angle_rad >= 0.0
+                            vc.abs() <= o.command_tolerance * scale + 1e-9 && wc * angle_rad >= 0.0
                         }
                         Step::Drive {
                             sigma, kappa_per_m, ..
@@ -1734,9 +1742,10 @@ impl<'a> Context<'a> {
                             ),
                         );
                     }
-                    if let (Some(r), Some(lim)) = (smp.steer_rate_radps, c.max_steer_rate_radps) {
-                        if r.abs() > lim * (1.0 + tol) + 1e-12 {
-                            self.push_sample(
+                    if let (Some(r), Some(lim)) = (smp.steer_rate_radps, c.max_steer_rate_radps)
+                        && r.abs() > lim * (1.0 + tol) + 1e-12
+                    {
+                        self.push_sample(
                                 ViolationKind::SteerRateExceeded,
                                 j,
                                 r.abs(),
@@ -1746,7 +1755,6 @@ impl<'a> Context<'a> {
                                     "the steering rate at sample {j} is {r:.4} rad/s, above max_steer_rate_radps {lim}"
                                 ),
                             );
-                        }
                     }
                     let drives: Vec<f64> = adjacent
                         .iter()
@@ -1785,7 +1793,10 @@ impl<'a> Context<'a> {
         }
         // Speeds must carry the robot along the path in the time given.
         for (i, w) in samples.windows(2).enumerate() {
-            let Some(Step::Drive { sigma, length_m, .. }) = self.steps.get(i).copied() else {
+            let Some(Step::Drive {
+                sigma, length_m, ..
+            }) = self.steps.get(i).copied()
+            else {
                 continue;
             };
             let dt = w[1].t_s - w[0].t_s;
@@ -1823,8 +1834,7 @@ impl<'a> Context<'a> {
     ) {
         let s = self.s[j.min(self.s.len() - 1)];
         let pose = self.poses.get(j).map(|p| p.pose);
-        self.out
-            .push(kind, j, s, value, limit, unit, pose, message);
+        self.out.push(kind, j, s, value, limit, unit, pose, message);
     }
 }
 

@@ -110,9 +110,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         (Some(r), _) => load_robot(r)?,
         (None, Some(s)) => s.robot.clone(),
         (None, None) => {
-            return Err(cli_err!(
-                "--robot is required when no --scenario is given"
-            ));
+            return Err(cli_err!("--robot is required when no --scenario is given"));
         }
     };
     let world = match (&args.map, &scenario) {
@@ -173,10 +171,15 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     if let Some(m) = args.max_step_m {
         options.max_step_m = m;
     }
-    options.validate().map_err(|e| cli_err!("--max-step-m: {e}"))?;
+    options
+        .validate()
+        .map_err(|e| cli_err!("--max-step-m: {e}"))?;
     let poses = load_path_any(&args.path)?;
     let mut inputs: Vec<&Path> = vec![&args.path];
-    for p in [&args.scenario, &args.robot, &args.map].into_iter().flatten() {
+    for p in [&args.scenario, &args.robot, &args.map]
+        .into_iter()
+        .flatten()
+    {
         inputs.push(p);
     }
     let output = Output::new(args.out.clone(), &inputs)?;
