@@ -338,6 +338,32 @@ fn a_bad_input_per_flag_exits_2_naming_it() {
         "max_step_m",
     );
     bad(
+        &[
+            "--robot",
+            &r,
+            "--map",
+            &m,
+            "--path",
+            &p,
+            "--heading-noise-rad",
+            "nan",
+        ],
+        "heading_noise_rad",
+    );
+    bad(
+        &[
+            "--robot",
+            &r,
+            "--map",
+            &m,
+            "--path",
+            &p,
+            "--lateral-tolerance-m",
+            "-0.1",
+        ],
+        "lateral_tolerance_m",
+    );
+    bad(
         &["--robot", &r, "--map", &m, "--path", &p, "--out", &p],
         "refusing to overwrite",
     );

@@ -103,7 +103,8 @@ pub struct CheckOptions {
     /// Relative curvature excess allowed over `tan(delta_max)/L`. Default 0.01 (1 %).
     pub curvature_tolerance: f64,
     /// Headings closer than this are equal: smaller rotations are no rotation, and the
-    /// curvature check allows this much heading noise per step, radians. Default 1e-6.
+    /// curvature check allows this much heading noise per step, radians. Default 1e-5 (poses
+    /// written with 5 or more decimals, float32 quaternions); raise it for coarser files.
     pub heading_noise_rad: f64,
     /// Positions closer than this are the same point (a rotation in place), metres.
     /// Default 1e-6.
@@ -131,7 +132,7 @@ impl Default for CheckOptions {
             lateral_tolerance_m: 0.002,
             angle_tolerance_rad: 0.005,
             curvature_tolerance: 0.01,
-            heading_noise_rad: 1e-6,
+            heading_noise_rad: 1e-5,
             position_tolerance_m: 1e-6,
             max_step_m: 0.5,
             limit_tolerance: 1e-6,

@@ -52,6 +52,12 @@ pub struct Args {
     /// Steps longer than this that no straight or arc explains are pose jumps, metres.
     #[arg(long, allow_hyphen_values = true)]
     max_step_m: Option<f64>,
+    /// Lateral offset allowed on every step, metres (default 0.002).
+    #[arg(long, allow_hyphen_values = true)]
+    lateral_tolerance_m: Option<f64>,
+    /// Heading noise of the path file, radians (default 1e-5).
+    #[arg(long, allow_hyphen_values = true)]
+    heading_noise_rad: Option<f64>,
     /// `text` adds a human-readable summary on stderr.
     #[arg(long, value_enum, default_value = "json")]
     format: Format,
@@ -171,9 +177,13 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     if let Some(m) = args.max_step_m {
         options.max_step_m = m;
     }
-    options
-        .validate()
-        .map_err(|e| cli_err!("--max-step-m: {e}"))?;
+    if let Some(m) = args.lateral_tolerance_m {
+        options.lateral_tolerance_m = m;
+    }
+    if let Some(h) = args.heading_noise_rad {
+        options.heading_noise_rad = h;
+    }
+    options.validate()?;
     let poses = load_path_any(&args.path)?;
     let mut inputs: Vec<&Path> = vec![&args.path];
     for p in [&args.scenario, &args.robot, &args.map]
