@@ -328,3 +328,56 @@ fn outer_wheel_over_its_limit_in_a_tight_turn() {
     let r = check_trajectory(&tb, &checker(&tb, &world), &straight_only, None, &o).unwrap();
     expect_feasible(&r);
 }
+
+#[test]
+fn leaving_the_map_and_entering_unknown_space() {
+    let tb = robot("turtlebot3-burger");
+    // 5 m x 2 m at 5 cm; cells x in [3.0, 3.5] unknown.
+    let mut g =
+        kinoplan::map::OccupancyGrid::new(100, 40, 0.05, [0.0, 0.0], kinoplan::map::Cell::Free)
+            .unwrap();
+    g.fill_rect_m(3.0, 0.0, 3.5, 2.0, kinoplan::map::Cell::Unknown);
+    let world = World::from_grid(g);
+    let p = straight(Pose2::new(1.0, 1.0, 0.0), 3.0, 0.05);
+    let r = run(&tb, &world, &untimed(&p), &CheckOptions::default());
+    // The footprint (radius 0.105 m) first reaches x = 3.0 on the step from pose 37.
+    expect_first(&r, ViolationKind::UnknownSpace, 37);
+    let allowed = World::from_grid(world.grid().unwrap().clone()).with_allow_unknown(true);
+    expect_feasible(&run(&tb, &allowed, &untimed(&p), &CheckOptions::default()));
+    // Driving off the top edge (y = 2.0).
+    let up = straight(Pose2::new(1.0, 1.0, FRAC_PI_2), 1.0, 0.05);
+    let r = run(&tb, &allowed, &untimed(&up), &CheckOptions::default());
+    expect_first(&r, ViolationKind::OutOfMap, 17);
+}
+
+#[test]
+fn coarse_steps_still_catch_a_1_cm_jump() {
+    let dd = robot("warehouse-amr");
+    let world = open_world([0.0, 0.0, 20.0, 20.0]);
+    let mut p = straight(Pose2::new(2.0, 5.0, 0.0), 10.0, 2.0);
+    expect_feasible(&run(&dd, &world, &untimed(&p), &CheckOptions::default()));
+    for q in &mut p[3..] {
+        q.y += 0.01;
+    }
+    let r = run(&dd, &world, &untimed(&p), &CheckOptions::default());
+    // A 2 m step is longer than max_step_m, so the unexplained offset is a pose jump.
+    expect_first(&r, ViolationKind::PoseJump, 2);
+}
+
+#[test]
+fn own_plan_violations_are_evaluation_errors() {
+    let car = robot("small-ackermann");
+    let world = open_world([0.0, 0.0, 10.0, 10.0]);
+    let bad = poses(
+        Pose2::new(3.0, 5.0, 0.0),
+        &[Piece::Arc(1.0, 0.0), Piece::Turn(0.5)],
+        0.05,
+    );
+    let o = CheckOptions {
+        own_plan: true,
+        ..CheckOptions::default()
+    };
+    let r = run(&car, &world, &untimed(&bad), &o);
+    expect_first(&r, ViolationKind::RotationInPlaceForbidden, 20);
+    assert_eq!(r.first().unwrap().label, Label::EvaluationError);
+}
