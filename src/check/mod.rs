@@ -12,6 +12,39 @@
 //! - [`parse_path_any_json`], [`load_path_any`]: path files of DESIGN §4 plus nav_msgs/Path-like
 //!   JSON (see [`input`]).
 //!
+//! ```
+//! use kinoplan::Pose2;
+//! use kinoplan::check::{CheckOptions, ViolationKind, check_path_in_world};
+//! use kinoplan::map::World;
+//! use kinoplan::path::TimedPose;
+//! use kinoplan::robot::Robot;
+//!
+//! let car = Robot::from_toml_str(
+//!     r#"name = "car"
+//!     model = "car"
+//!     footprint_m = [[-0.1, -0.1], [0.4, -0.1], [0.4, 0.1], [-0.1, 0.1]]
+//!     [car]
+//!     wheelbase_m = 0.3
+//!     max_steer_rad = 0.5
+//!     reverse = false
+//!     max_speed_mps = 1.0
+//!     max_accel_mps2 = 1.0
+//!     max_decel_mps2 = 1.0
+//!     max_lateral_accel_mps2 = 1.0"#,
+//!     "<doc>",
+//! )
+//! .unwrap();
+//! let world = World::from_polygons([0.0, 0.0, 10.0, 10.0], Vec::new()).unwrap();
+//! let at = |x: f64, theta: f64| TimedPose { pose: Pose2::new(x, 5.0, theta), t_s: None };
+//! // Forward 1 m, then the heading turns on the spot: the car would rotate in place.
+//! let path = [at(2.0, 0.0), at(2.5, 0.0), at(3.0, 0.0), at(3.0, 0.3)];
+//! let report = check_path_in_world(&car, &world, &path, None, &CheckOptions::default()).unwrap();
+//! assert!(!report.feasible);
+//! let v = report.first().unwrap();
+//! assert_eq!((v.kind, v.index), (ViolationKind::RotationInPlaceForbidden, 2));
+//! assert_eq!(v.label.name(), "planning_error");
+//! ```
+//!
 //! # What is reconstructed
 //! The checker knows nothing of the planner: it rebuilds the motion from the poses alone.
 //! Between consecutive poses `a` and `b` (`dtheta` = the shortest signed heading change):
@@ -851,6 +884,26 @@ pub fn check_trajectory(
     request: Option<&PathRequest>,
     options: &CheckOptions,
 ) -> Result<FeasibilityReport, CheckError> {
+    for (index, smp) in trajectory.samples.iter().enumerate() {
+        for (field, v) in [
+            ("v_mps", Some(smp.v_mps)),
+            ("omega_radps", Some(smp.omega_radps)),
+            ("wheel_left_radps", smp.wheel_left_radps),
+            ("wheel_right_radps", smp.wheel_right_radps),
+            ("steer_rad", smp.steer_rad),
+            ("steer_rate_radps", smp.steer_rate_radps),
+        ] {
+            if let Some(value) = v
+                && !value.is_finite()
+            {
+                return Err(CheckError::NotFinite {
+                    index,
+                    field,
+                    value,
+                });
+            }
+        }
+    }
     let poses: Vec<TimedPose> = trajectory
         .samples
         .iter()
