@@ -6,7 +6,7 @@ mod check_common;
 use check_common::{box_world, checker, robot};
 use kinoplan::Pose2;
 use kinoplan::check::{
-    CheckOptions, FeasibilityReport, Label, ViolationKind, check_path, check_trajectory,
+    CheckOptions, FeasibilityReport, Label, ViolationKind, check_path, check_plan, check_trajectory,
 };
 use kinoplan::map::World;
 use kinoplan::path::{Motion, Path, TimedPose};
@@ -119,6 +119,12 @@ fn assert_plan_and_profile_pass(robot: &Robot, world: &World, path: &Path) -> Tr
     let r = check_trajectory(robot, &c, &traj, None, &own).unwrap();
     assert!(r.feasible, "profiled trajectory: {}", r.summary());
     assert!(r.margins.max_speed_fraction.unwrap() > 0.5);
+    let both = check_plan(robot, &c, path, Some(&traj), None, &CheckOptions::default()).unwrap();
+    assert!(both.feasible && both.path.feasible);
+    assert_eq!(
+        both.trajectory.as_ref().map(|t| t.poses),
+        Some(traj.samples.len())
+    );
     traj
 }
 
@@ -156,6 +162,19 @@ fn planned_car_path_and_profile_pass_and_perturbations_are_caught() {
         r.summary()
     );
     assert_eq!(r.first().unwrap().label, Label::PlanningError);
+    // As the plan's own final check: an evaluation error.
+    let c_longer = checker(&longer, &world);
+    let own = check_plan(
+        &longer,
+        &c_longer,
+        &path,
+        None,
+        None,
+        &CheckOptions::default(),
+    )
+    .unwrap();
+    assert!(!own.feasible && own.trajectory.is_none());
+    assert_eq!(own.path.first().unwrap().label, Label::EvaluationError);
 
     // One pose 5 cm sideways.
     let mut shifted = untimed(&path);

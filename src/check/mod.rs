@@ -7,6 +7,8 @@
 //! - [`check_path_in_world`]: the same, building the collision checker from a [`World`].
 //! - [`check_trajectory`]: a time-parameterised [`Trajectory`] (the velocity profile's
 //!   samples: poses, times, speeds and platform commands).
+//! - [`check_plan`]: kinoplan's own plan (path + optional trajectory) -> [`PlanCheck`], for the
+//!   plan record's `check` field.
 //! - [`CheckOptions`] (tolerances with documented defaults), [`PathRequest`] (the requested
 //!   start and goal), [`Violation`], [`ViolationKind`], [`Label`], [`Margins`].
 //! - [`parse_path_any_json`], [`load_path_any`]: path files of DESIGN §4 plus nav_msgs/Path-like
@@ -917,6 +919,53 @@ pub fn check_trajectory(
     ctx.timing();
     ctx.commands(trajectory);
     Ok(ctx.finish())
+}
+
+/// The final check of one of kinoplan's own plans, as the plan record carries it: the report
+/// on the plan's path and, when the profile produced one, the report on its trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanCheck {
+    /// True when both reports are feasible.
+    pub feasible: bool,
+    /// The report on the path samples (untimed).
+    pub path: FeasibilityReport,
+    /// The report on the trajectory (poses, times, speeds, commands), when there is one.
+    pub trajectory: Option<FeasibilityReport>,
+}
+
+/// Re-verifies one of kinoplan's own plans: [`check_path`] on the samples of `path` and, when
+/// given, [`check_trajectory`] on `trajectory`, both with [`CheckOptions::own_plan`] set (every
+/// violation is an `evaluation_error`). `options.own_plan` is overridden.
+pub fn check_plan(
+    robot: &Robot,
+    checker: &CollisionChecker,
+    path: &crate::path::Path,
+    trajectory: Option<&Trajectory>,
+    request: Option<&PathRequest>,
+    options: &CheckOptions,
+) -> Result<PlanCheck, CheckError> {
+    let o = CheckOptions {
+        own_plan: true,
+        ..*options
+    };
+    let poses: Vec<TimedPose> = path
+        .samples
+        .iter()
+        .map(|s| TimedPose {
+            pose: s.pose,
+            t_s: None,
+        })
+        .collect();
+    let path_report = check_path(robot, checker, &poses, request, &o)?;
+    let trajectory_report = match trajectory {
+        Some(t) => Some(check_trajectory(robot, checker, t, request, &o)?),
+        None => None,
+    };
+    Ok(PlanCheck {
+        feasible: path_report.feasible && trajectory_report.as_ref().is_none_or(|r| r.feasible),
+        path: path_report,
+        trajectory: trajectory_report,
+    })
 }
 
 struct Context<'a> {
