@@ -382,3 +382,57 @@ fn a_bad_input_per_flag_exits_2_naming_it() {
             .starts_with("x_m,y_m,theta_rad\n2,4.5,0")
     );
 }
+
+#[test]
+fn tpcap_case_as_scenario() {
+    let f = Fixture::new();
+    // Start (0, 0, 0), goal (10, 0, 0), one box obstacle at x in [4, 6], y in [3, 5].
+    let case = f.write("Case9.csv", "0,0,0,10,0,0,1,4,4,3,6,3,6,5,4,5\n");
+    let car = common::root()
+        .join("maps/robots/tpcap-car.toml")
+        .display()
+        .to_string();
+    let mut line = String::from("x_m,y_m,theta_rad\n");
+    for i in 0..=100 {
+        line.push_str(&format!("{},0,0\n", 0.1 * i as f64));
+    }
+    let path = f.write("straight.csv", &line);
+    let out = kinoplan(
+        &[
+            "check",
+            "--scenario",
+            &case,
+            "--robot",
+            &car,
+            "--path",
+            &path,
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert_eq!(report(&out)["robot"], "tpcap-car");
+    // The same straight 4 m higher runs into the box.
+    let high = f.write("high.csv", &line.replace(",0,0\n", ",4,0\n"));
+    let out = kinoplan(
+        &[
+            "check",
+            "--scenario",
+            &case,
+            "--robot",
+            &car,
+            "--path",
+            &high,
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    let r = report(&out);
+    let kinds: Vec<&str> = r["violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["start_mismatch", "collision", "goal_mismatch"]);
+    bad(&["--scenario", &case, "--path", &path], "needs --robot");
+}

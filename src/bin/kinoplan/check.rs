@@ -28,7 +28,8 @@ pub struct Args {
     /// JSON, or CSV `x_m,y_m,theta_rad[,t_s]`.
     #[arg(long)]
     path: PathBuf,
-    /// Scenario file (TOML): robot, map, obstacles, start and goal.
+    /// Scenario file (TOML): robot, map, obstacles, start and goal; or a TPCAP case
+    /// (`CaseN.csv`, needs --robot).
     #[arg(long)]
     scenario: Option<PathBuf>,
     /// Robot file (overrides the scenario's).
@@ -109,6 +110,21 @@ fn load_map(path: &Path, resolution_m: Option<f64>) -> Result<World, CliError> {
 /// Runs the subcommand: exit 0 feasible, 1 infeasible, 2 bad input.
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let scenario = match &args.scenario {
+        Some(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) => {
+            let robot = args.robot.as_ref().ok_or_else(|| {
+                cli_err!(
+                    "--scenario {}: a TPCAP case needs --robot (for example maps/robots/tpcap-car.toml)",
+                    p.display()
+                )
+            })?;
+            if args.map.is_some() {
+                return Err(cli_err!(
+                    "--map: a TPCAP case carries its own obstacles; --map cannot be combined with {}",
+                    p.display()
+                ));
+            }
+            Some(Scenario::from_tpcap(p, robot)?)
+        }
         Some(p) => Some(Scenario::load(p)?),
         None => None,
     };
