@@ -1984,6 +1984,47 @@ mod tests {
     }
 
     #[test]
+    fn reconstruction_of_straights_rotations_and_offsets() {
+        let o = CheckOptions::default();
+        let a = Pose2::new(1.0, 2.0, 0.5);
+        let (s, c) = 0.5f64.sin_cos();
+        // 0.3 m backwards along the heading.
+        let b = Pose2::new(1.0 - 0.3 * c, 2.0 - 0.3 * s, 0.5);
+        match reconstruct(&a, &b, None, 0.0, &o) {
+            Step::Drive {
+                sigma,
+                length_m,
+                kappa_per_m,
+                lateral_m,
+                ..
+            } => {
+                assert_eq!(sigma, -1.0);
+                assert!((length_m - 0.3).abs() < 1e-12);
+                assert!(kappa_per_m.abs() < 1e-12 && lateral_m.abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+        // A forward-only robot keeps reading it as reverse: the circle would be infinite.
+        assert!(matches!(
+            reconstruct(&a, &b, Some(Motion::Forward), 5.0, &o),
+            Step::Drive { sigma, .. } if sigma < 0.0
+        ));
+        // 0.1 m forward and 0.02 m to the left, heading unchanged: a lateral offset.
+        let b = Pose2::new(1.0 + 0.1 * c - 0.02 * s, 2.0 + 0.1 * s + 0.02 * c, 0.5);
+        match reconstruct(&a, &b, None, 0.0, &o) {
+            Step::Drive { lateral_m, .. } => assert!((lateral_m - 0.02).abs() < 1e-12),
+            other => panic!("{other:?}"),
+        }
+        // Same position: a rotation (shortest way), or nothing.
+        let b = Pose2::new(1.0, 2.0, 0.5 - 3.0);
+        assert_eq!(
+            reconstruct(&a, &b, None, 0.0, &o),
+            Step::Rotate { angle_rad: -3.0 }
+        );
+        assert_eq!(reconstruct(&a, &a, None, 0.0, &o), Step::Still);
+    }
+
+    #[test]
     fn grouping_merges_consecutive_runs() {
         let mut c = Collector::default();
         for i in [3, 4, 5, 9] {
