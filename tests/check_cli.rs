@@ -436,3 +436,62 @@ fn tpcap_case_as_scenario() {
     assert_eq!(kinds, ["start_mismatch", "collision", "goal_mismatch"]);
     bad(&["--scenario", &case, "--path", &path], "needs --robot");
 }
+
+#[test]
+fn a_plan_record_from_kinoplan_plan_passes_check() {
+    let f = Fixture::new();
+    let scenario = f.write(
+        "room.toml",
+        &format!(
+            "bounds_m = [0, 0, 12, 8]\nrobot = \"{}\"\nstart = [2.0, 2.0, 0.0]\ngoal = [10.0, 2.0, 3.1416]\n\
+             [[obstacles]]\npolygon_m = [[5.5, 0], [6.5, 0], [6.5, 4.5], [5.5, 4.5]]\n",
+            common::root().join("maps/robots/warehouse-amr.toml").display()
+        ),
+    );
+    let record = f.p("plan.json");
+    let out = kinoplan(&["plan", &scenario, "--out", &record], None);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let out = kinoplan(
+        &[
+            "check",
+            "--scenario",
+            &scenario,
+            "--path",
+            &record,
+            "--format",
+            "text",
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let r = report(&out);
+    assert_eq!(r["feasible"], true);
+    assert!(r["poses"].as_u64().unwrap() > 100);
+    assert!(stderr(&out).contains(": feasible"), "{}", stderr(&out));
+    // The same record checked for a car: it rotates in place.
+    let car = common::root()
+        .join("maps/robots/small-ackermann.toml")
+        .display()
+        .to_string();
+    let out = kinoplan(
+        &[
+            "check",
+            "--scenario",
+            &scenario,
+            "--robot",
+            &car,
+            "--path",
+            &record,
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    let r = report(&out);
+    let kinds: Vec<&str> = r["violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["kind"].as_str().unwrap())
+        .collect();
+    assert!(kinds.contains(&"rotation_in_place_forbidden"), "{kinds:?}");
+}
