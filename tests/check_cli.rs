@@ -495,3 +495,36 @@ fn a_plan_record_from_kinoplan_plan_passes_check() {
         .collect();
     assert!(kinds.contains(&"rotation_in_place_forbidden"), "{kinds:?}");
 }
+
+#[test]
+fn moving_ends_for_a_trajectory_snippet() {
+    let f = Fixture::new();
+    // 1 m/s from the first pose on: no rest at the start.
+    let mut line = String::from("x_m,y_m,theta_rad,t_s\n");
+    for i in 0..=40 {
+        line.push_str(&format!(
+            "{},4.5,0,{}\n",
+            2.0 + 0.005 * i as f64,
+            0.05 * i as f64
+        ));
+    }
+    let path = f.write("snippet.csv", &line);
+    let args = [
+        "check",
+        "--robot",
+        &robot(),
+        "--map",
+        &f.p("map.yaml"),
+        "--path",
+        &path,
+    ];
+    let out = kinoplan(&args, None);
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    let r = report(&out);
+    assert_eq!(r["violations"][0]["kind"], "wheel_accel_exceeded");
+    assert_eq!(r["violations"][0]["index"], 0);
+    let mut moving = args.to_vec();
+    moving.push("--moving-ends");
+    let out = kinoplan(&moving, None);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+}

@@ -59,6 +59,10 @@ pub struct Args {
     /// Heading noise of the path file, radians (default 1e-5).
     #[arg(long, allow_hyphen_values = true)]
     heading_noise_rad: Option<f64>,
+    /// A timed path may start and end in motion (a snippet of a longer trajectory): its ends
+    /// are not rest points of the acceleration checks.
+    #[arg(long)]
+    moving_ends: bool,
     /// `text` adds a human-readable summary on stderr.
     #[arg(long, value_enum, default_value = "json")]
     format: Format,
@@ -199,6 +203,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     if let Some(h) = args.heading_noise_rad {
         options.heading_noise_rad = h;
     }
+    options.rest_at_ends = !args.moving_ends;
     options.validate()?;
     let poses = load_path_any(&args.path)?;
     let mut inputs: Vec<&Path> = vec![&args.path];
