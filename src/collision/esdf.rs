@@ -122,7 +122,8 @@ impl DistanceField {
         let cx = (col as f64 + 0.5) * self.h_m;
         let cy = (row as f64 + 0.5) * self.h_m;
         let d = self.dist_m[row * self.width + col] as f64;
-        (d, (p[0] - cx).hypot(p[1] - cy))
+        let (dx, dy) = (p[0] - cx, p[1] - cy);
+        (d, (dx * dx + dy * dy).sqrt())
     }
 
     /// A lower bound on the distance from `p` to the union of blocked cell squares:
@@ -156,7 +157,7 @@ mod tests {
                 state = state
                     .wrapping_mul(6364136223846793005)
                     .wrapping_add(1442695040888963407);
-                (state >> 33) % 17 == 0
+                (state >> 33).is_multiple_of(17)
             })
             .collect();
         let field = DistanceField::new(w, h, 0.1, &blocked);

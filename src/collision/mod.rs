@@ -32,7 +32,10 @@
 //! footprint point moves faster than V per unit parameter, the motion is free on `[u, u + d/V]`.
 //! Far from obstacles, disks of the cover (each needs only its centre's speed, since a disk is
 //! rotation-invariant) give long steps from the distance field. Near obstacles, the exact
-//! distance from parry gives the step, and never less than `tolerance_m / V`. Soundness: if
+//! distance from parry gives the step. Every step is lengthened by the tolerance: from a pose
+//! with clearance d, the step `(d + tolerance_m) / V` lets no point move deeper than
+//! `tolerance_m` into an obstacle, and it is never shorter than `tolerance_m / V`, so the loop
+//! ends after at most `length x V / tolerance_m` steps. Soundness: if
 //! any pose of the continuous motion has a footprint point deeper than
 //! [`CollisionOptions::tolerance_m`] inside an obstacle (or outside the bounds), the check
 //! reports a hit, at most `tolerance_m / V` after the first contact.
@@ -64,6 +67,10 @@ pub struct CollisionOptions {
     /// The largest distance field built for a polygon-only world, cells; the resolution is
     /// doubled until the field fits. Default 4,000,000.
     pub max_polygon_field_cells: usize,
+    /// Each map cell is split into `k x k` distance-field cells (1..=4), which shrinks the
+    /// slack of the distance lower bound (`h/k * sqrt(2)` at most). Default 2. Lowered
+    /// automatically so that the field has at most 16 million cells.
+    pub field_subdivision: usize,
 }
 
 impl Default for CollisionOptions {
@@ -72,6 +79,7 @@ impl Default for CollisionOptions {
             tolerance_m: 1e-3,
             polygon_field_resolution_m: 0.05,
             max_polygon_field_cells: 4_000_000,
+            field_subdivision: 2,
         }
     }
 }
@@ -180,8 +188,11 @@ impl Primitive {
             Primitive::Straight { .. } => 1.0,
             Primitive::Arc {
                 curvature_per_m: k, ..
-            } => (1.0 - k * q[1]).hypot(k * q[0]),
-            Primitive::Rotate { .. } => q[0].hypot(q[1]),
+            } => {
+                let (a, b) = (1.0 - k * q[1], k * q[0]);
+                (a * a + b * b).sqrt()
+            }
+            Primitive::Rotate { .. } => (q[0] * q[0] + q[1] * q[1]).sqrt(),
         }
     }
 
@@ -269,6 +280,9 @@ pub struct CollisionStats {
     pub exact_motion_steps: u64,
 }
 
+/// The most disks in a footprint's cover.
+const MAX_COVER: usize = 8;
+
 #[derive(Debug, Clone, Copy)]
 struct Disk {
     c: [f64; 2],
@@ -319,7 +333,7 @@ impl FootprintModel {
                     .fold(0.0, f64::max);
                 let (lx, ly) = (b[2] - b[0], b[3] - b[1]);
                 let (long, short) = (lx.max(ly), lx.min(ly));
-                let k = ((long / short).round() as usize + 1).clamp(1, 6);
+                let k = ((long / short).round() as usize + 1).clamp(1, MAX_COVER);
                 let seg = long / k as f64;
                 let r = (seg / 2.0).hypot(short / 2.0);
                 let cover = (0..k)
@@ -439,6 +453,13 @@ impl CollisionChecker {
                 reason: "must be a finite positive number of metres",
             });
         }
+        if !(1..=4).contains(&options.field_subdivision) {
+            return Err(CollisionError::InvalidOption {
+                field: "field_subdivision",
+                value: options.field_subdivision as f64,
+                reason: "must be 1, 2, 3 or 4",
+            });
+        }
         if options.max_polygon_field_cells == 0 {
             return Err(CollisionError::InvalidOption {
                 field: "max_polygon_field_cells",
@@ -514,6 +535,24 @@ impl CollisionChecker {
                 let h = ((size[1] / res).ceil() as usize).max(1);
                 (w, h, res, vec![false; w * h])
             }
+        };
+        // Refine the field: k x k field cells per map cell.
+        let mut k = options.field_subdivision;
+        while k > 1 && w * h * k * k > 16_000_000 {
+            k -= 1;
+        }
+        let (w, h, res) = if k > 1 {
+            let (fw, fh) = (w * k, h * k);
+            let mut fine = vec![false; fw * fh];
+            for row in 0..fh {
+                for col in 0..fw {
+                    fine[row * fw + col] = blocked[(row / k) * w + col / k];
+                }
+            }
+            blocked = fine;
+            (fw, fh, res / k as f64)
+        } else {
+            (w, h, res)
         };
         let cells_only = blocked.clone();
         let any_cells = cells_only.iter().any(|&b| b);
@@ -601,6 +640,27 @@ impl CollisionChecker {
         self.lb([p_m[0] - self.origin[0], p_m[1] - self.origin[1]])
     }
 
+    /// An upper bound on the distance from a world point to the nearest obstacle or to the
+    /// world's boundary, metres (zero outside the bounds): the distance to the nearest blocked
+    /// distance-field cell centre, plus half a field cell's diagonal when polygons are present
+    /// (a polygon cell is blocked when the polygon comes within that of its centre). Used to
+    /// block heuristic cells soundly.
+    pub fn obstacle_distance_upper_bound_m(&self, p_m: [f64; 2]) -> f64 {
+        let p = [p_m[0] - self.origin[0], p_m[1] - self.origin[1]];
+        let bd = p[0]
+            .min(p[1])
+            .min(self.size[0] - p[0])
+            .min(self.size[1] - p[1]);
+        if bd <= 0.0 {
+            return 0.0;
+        }
+        let polygon_slack = match self.reject_field {
+            RejectField::Same => 0.0,
+            _ => self.field.h_m * FRAC_1_SQRT_2,
+        };
+        (self.field.upper_bound_to_center_m(p) + polygon_slack).min(bd)
+    }
+
     /// Local-frame lower bound on the distance to obstacles and the bounds.
     #[inline]
     fn lb(&self, p: [f64; 2]) -> f64 {
@@ -662,10 +722,10 @@ impl CollisionChecker {
                 RejectField::Own(f) => Some(f),
                 RejectField::None => None,
             };
-            if let Some(f) = field {
-                if f.upper_bound_to_center_m(tf(x, y, c, s, ins.c)) < ins.r {
-                    return false;
-                }
+            if let Some(f) = field
+                && f.upper_bound_to_center_m(tf(x, y, c, s, ins.c)) < ins.r
+            {
+                return false;
             }
         }
         if self
@@ -787,15 +847,13 @@ impl CollisionChecker {
         let (x0, y0, th0) = self.local(start);
         let local_start = Pose2::new(x0, y0, th0);
         let v_max = self.fp.max_speed(primitive);
-        let disk_speeds: Vec<f64> = self
-            .fp
-            .cover
-            .iter()
-            .map(|d| primitive.point_speed(d.c))
-            .collect();
+        let mut disk_speeds = [0.0; MAX_COVER];
+        for (v, d) in disk_speeds.iter_mut().zip(&self.fp.cover) {
+            *v = primitive.point_speed(d.c);
+        }
         let circ_speed = primitive.point_speed(self.fp.circ.c);
         let tol = self.options.tolerance_m;
-        let switch_m = 0.5 * self.field.h_m;
+        let switch_m = 0.25 * self.field.h_m;
         let search_m = 3.0 * self.field.h_m;
         let step_of = |gap: f64, speed: f64| {
             if speed > 0.0 {
@@ -821,9 +879,9 @@ impl CollisionChecker {
             for (d, &v) in self.fp.cover.iter().zip(&disk_speeds) {
                 let gap = self.lb(tf(p.x, p.y, c, s, d.c)) - d.r;
                 cover_gap = cover_gap.min(gap);
-                cover_step = cover_step.min(step_of(gap, v));
+                cover_step = cover_step.min(step_of(gap + tol, v));
             }
-            let field_step = step_of(circ_gap, circ_speed).max(cover_step);
+            let field_step = step_of(circ_gap + tol, circ_speed).max(cover_step);
             let field_gap = circ_gap.max(cover_gap);
             if field_gap > 0.0 && (field_step * v_max >= switch_m || u + field_step >= total) {
                 min_clear = min_clear.min(field_gap);
@@ -856,7 +914,7 @@ impl CollisionChecker {
             }
             let d = q.distance_m.min(bd);
             min_clear = min_clear.min(d);
-            let step = step_of(d.max(tol), v_max);
+            let step = step_of(d + tol, v_max);
             if u + step >= total {
                 break MotionVerdict::Free {
                     min_clearance_m: min_clear,

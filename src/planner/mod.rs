@@ -47,6 +47,12 @@ pub struct PlannerConfig {
     /// Weight of the time cost of in-place rotations (>= 0). A rotation of `a` radians costs
     /// `weight * a / max_yaw_rate * max_speed` metres. Default 1.0.
     pub rotation_penalty: f64,
+    /// Weight on the (admissible) heuristic, >= 1: weighted A*. With
+    /// `accept_first_solution = false` the path found costs at most `w` times the optimum over
+    /// the lattice and its analytic shots; `w = 1` is plain A*. A small weight expands far
+    /// fewer states on long routes (the lattice's 16 directions and the rotations make the
+    /// 2D bound a few per cent short). Default 1.05.
+    pub heuristic_weight: f64,
     /// Maximum number of gear changes; `None` = unlimited.
     pub max_gear_changes: Option<u32>,
     /// Expansion budget. Default 200,000.
@@ -75,6 +81,7 @@ impl Default for PlannerConfig {
             turn_penalty: 1.05,
             gear_change_penalty_m: 2.0,
             rotation_penalty: 1.0,
+            heuristic_weight: 1.05,
             max_gear_changes: None,
             max_expansions: 200_000,
             time_budget_ms: 10_000.0,
@@ -96,14 +103,14 @@ impl PlannerConfig {
                 reason,
             })
         };
-        if let Some(c) = self.lattice_cell_m {
-            if !(c.is_finite() && c > 0.0) {
-                return bad(
-                    "lattice_cell_m",
-                    c.to_string(),
-                    "must be a positive number of metres",
-                );
-            }
+        if let Some(c) = self.lattice_cell_m
+            && !(c.is_finite() && c > 0.0)
+        {
+            return bad(
+                "lattice_cell_m",
+                c.to_string(),
+                "must be a positive number of metres",
+            );
         }
         if !(4..=720).contains(&self.heading_bins) {
             return bad(
@@ -115,6 +122,7 @@ impl PlannerConfig {
         for (field, v) in [
             ("reverse_penalty", self.reverse_penalty),
             ("turn_penalty", self.turn_penalty),
+            ("heuristic_weight", self.heuristic_weight),
         ] {
             if !(v.is_finite() && v >= 1.0) {
                 return bad(field, v.to_string(), "must be a finite number >= 1");
@@ -138,14 +146,14 @@ impl PlannerConfig {
                 "must be a positive number of milliseconds",
             );
         }
-        if let Some(s) = self.sample_step_m {
-            if !(s.is_finite() && s > 0.0) {
-                return bad(
-                    "sample_step_m",
-                    s.to_string(),
-                    "must be a positive number of metres",
-                );
-            }
+        if let Some(s) = self.sample_step_m
+            && !(s.is_finite() && s > 0.0)
+        {
+            return bad(
+                "sample_step_m",
+                s.to_string(),
+                "must be a positive number of metres",
+            );
         }
         Ok(())
     }
@@ -374,11 +382,18 @@ pub struct Plan {
     pub lattice_cell_m: f64,
 }
 
-struct CheckerValidator<'a>(&'a CollisionChecker);
+struct CheckerValidator<'a> {
+    checker: &'a CollisionChecker,
+    /// The footprint is a disk about the reference point: rotating in place sweeps nothing.
+    round: bool,
+}
 
 impl MotionValidator for CheckerValidator<'_> {
     fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
-        self.0.check_motion(start, primitive).is_free()
+        if self.round && matches!(primitive, Primitive::Rotate { .. }) {
+            return self.checker.is_pose_free(start);
+        }
+        self.checker.check_motion(start, primitive).is_free()
     }
 }
 
@@ -499,16 +514,13 @@ impl Planner {
         }
         let bounds = self.world.bounds_m();
         let inscribed = self.robot.footprint.inscribed_radius_m();
-        // The distance field's lower bound is at most ~2.2 map cells below the true distance;
-        // adding that slack keeps the blocking sound (a blocked cell holds no free pose).
-        let slack = 2.25 * self.world.grid().map_or(0.05, |g| g.resolution_m());
         let checker = &self.checker;
         let table = Arc::new(ObstacleHeuristic::build(
             bounds,
             cell_m,
             [goal.x, goal.y],
             inscribed,
-            |p| checker.obstacle_distance_lower_bound_m(p) + slack,
+            |p| checker.obstacle_distance_upper_bound_m(p),
         ));
         if let Ok(mut m) = self.heuristics.lock() {
             m.insert(key, table.clone());
@@ -590,7 +602,7 @@ impl Planner {
     ) -> Result<Plan, PlanError> {
         let cell_m = self.lattice_cell_m();
         let t0 = Instant::now();
-        let (h2d, cached) = self.heuristic_for(&goal, cell_m.max(0.1).min(0.5));
+        let (h2d, cached) = self.heuristic_for(&goal, cell_m.clamp(0.1, 0.5));
         let heuristic_ms = t0.elapsed().as_secs_f64() * 1e3;
         if !h2d.is_reachable([start.x, start.y]) {
             return Err(PlanError::GoalUnreachable);
@@ -605,7 +617,10 @@ impl Planner {
             ),
             Platform::DiffDrive(_) => LatticeSpec::diff_drive(start, cell_m, reverse),
         };
-        let validator = CheckerValidator(&self.checker);
+        let validator = CheckerValidator {
+            checker: &self.checker,
+            round: matches!(self.robot.footprint, crate::robot::Footprint::Circle { .. }),
+        };
         let t1 = Instant::now();
         let own_deadline = t1 + Duration::from_secs_f64(self.config.time_budget_ms / 1e3);
         let deadline = budget
@@ -635,6 +650,7 @@ impl Planner {
             self.config.analytic_expansion,
             &stop,
         );
+        problem.heuristic_weight = self.config.heuristic_weight;
         let start_state = problem.start_state();
         let options = SearchOptions {
             max_expansions: self.config.max_expansions,
