@@ -5,6 +5,7 @@
 //! negative answer, 2 bad input or usage. Errors are one sentence on stderr.
 
 mod bench;
+mod check;
 mod common;
 mod plan;
 mod profile;
@@ -28,6 +29,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Check whether a robot can drive a path in a map: the feasibility report.
+    Check(check::Args),
     /// Plan a path for a scenario (or a problem given by flags) and write the plan record.
     Plan(plan::Args),
     /// SVG picture of a plan record, a map, or a path with its check report.
@@ -44,6 +47,7 @@ enum Command {
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
+        Command::Check(args) => check::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Render(args) => render::run(args),
         Command::Bench(args) => bench::run(args),
