@@ -12,11 +12,13 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use crate::check::{CheckError, CheckOptions, PathRequest, PlanCheck, check_plan};
 use crate::geom::{Pose2, angle_diff};
 use crate::map::World;
 use crate::path::PathSample;
+use crate::planner::Budget;
 use crate::planner::{Plan, PlanError, PlanStats, Planner, PlannerConfig};
-use crate::profile::{ProfileError, Trajectory};
+use crate::profile::{ProfileError, ProfileOptions, Trajectory, profile_path};
 use crate::robot::Robot;
 use crate::scenario::GoalTolerance;
 
@@ -174,8 +176,9 @@ pub struct EvidenceRecord {
     pub metrics: Option<Metrics>,
     /// Counters and timings.
     pub stats: Stats,
-    /// The independent feasibility report of this path (null until attached).
-    pub check: Option<serde_json::Value>,
+    /// The independent feasibility report of this very path and trajectory (null on failure
+    /// before a path existed).
+    pub check: Option<PlanCheck>,
 }
 
 /// The unit of every field suffix used in records.
@@ -260,14 +263,57 @@ fn config_record(planner: &Planner) -> ConfigRecord {
     }
 }
 
-/// The record of a plan and its velocity profile. A profile that failed makes the record a
-/// `control_error`: the path exists but no speed along it respects every actuator limit.
+/// Plans, profiles the path, re-checks path and trajectory with the independent feasibility
+/// checker, and writes it all into one record (with the time of every stage; `total_ms` is
+/// left to the caller).
+pub fn plan_and_record(
+    planner: &Planner,
+    sources: &Sources,
+    start: Pose2,
+    goal: Pose2,
+    tolerance: GoalTolerance,
+    budget: &Budget,
+) -> EvidenceRecord {
+    match planner.plan(start, goal, tolerance, budget) {
+        Err(e) => record_failure(planner, sources, start, goal, tolerance, &e),
+        Ok(plan) => {
+            let t0 = std::time::Instant::now();
+            let trajectory = profile_path(planner.robot(), &plan.path, &ProfileOptions::default());
+            let profile_ms = t0.elapsed().as_secs_f64() * 1e3;
+            let t1 = std::time::Instant::now();
+            let request = PathRequest {
+                start: plan.start,
+                goal: plan.goal,
+                tolerance,
+            };
+            let check = check_plan(
+                planner.robot(),
+                planner.checker(),
+                &plan.path,
+                trajectory.as_ref().ok(),
+                Some(&request),
+                &CheckOptions::default(),
+            );
+            let check_ms = t1.elapsed().as_secs_f64() * 1e3;
+            let mut record = record_plan(planner, sources, &plan, tolerance, trajectory, check);
+            record.stats.profile_ms = profile_ms;
+            record.stats.check_ms = check_ms;
+            record
+        }
+    }
+}
+
+/// The record of a plan, its velocity profile and its independent check. A check that
+/// disagrees with the planner makes the record an `evaluation_error` (a bug, reported, never
+/// hidden); a profile that failed makes it a `control_error`: the path exists but no speed
+/// along it respects every actuator limit.
 pub fn record_plan(
     planner: &Planner,
     sources: &Sources,
     plan: &Plan,
     tolerance: GoalTolerance,
     trajectory: Result<Trajectory, ProfileError>,
+    check: Result<PlanCheck, CheckError>,
 ) -> EvidenceRecord {
     let path = &plan.path;
     let last = path.samples.last().map_or(plan.start, |s| s.pose);
@@ -287,18 +333,50 @@ pub fn record_plan(
         goal_heading_error_rad: angle_diff(last.theta, plan.goal.theta).abs(),
         cost: plan.cost,
     };
-    let (status, failure, trajectory) = match trajectory {
-        Ok(t) => (PlanStatus::Planned, None, Some(t)),
-        Err(e) => (
-            PlanStatus::NoPath,
-            Some(Failure {
-                label: "control_error".to_string(),
-                kind: "profile_failed".to_string(),
-                message: format!("the path was found but its velocity profile failed: {e}"),
-            }),
-            None,
-        ),
+    let fail = |label: &str, kind: &str, message: String| {
+        Some(Failure {
+            label: label.to_string(),
+            kind: kind.to_string(),
+            message,
+        })
     };
+    let failure = match (&check, &trajectory) {
+        (Err(e), _) => fail(
+            "evaluation_error",
+            "check_failed",
+            format!("the independent check of the plan could not run: {e}"),
+        ),
+        (Ok(c), _) if !c.feasible => {
+            let first = c
+                .path
+                .first()
+                .or_else(|| c.trajectory.as_ref().and_then(|t| t.first()));
+            fail(
+                "evaluation_error",
+                "self_check_failed",
+                match first {
+                    Some(v) => format!(
+                        "the independent check rejects the planner's own plan: {} at sample {}: {}",
+                        v.kind, v.index, v.message
+                    ),
+                    None => "the independent check rejects the planner's own plan".to_string(),
+                },
+            )
+        }
+        (_, Err(e)) => fail(
+            "control_error",
+            "profile_failed",
+            format!("the path was found but its velocity profile failed: {e}"),
+        ),
+        _ => None,
+    };
+    let status = if failure.is_none() {
+        PlanStatus::Planned
+    } else {
+        PlanStatus::NoPath
+    };
+    let trajectory = trajectory.ok();
+    let check = check.ok();
     EvidenceRecord {
         schema: SCHEMA,
         version: env!("CARGO_PKG_VERSION"),
@@ -314,7 +392,7 @@ pub fn record_plan(
             plan: plan.stats,
             ..Default::default()
         },
-        check: None,
+        check,
     }
 }
 

@@ -64,6 +64,14 @@ fn plans_a_parking_scenario_into_a_complete_record() {
         assert!(r["stats"].get(k).is_some(), "stats lack {k}");
     }
     assert!(r["units"]["_mps"].is_string());
+    // The record carries the independent check of this very path and trajectory.
+    assert_eq!(r["check"]["feasible"], true);
+    assert_eq!(
+        r["check"]["path"]["violations"].as_array().unwrap().len(),
+        0
+    );
+    assert_eq!(r["check"]["trajectory"]["feasible"], true);
+    assert!(r["check"]["trajectory"]["timed"].as_bool().unwrap());
 }
 
 #[test]

@@ -35,7 +35,6 @@ use kinoplan::panel::{
     generate_pairs,
 };
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
-use kinoplan::profile::{ProfileOptions, profile_path};
 use kinoplan::robot::load_robot;
 use kinoplan::scenario::{GoalTolerance, Scenario};
 
@@ -432,26 +431,15 @@ fn panel_jobs(
 
 fn run_job(job: &Job) -> Row {
     let t0 = Instant::now();
-    let result = job
-        .planner
-        .plan(job.start, job.goal, job.tolerance, &Budget::default());
-    let mut profile_ms = 0.0;
-    let record = match &result {
-        Ok(plan) => {
-            let t1 = Instant::now();
-            let tr = profile_path(job.planner.robot(), &plan.path, &ProfileOptions::default());
-            profile_ms = t1.elapsed().as_secs_f64() * 1e3;
-            evidence::record_plan(&job.planner, &job.sources, plan, job.tolerance, tr)
-        }
-        Err(e) => evidence::record_failure(
-            &job.planner,
-            &job.sources,
-            job.start,
-            job.goal,
-            job.tolerance,
-            e,
-        ),
-    };
+    let record = evidence::plan_and_record(
+        &job.planner,
+        &job.sources,
+        job.start,
+        job.goal,
+        job.tolerance,
+        &Budget::default(),
+    );
+    let profile_ms = record.stats.profile_ms;
     let total_ms = t0.elapsed().as_secs_f64() * 1e3;
     let m = record.metrics.as_ref();
     Row {

@@ -6,7 +6,6 @@ use std::time::Instant;
 
 use kinoplan::evidence::{self, EvidenceRecord, PlanStatus, Sources};
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
-use kinoplan::profile::{ProfileOptions, profile_path};
 use kinoplan::scenario::Scenario;
 
 use crate::cli_err;
@@ -192,25 +191,14 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     config.validate()?;
     let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?;
     let tolerance = scenario.goal_tolerance;
-    let result = planner.plan(scenario.start, scenario.goal, tolerance, &Budget::default());
-    let mut profile_ms = 0.0;
-    let mut record: EvidenceRecord = match &result {
-        Ok(plan) => {
-            let t1 = Instant::now();
-            let trajectory = profile_path(&scenario.robot, &plan.path, &ProfileOptions::default());
-            profile_ms = t1.elapsed().as_secs_f64() * 1e3;
-            evidence::record_plan(&planner, &sources, plan, tolerance, trajectory)
-        }
-        Err(e) => evidence::record_failure(
-            &planner,
-            &sources,
-            scenario.start,
-            scenario.goal,
-            tolerance,
-            e,
-        ),
-    };
-    record.stats.profile_ms = profile_ms;
+    let mut record: EvidenceRecord = evidence::plan_and_record(
+        &planner,
+        &sources,
+        scenario.start,
+        scenario.goal,
+        tolerance,
+        &Budget::default(),
+    );
     record.stats.total_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut text = serde_json::to_string_pretty(&record)?;
     text.push('\n');
