@@ -304,6 +304,7 @@ fn outer_wheel_over_its_limit_in_a_tight_turn() {
         duration_s,
         solver: SolverReport {
             solver: "none",
+            program: "none",
             status: "solved",
             iterations: 0,
             objective: 0.0,
