@@ -409,3 +409,42 @@ fn max_gear_changes_is_a_hard_budget() {
         Err(e) => assert_eq!(e.label(), "planning_error", "{e}"),
     }
 }
+
+#[test]
+fn a_custom_validator_is_honoured_on_every_motion() {
+    // The caller's own "costmap": a forbidden band x in [10, 12] for y < 8, in an otherwise
+    // empty world. The validator samples the swept motion densely (fine for a test).
+    let amr = robot("warehouse-amr");
+    let w = world([-1.0, -1.0, 22.0, 12.0], vec![]);
+    let forbidden = |x: f64, y: f64| (9.5..=12.5).contains(&x) && y < 8.5;
+    let validator =
+        kinoplan::lattice::FnValidator(move |start: &Pose2, p: &kinoplan::collision::Primitive| {
+            let n = 50;
+            (0..=n).all(|k| {
+                let q = p.pose_at(start, p.signed_extent() * k as f64 / n as f64);
+                !forbidden(q.x, q.y)
+            })
+        });
+    let planner = Planner::new(amr.clone(), w.clone(), PlannerConfig::default())
+        .unwrap()
+        .with_validator(std::sync::Arc::new(validator));
+    let plan = planner
+        .plan(
+            Pose2::new(2.0, 2.0, 0.0),
+            Pose2::new(20.0, 2.0, 0.0),
+            tol(),
+            &Budget::default(),
+        )
+        .unwrap();
+    assert!(
+        plan.path
+            .samples
+            .iter()
+            .all(|s| !forbidden(s.pose.x, s.pose.y))
+    );
+    assert!(
+        plan.path.samples.iter().any(|s| s.pose.y > 8.5),
+        "must go around the band"
+    );
+    recheck(&amr, &w, &plan);
+}

@@ -386,14 +386,21 @@ struct CheckerValidator<'a> {
     checker: &'a CollisionChecker,
     /// The footprint is a disk about the reference point: rotating in place sweeps nothing.
     round: bool,
+    /// The caller's own validity check, applied on top of the world's.
+    extra: Option<&'a (dyn MotionValidator + Send + Sync)>,
 }
 
 impl MotionValidator for CheckerValidator<'_> {
     fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
-        if self.round && matches!(primitive, Primitive::Rotate { .. }) {
-            return self.checker.is_pose_free(start);
-        }
-        self.checker.check_motion(start, primitive).is_free()
+        let world_free = if self.round && matches!(primitive, Primitive::Rotate { .. }) {
+            self.checker.is_pose_free(start)
+        } else {
+            self.checker.check_motion(start, primitive).is_free()
+        };
+        world_free
+            && self
+                .extra
+                .is_none_or(|v| v.is_motion_free(start, primitive))
     }
 }
 
@@ -404,6 +411,7 @@ pub struct Planner {
     config: PlannerConfig,
     checker: CollisionChecker,
     heuristics: Mutex<HashMap<(i64, i64, u64), Arc<ObstacleHeuristic>>>,
+    validator: Option<Arc<dyn MotionValidator + Send + Sync>>,
 }
 
 impl Planner {
@@ -418,7 +426,18 @@ impl Planner {
             config,
             checker,
             heuristics: Mutex::new(HashMap::new()),
+            validator: None,
         })
+    }
+
+    /// Adds the caller's own validity check (for example over a navigation stack's costmap):
+    /// a motion is taken only when both the world's swept collision check and `validator`
+    /// call it free. To rely on the caller's check alone, build the planner on a world with
+    /// bounds and no obstacles (`World::from_polygons(bounds, vec![])`). The validator must
+    /// be sound for the whole continuous motion, as the built-in one is.
+    pub fn with_validator(mut self, validator: Arc<dyn MotionValidator + Send + Sync>) -> Self {
+        self.validator = Some(validator);
+        self
     }
 
     /// The robot.
@@ -620,6 +639,7 @@ impl Planner {
         let validator = CheckerValidator {
             checker: &self.checker,
             round: matches!(self.robot.footprint, crate::robot::Footprint::Circle { .. }),
+            extra: self.validator.as_deref(),
         };
         let t1 = Instant::now();
         let own_deadline = t1 + Duration::from_secs_f64(self.config.time_budget_ms / 1e3);
