@@ -30,6 +30,7 @@ pub struct ObstacleHeuristic {
     width: usize,
     height: usize,
     dist_m: Vec<f32>,
+    centre_dist_m: Vec<f32>,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -51,108 +52,56 @@ impl Ord for Entry {
 
 impl ObstacleHeuristic {
     /// Builds the table over `bounds_m = [min_x, min_y, max_x, max_y]` with cells of `cell_m`,
-    /// from `goal_m`. `clearance_m(p)` is an upper bound on the distance from point `p` to the
-    /// nearest obstacle (an upper bound keeps the blocking sound; evaluated in parallel, so it
-    /// must be `Sync`); `inscribed_m` the footprint's inscribed
+    /// from `goal_m`. `clearance_m(p)` gives a lower and an upper bound on the distance from
+    /// point `p` to the nearest obstacle (the upper bound keeps the blocking sound; the midpoint
+    /// decides the centre table; evaluated in parallel, so it must be `Sync`); `inscribed_m` the footprint's inscribed
     /// radius about the reference point (0 when unknown: then only occupied centres block).
     pub fn build(
         bounds_m: [f64; 4],
         cell_m: f64,
         goal_m: [f64; 2],
         inscribed_m: f64,
-        clearance_m: impl Fn([f64; 2]) -> f64 + Sync,
+        clearance_m: impl Fn([f64; 2]) -> (f64, f64) + Sync,
     ) -> Self {
         let width = (((bounds_m[2] - bounds_m[0]) / cell_m).ceil() as usize).max(1);
         let height = (((bounds_m[3] - bounds_m[1]) / cell_m).ceil() as usize).max(1);
         let origin_m = [bounds_m[0], bounds_m[1]];
         let half_diag = 0.5 * cell_m * std::f64::consts::SQRT_2;
-        let open: Vec<bool> = (0..width * height)
+        let bounds: Vec<(f64, f64)> = (0..width * height)
             .into_par_iter()
             .map(|k| {
-                let c = [
+                clearance_m([
                     origin_m[0] + ((k % width) as f64 + 0.5) * cell_m,
                     origin_m[1] + ((k / width) as f64 + 0.5) * cell_m,
-                ];
-                let d = clearance_m(c);
-                d > 0.0 && d + half_diag >= inscribed_m
+                ])
             })
             .collect();
-        let mut dist_m = vec![f32::INFINITY; width * height];
+        // Sound: open unless no point of the cell can hold the inscribed disk.
+        let sound: Vec<bool> = bounds
+            .iter()
+            .map(|&(_, ub)| ub > 0.0 && ub + half_diag >= inscribed_m)
+            .collect();
+        // Centre: open when the cell's centre itself may hold it (a tighter, inadmissible
+        // picture of narrow passages; used only as an estimate, never to prune).
+        let centre: Vec<bool> = bounds
+            .iter()
+            .map(|&(lb, ub)| ub > 0.0 && 0.5 * (lb + ub) >= inscribed_m)
+            .collect();
         let mut table = Self {
             origin_m,
             cell_m,
             width,
             height,
             dist_m: Vec::new(),
+            centre_dist_m: Vec::new(),
         };
-        if let Some(g) = table.index_of(goal_m) {
-            let mut heap = BinaryHeap::new();
-            dist_m[g] = 0.0;
-            heap.push(Entry(0.0, g as u32));
-            // (dx, dy, length, crossed cells that must be open for a knight move)
-            let moves: Vec<(i64, i64, f32)> = [
-                (1i64, 0i64),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-                (2, 1),
-                (1, 2),
-                (-1, 2),
-                (-2, 1),
-                (-2, -1),
-                (-1, -2),
-                (1, -2),
-                (2, -1),
-            ]
-            .into_iter()
-            .map(|(dx, dy)| {
-                (
-                    dx,
-                    dy,
-                    (cell_m * ((dx * dx + dy * dy) as f64).sqrt()) as f32,
-                )
-            })
-            .collect();
-            let is_open = |x: i64, y: i64| {
-                x >= 0
-                    && y >= 0
-                    && x < width as i64
-                    && y < height as i64
-                    && open[y as usize * width + x as usize]
-            };
-            while let Some(Entry(d, k)) = heap.pop() {
-                let k = k as usize;
-                if d > dist_m[k] {
-                    continue;
-                }
-                let (cx, cy) = ((k % width) as i64, (k / width) as i64);
-                for &(dx, dy, len) in &moves {
-                    let (nx, ny) = (cx + dx, cy + dy);
-                    if !is_open(nx, ny) {
-                        continue;
-                    }
-                    if dx.abs() == 2 && !(is_open(cx + dx / 2, cy) && is_open(cx + dx / 2, cy + dy))
-                    {
-                        continue;
-                    }
-                    if dy.abs() == 2 && !(is_open(cx, cy + dy / 2) && is_open(cx + dx, cy + dy / 2))
-                    {
-                        continue;
-                    }
-                    let n = ny as usize * width + nx as usize;
-                    let nd = d + len;
-                    if nd < dist_m[n] {
-                        dist_m[n] = nd;
-                        heap.push(Entry(nd, n as u32));
-                    }
-                }
-            }
-        }
-        table.dist_m = dist_m;
+        let goal = table.index_of(goal_m);
+        let (a, b) = rayon::join(
+            || dijkstra(width, height, cell_m, &sound, goal),
+            || dijkstra(width, height, cell_m, &centre, goal),
+        );
+        table.dist_m = a;
+        table.centre_dist_m = b;
         table
     }
 
@@ -179,6 +128,24 @@ impl ObstacleHeuristic {
         }
     }
 
+    /// A heuristic estimate of the remaining length from `p`, metres: the max of
+    /// [`ObstacleHeuristic::lower_bound_m`] and the same bound over the cells whose centres can
+    /// hold the inscribed disk. The second sees narrow passages the footprint cannot use, so it
+    /// is much closer to the truth around them, but it is not a proven lower bound. Infinite
+    /// exactly where the lower bound is.
+    pub fn estimate_m(&self, p: [f64; 2]) -> f64 {
+        let lb = self.lower_bound_m(p);
+        if !lb.is_finite() {
+            return lb;
+        }
+        let centre = self
+            .index_of(p)
+            .map(|k| self.centre_dist_m[k] as f64)
+            .filter(|d| d.is_finite())
+            .map_or(0.0, |d| (d / GRID_RATIO - 2.0 * self.cell_m).max(0.0));
+        lb.max(centre)
+    }
+
     /// True when `p`'s cell is connected to the goal.
     pub fn is_reachable(&self, p: [f64; 2]) -> bool {
         self.lower_bound_m(p).is_finite()
@@ -193,6 +160,84 @@ impl ObstacleHeuristic {
     pub fn cell_count(&self) -> usize {
         self.width * self.height
     }
+}
+
+/// 16-connected Dijkstra from `goal` over the `open` cells (a knight move needs its two
+/// crossed cells open too).
+fn dijkstra(
+    width: usize,
+    height: usize,
+    cell_m: f64,
+    open: &[bool],
+    goal: Option<usize>,
+) -> Vec<f32> {
+    let mut dist_m = vec![f32::INFINITY; width * height];
+    let Some(g) = goal else {
+        return dist_m;
+    };
+    let mut heap = BinaryHeap::new();
+    dist_m[g] = 0.0;
+    heap.push(Entry(0.0, g as u32));
+    let moves: Vec<(i64, i64, f32)> = [
+        (1i64, 0i64),
+        (-1, 0),
+        (0, 1),
+        (0, -1),
+        (1, 1),
+        (1, -1),
+        (-1, 1),
+        (-1, -1),
+        (2, 1),
+        (1, 2),
+        (-1, 2),
+        (-2, 1),
+        (-2, -1),
+        (-1, -2),
+        (1, -2),
+        (2, -1),
+    ]
+    .into_iter()
+    .map(|(dx, dy)| {
+        (
+            dx,
+            dy,
+            (cell_m * ((dx * dx + dy * dy) as f64).sqrt()) as f32,
+        )
+    })
+    .collect();
+    let is_open = |x: i64, y: i64| {
+        x >= 0
+            && y >= 0
+            && x < width as i64
+            && y < height as i64
+            && open[y as usize * width + x as usize]
+    };
+    while let Some(Entry(d, k)) = heap.pop() {
+        let k = k as usize;
+        if d > dist_m[k] {
+            continue;
+        }
+        let (cx, cy) = ((k % width) as i64, (k / width) as i64);
+        for &(dx, dy, len) in &moves {
+            let (nx, ny) = (cx + dx, cy + dy);
+            if !is_open(nx, ny) {
+                continue;
+            }
+            if dx.abs() == 2 && !(is_open(cx + dx / 2, cy) && is_open(cx + dx / 2, cy + dy)) {
+                continue;
+            }
+            if dy.abs() == 2 && !(is_open(cx, cy + dy / 2) && is_open(cx + dx, cy + dy / 2)) {
+                continue;
+            }
+            let n = ny as usize * width + nx as usize;
+            let nd = d + len;
+            if nd < dist_m[n] {
+                dist_m[n] = nd;
+                heap.push(Entry(nd, n as u32));
+            }
+        }
+    }
+    dist_m
 }
 
 #[cfg(test)]
@@ -232,7 +277,10 @@ mod tests {
 
     #[test]
     fn a_closed_wall_makes_the_far_side_unreachable() {
-        let clearance = |p: [f64; 2]| ((p[0] - 5.0).abs() - 0.1).max(0.0);
+        let clearance = |p: [f64; 2]| {
+            let d = ((p[0] - 5.0).abs() - 0.1).max(0.0);
+            (d, d)
+        };
         let h = ObstacleHeuristic::build([0.0, 0.0, 10.0, 10.0], 0.25, [8.0, 1.0], 0.3, clearance);
         assert!(!h.is_reachable([2.0, 1.0]));
         assert!(h.is_reachable([7.0, 9.0]));

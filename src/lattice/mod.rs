@@ -644,7 +644,7 @@ impl SearchProblem for LatticeProblem<'_> {
 
     fn heuristic(&mut self, s: &LatticeState) -> f64 {
         let geometric = self.geometric_bound(&s.pose);
-        let h2d = self.heuristic2d.lower_bound_m([s.pose.x, s.pose.y]);
+        let h2d = self.heuristic2d.estimate_m([s.pose.x, s.pose.y]);
         self.heuristic_weight * (geometric.max(h2d) + self.rotation_bound(&s.pose))
     }
 

@@ -47,11 +47,11 @@ pub struct PlannerConfig {
     /// Weight of the time cost of in-place rotations (>= 0). A rotation of `a` radians costs
     /// `weight * a / max_yaw_rate * max_speed` metres. Default 1.0.
     pub rotation_penalty: f64,
-    /// Weight on the (admissible) heuristic, >= 1: weighted A*. With
-    /// `accept_first_solution = false` the path found costs at most `w` times the optimum over
-    /// the lattice and its analytic shots; `w = 1` is plain A*. A small weight expands far
-    /// fewer states on long routes (the lattice's 16 directions and the rotations make the
-    /// 2D bound a few per cent short). Default 1.05.
+    /// Weight on the heuristic, >= 1: weighted A*. The heuristic is the max of admissible
+    /// bounds and of an estimate that sees passages too narrow for the footprint (see
+    /// [`ObstacleHeuristic::estimate_m`]); the weight trades path cost for expansions. Measured
+    /// on a 45 m Willow Garage route of the Burger: 1.05 -> 103k expansions, 1.1 -> 11k
+    /// (path 0.2 % longer), 1.2 -> 4k (3 % longer). Default 1.1.
     pub heuristic_weight: f64,
     /// Maximum number of gear changes; `None` = unlimited.
     pub max_gear_changes: Option<u32>,
@@ -81,7 +81,7 @@ impl Default for PlannerConfig {
             turn_penalty: 1.05,
             gear_change_penalty_m: 2.0,
             rotation_penalty: 1.0,
-            heuristic_weight: 1.05,
+            heuristic_weight: 1.1,
             max_gear_changes: None,
             max_expansions: 200_000,
             time_budget_ms: 10_000.0,
@@ -539,7 +539,12 @@ impl Planner {
             cell_m,
             [goal.x, goal.y],
             inscribed,
-            |p| checker.obstacle_distance_upper_bound_m(p),
+            |p| {
+                (
+                    checker.obstacle_distance_lower_bound_m(p),
+                    checker.obstacle_distance_upper_bound_m(p),
+                )
+            },
         ));
         if let Ok(mut m) = self.heuristics.lock() {
             m.insert(key, table.clone());
