@@ -154,6 +154,24 @@ pub struct Path {
 }
 
 impl Path {
+    /// The path of a robot that is already where it should be: the single sample `pose`
+    /// (`s_m` 0, `kappa_per_m` 0, `motion` forward). The only path with one sample.
+    pub fn at_rest(pose: Pose2) -> Path {
+        Path {
+            samples: vec![PathSample {
+                pose,
+                s_m: 0.0,
+                kappa_per_m: Some(0.0),
+                motion: Motion::Forward,
+            }],
+        }
+    }
+
+    /// True for the one-sample path of [`Path::at_rest`].
+    pub fn is_at_rest(&self) -> bool {
+        self.samples.len() == 1 && self.samples[0].pose.is_finite()
+    }
+
     /// A path from samples, checked: at least two samples, finite values, `s_m` starting at
     /// any value and never decreasing, `kappa_per_m` present exactly when the motion is not a
     /// rotation, rotations keeping the position and translations keeping `s_m` increasing.

@@ -78,3 +78,26 @@ fn a_tampered_plan_is_an_evaluation_error() {
     );
     assert!(f.message.contains("lateral_motion"), "{}", f.message);
 }
+
+#[test]
+fn a_start_already_at_the_goal_is_planned_at_rest() {
+    for name in ["parking-lot-parallel.toml", "office-turtlebot-room.toml"] {
+        let s = scenario(name);
+        let planner =
+            Planner::new(s.robot.clone(), s.world.clone(), PlannerConfig::default()).unwrap();
+        let r = plan_and_record(
+            &planner,
+            &Sources::default(),
+            s.start,
+            s.start,
+            s.goal_tolerance,
+            &Budget::default(),
+        );
+        assert_eq!(r.status, PlanStatus::Planned, "{name}: {:?}", r.failure);
+        assert_eq!(r.path.len(), 1);
+        assert_eq!(r.path[0].pose, s.start.normalized());
+        assert_eq!(r.metrics.as_ref().unwrap().length_m, 0.0);
+        assert_eq!(r.trajectory.as_ref().unwrap().duration_s, 0.0);
+        assert!(r.check.as_ref().unwrap().feasible);
+    }
+}

@@ -744,21 +744,8 @@ impl Planner {
         let path = if samples.len() >= 2 {
             Path::from_samples(samples).map_err(|e| PlanError::Internal(e.to_string()))?
         } else {
-            Path::from_samples(vec![
-                crate::path::PathSample {
-                    pose: start,
-                    s_m: 0.0,
-                    kappa_per_m: Some(0.0),
-                    motion: crate::path::Motion::Forward,
-                },
-                crate::path::PathSample {
-                    pose: start,
-                    s_m: 0.0,
-                    kappa_per_m: Some(0.0),
-                    motion: crate::path::Motion::Forward,
-                },
-            ])
-            .map_err(|e| PlanError::Internal(e.to_string()))?
+            // The start already satisfies the goal tolerance: nothing to drive.
+            Path::at_rest(start)
         };
         Ok(Plan {
             start,

@@ -512,7 +512,9 @@ fn check_options(o: &ProfileOptions) -> Result<(), ProfileError> {
 /// can drive at all.
 fn check_path(robot: &Robot, path: &Path, o: &ProfileOptions) -> Result<(), ProfileError> {
     robot.validate()?;
-    Path::from_samples(path.samples.clone())?;
+    if !path.is_at_rest() {
+        Path::from_samples(path.samples.clone())?;
+    }
     let needed: f64 = path.length_m() / o.max_spacing_m
         + path.rotation_rad() / o.max_rotation_step_rad
         + path.samples.len() as f64;
