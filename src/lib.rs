@@ -15,12 +15,16 @@
 //! - [`profile`]: the velocity profile, a convex program solved with clarabel.
 //! - [`planner`]: the facade: robot + world + config -> plan or the reason there is none.
 //! - [`evidence`]: the plan record (DESIGN §6).
+//! - [`ros`]: ROS conventions without ROS: Nav2 footprint strings, quaternions, nav_msgs/Path JSON.
+//! - `capi` (feature `capi`): the C ABI, header `include/kinoplan.h`.
 //!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,
 //! y north, heading counter-clockwise from +x in (-pi, pi]. Robot base frame: x forward,
 //! y left.
 
+#[cfg(feature = "capi")]
+pub mod capi;
 pub mod collision;
 pub mod curves;
 pub mod evidence;
@@ -31,6 +35,7 @@ pub mod path;
 pub mod planner;
 pub mod profile;
 pub mod robot;
+pub mod ros;
 pub mod scenario;
 pub mod search;
 
