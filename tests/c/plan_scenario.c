@@ -1,0 +1,210 @@
+/* C test of the kinoplan C API (include/kinoplan.h): plans shipped scenarios and checks the
+ * error paths. Run by tests/c/run.sh; argument 1 is the repository root. Exit 0 = all passed. */
+#include "kinoplan.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int failures = 0;
+
+#define EXPECT(cond, ...)                                                   \
+    do {                                                                    \
+        if (!(cond)) {                                                      \
+            fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond); \
+            fprintf(stderr, __VA_ARGS__);                                   \
+            fprintf(stderr, " (last error: %s)\n", kp_last_error_message());\
+            failures++;                                                     \
+        }                                                                   \
+    } while (0)
+
+static const double PI = 3.14159265358979323846;
+
+static double angle_diff(double a, double b) {
+    double d = fmod(a - b, 2.0 * PI);
+    if (d > PI) d -= 2.0 * PI;
+    if (d <= -PI) d += 2.0 * PI;
+    return d;
+}
+
+static void path_of(const char *root, const char *rel, char *buf, size_t cap) {
+    snprintf(buf, cap, "%s/%s", root, rel);
+}
+
+/* Checks a plan's arrays: the path starts at start and ends within tolerance of goal, the
+ * trajectory's times increase, and the counts agree with the summary. Returns the cusps. */
+static size_t check_plan(const KpPlan *plan, KpPose start, KpPose goal, KpGoalTolerance tol,
+                         int expect_rotate_never) {
+    KpPlanSummary sum;
+    EXPECT(kp_plan_summary(plan, &sum) == KP_OK, "summary");
+    size_t n = 0;
+    EXPECT(kp_plan_path(plan, NULL, 0, &n) == KP_OK, "length query");
+    EXPECT(n == sum.path_len && n >= 2, "path_len %zu vs %zu", n, sum.path_len);
+    KpPathSample *path = calloc(n, sizeof *path);
+    size_t got = 0;
+    EXPECT(kp_plan_path(plan, path, n, &got) == KP_OK && got == n, "copy path");
+    EXPECT(fabs(path[0].pose.x_m - start.x_m) < 1e-9 && fabs(path[0].pose.y_m - start.y_m) < 1e-9,
+           "path starts at (%f, %f)", path[0].pose.x_m, path[0].pose.y_m);
+    KpPose end = path[n - 1].pose;
+    double dpos = hypot(end.x_m - goal.x_m, end.y_m - goal.y_m);
+    EXPECT(dpos <= tol.position_m + 1e-9, "goal position error %f m", dpos);
+    EXPECT(fabs(angle_diff(end.theta_rad, goal.theta_rad)) <= tol.heading_rad + 1e-9,
+           "goal heading error %f rad", angle_diff(end.theta_rad, goal.theta_rad));
+    size_t reverse = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (path[i].motion == KP_MOTION_REVERSE) reverse++;
+        if (expect_rotate_never) EXPECT(path[i].motion != KP_MOTION_ROTATE, "a car rotates at %zu", i);
+        if (i > 0) EXPECT(path[i].s_m >= path[i - 1].s_m, "s_m decreases at %zu", i);
+    }
+    EXPECT(fabs(path[n - 1].s_m - sum.length_m) < 1e-6, "length %f vs %f", path[n - 1].s_m, sum.length_m);
+    if (sum.cusps > 0) EXPECT(reverse > 0, "cusps without reverse samples");
+
+    size_t m = 0;
+    EXPECT(kp_plan_trajectory(plan, NULL, 0, &m) == KP_OK && m == sum.trajectory_len, "traj len");
+    KpTrajectorySample *traj = calloc(m, sizeof *traj);
+    /* A buffer one too small is an error that reports the needed length. */
+    got = 0;
+    EXPECT(kp_plan_trajectory(plan, traj, m - 1, &got) == KP_ERR_BUFFER_TOO_SMALL && got == m,
+           "small buffer gave len %zu", got);
+    EXPECT(strcmp(kp_last_error_kind(), "buffer_too_small") == 0, "kind %s", kp_last_error_kind());
+    EXPECT(kp_plan_trajectory(plan, traj, m, &got) == KP_OK && got == m, "copy trajectory");
+    EXPECT(traj[0].t_s == 0.0 && fabs(traj[0].v_mps) < 1e-9, "starts at rest");
+    EXPECT(fabs(traj[m - 1].t_s - sum.duration_s) < 1e-9, "duration %f", sum.duration_s);
+    for (size_t i = 1; i < m; i++) EXPECT(traj[i].t_s > traj[i - 1].t_s, "time at %zu", i);
+
+    size_t k = 0;
+    EXPECT(kp_plan_motions(plan, NULL, 0, &k) == KP_OK && k == sum.motion_count && k > 0, "motions");
+    printf("  %zu path samples, %zu motions, %zu trajectory samples, %.2f m, %.2f s, %zu cusps\n",
+           n, k, m, sum.length_m, sum.duration_s, sum.cusps);
+    free(path);
+    free(traj);
+    return sum.cusps;
+}
+
+static void test_car_scenario(const char *root) {
+    char file[4096];
+    path_of(root, "maps/scenarios/parking-lot-perpendicular.toml", file, sizeof file);
+    KpScenario *scn = NULL;
+    EXPECT(kp_scenario_load(file, &scn) == KP_OK && scn != NULL, "load %s", file);
+    if (!scn) return;
+    KpPose start, goal;
+    KpGoalTolerance tol;
+    EXPECT(kp_scenario_query(scn, &start, &goal, &tol) == KP_OK, "query");
+    KpRobot *robot = NULL;
+    EXPECT(kp_scenario_robot(scn, &robot) == KP_OK, "robot");
+    KpRobotInfo info;
+    EXPECT(kp_robot_info(robot, &info) == KP_OK, "info");
+    EXPECT(info.model == 1 && info.allows_reverse == 1 && info.can_rotate_in_place == 0, "car");
+    EXPECT(fabs(info.min_turn_radius_m - 2.6 / tan(0.55)) < 1e-9, "R_min %f", info.min_turn_radius_m);
+    KpPlanner *planner = NULL;
+    EXPECT(kp_planner_from_scenario(scn, &planner) == KP_OK, "planner");
+    KpPlan *plan = NULL;
+    KpStatus st = kp_plan(planner, start, goal, &tol, 0.0, &plan);
+    EXPECT(st == KP_OK && plan != NULL, "plan status %d", (int)st);
+    if (plan) {
+        size_t cusps = check_plan(plan, start, goal, tol, 1);
+        EXPECT(cusps >= 1, "reversing into the bay needs a cusp, got %zu", cusps);
+        /* The steering command stays within the car's limit. */
+        size_t m = 0;
+        kp_plan_trajectory(plan, NULL, 0, &m);
+        KpTrajectorySample *traj = calloc(m, sizeof *traj);
+        kp_plan_trajectory(plan, traj, m, &m);
+        for (size_t i = 0; i < m; i++) {
+            EXPECT(fabs(traj[i].steer_rad) <= 0.55 + 1e-6, "steer %f at %zu", traj[i].steer_rad, i);
+            EXPECT(isnan(traj[i].wheel_left_radps), "a car has no wheel speeds");
+        }
+        free(traj);
+    }
+    kp_plan_free(plan);
+
+    /* The goal inside a parked car: a state_error, no plan. */
+    KpPose bad_goal = {8.8, 1.5, PI / 2};
+    plan = NULL;
+    st = kp_plan(planner, start, bad_goal, &tol, 0.0, &plan);
+    EXPECT(st == KP_ERR_GOAL_INVALID && plan == NULL, "status %d", (int)st);
+    EXPECT(strcmp(kp_last_error_label(), "state_error") == 0, "label %s", kp_last_error_label());
+    EXPECT(strcmp(kp_last_error_kind(), "goal_in_collision") == 0, "kind %s", kp_last_error_kind());
+    EXPECT(strstr(kp_last_error_message(), "goal pose") != NULL, "message %s", kp_last_error_message());
+
+    /* NaN poses and a NaN timeout are argument errors. */
+    KpPose nan_pose = {NAN, 0.0, 0.0};
+    EXPECT(kp_plan(planner, nan_pose, goal, &tol, 0.0, &plan) == KP_ERR_INVALID_ARGUMENT, "NaN");
+    EXPECT(kp_plan(planner, start, goal, &tol, NAN, &plan) == KP_ERR_INVALID_ARGUMENT, "NaN timeout");
+    EXPECT(kp_plan(NULL, start, goal, &tol, 0.0, &plan) == KP_ERR_NULL_POINTER, "NULL planner");
+    EXPECT(kp_plan(planner, start, goal, &tol, 0.0, NULL) == KP_ERR_NULL_POINTER, "NULL out");
+
+    kp_planner_free(planner);
+    kp_robot_free(robot);
+    kp_scenario_free(scn);
+}
+
+static void test_diff_drive_from_files(const char *root) {
+    char robot_file[4096], map_file[4096];
+    path_of(root, "maps/robots/turtlebot3-burger.toml", robot_file, sizeof robot_file);
+    path_of(root, "maps/office-warehouse.yaml", map_file, sizeof map_file);
+    KpRobot *robot = NULL;
+    KpWorld *world = NULL;
+    EXPECT(kp_robot_from_file(robot_file, &robot) == KP_OK, "robot file");
+    EXPECT(kp_world_from_ros_yaml(map_file, &world) == KP_OK, "map file");
+    KpPlanner *planner = NULL;
+    EXPECT(kp_planner_new(robot, world, "time_budget_ms = 30000\nmax_expansions = 400000", &planner) == KP_OK,
+           "planner");
+    /* The handles were copied into the planner: freeing them now is fine. */
+    kp_robot_free(robot);
+    kp_world_free(world);
+    /* office-turtlebot-room.toml: through a 0.9 m door into the upper-right office. */
+    KpPose start = {1.0, 10.0, 0.0}, goal = {10.0, 15.0, PI / 2};
+    KpGoalTolerance tol = kp_goal_tolerance_default();
+    KpPlan *plan = NULL;
+    KpStatus st = kp_plan(planner, start, goal, NULL, 0.0, &plan);
+    EXPECT(st == KP_OK, "plan status %d", (int)st);
+    if (plan) check_plan(plan, start, goal, tol, 0);
+    kp_plan_free(plan);
+    kp_planner_free(planner);
+
+    /* Bad inputs name what is wrong. */
+    EXPECT(kp_robot_from_file("/nonexistent/robot.toml", &robot) == KP_ERR_ROBOT && robot == NULL, "io");
+    EXPECT(strstr(kp_last_error_message(), "/nonexistent/robot.toml") != NULL, "%s", kp_last_error_message());
+    EXPECT(kp_robot_from_toml("name = \"x\"\nmodel = \"boat\"\nfootprint_radius_m = 0.1\n", &robot) == KP_ERR_ROBOT, "bad model");
+    EXPECT(strstr(kp_last_error_message(), "boat") != NULL, "%s", kp_last_error_message());
+    EXPECT(kp_world_from_ros_yaml(robot_file, &world) == KP_ERR_MAP && world == NULL, "not a map");
+    EXPECT(strcmp(kp_last_error_label(), "perception_error") == 0, "%s", kp_last_error_label());
+    EXPECT(kp_planner_new(robot, world, NULL, &planner) == KP_ERR_NULL_POINTER, "NULL robot");
+}
+
+static void test_occupancy_sizes(void) {
+    uint8_t cells[12] = {0};
+    KpGridSpec spec = kp_grid_spec_default(4, 4, 0.1, 0.0, 0.0);
+    KpWorld *world = NULL;
+    EXPECT(kp_world_from_occupancy(cells, sizeof cells, &spec, &world) == KP_ERR_INVALID_ARGUMENT, "4x4 != 12");
+    EXPECT(strcmp(kp_last_error_kind(), "bad_size") == 0, "%s", kp_last_error_kind());
+    EXPECT(kp_world_from_occupancy(NULL, 0, &spec, &world) == KP_ERR_NULL_POINTER, "NULL data");
+    spec = kp_grid_spec_default(4, 3, -0.1, 0.0, 0.0);
+    EXPECT(kp_world_from_occupancy(cells, sizeof cells, &spec, &world) == KP_ERR_MAP, "negative resolution");
+    spec = kp_grid_spec_default(4, 3, 0.1, 0.0, 0.0);
+    spec.origin_yaw_rad = 0.3;
+    EXPECT(kp_world_from_occupancy(cells, sizeof cells, &spec, &world) == KP_ERR_INVALID_ARGUMENT, "yaw");
+    spec.origin_yaw_rad = 0.0;
+    EXPECT(kp_world_from_occupancy(cells, sizeof cells, &spec, &world) == KP_OK && world, "ok");
+    kp_world_free(world);
+    kp_world_free(NULL);
+    KpPose poses[1] = {{0, 0, 0}};
+    KpPlan *plan = NULL;
+    EXPECT(kp_profile_poses(NULL, poses, 1, &plan) == KP_ERR_NULL_POINTER, "NULL robot");
+}
+
+int main(int argc, char **argv) {
+    const char *root = argc > 1 ? argv[1] : ".";
+    printf("kinoplan %s (C)\n", kp_version());
+    EXPECT(strlen(kp_last_error_message()) == 0, "no error yet");
+    test_occupancy_sizes();
+    test_car_scenario(root);
+    test_diff_drive_from_files(root);
+    if (failures) {
+        fprintf(stderr, "%d C API checks FAILED\n", failures);
+        return 1;
+    }
+    printf("all C API checks passed\n");
+    return 0;
+}
