@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let file =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/scenarios/parking-lot-perpendicular.toml");
     let scenario = Scenario::load(&file)?;
-    let car = scenario.robot.as_car().expect("a car-like robot").clone();
+    let car = *scenario.robot.as_car().expect("a car-like robot");
     assert!(car.reverse, "this robot file allows reverse (Reeds-Shepp)");
     let config = PlannerConfig::from_toml_table(&scenario.planner)?;
     let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?;

@@ -15,7 +15,7 @@ use kinoplan::robot::load_robot;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let robot =
         load_robot(&FsPath::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/compact-car.toml"))?;
-    let car = robot.as_car().expect("a car").clone();
+    let car = *robot.as_car().expect("a car");
 
     // "From elsewhere": 6 m straight, then a quarter circle of radius 8 m (wider than R_min),
     // sampled every 0.25 m, as a CSV file another tool would write.

@@ -38,10 +38,7 @@ fn header_is_fresh() {
             .lines()
             .zip(fresh.lines())
             .position(|(a, b)| a != b)
-            .map_or_else(
-                || committed.lines().count().min(fresh.lines().count()),
-                |i| i,
-            );
+            .unwrap_or_else(|| committed.lines().count().min(fresh.lines().count()));
         panic!(
             "include/kinoplan.h is stale (first difference at line {}); regenerate it with \
              KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test capi_header",
