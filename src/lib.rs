@@ -13,8 +13,11 @@
 //! - [`search`]: generic deterministic A* with budgets, analytic finishing edges and stats.
 //! - [`lattice`]: motion primitives per platform, costs, heuristics, analytic expansion.
 //! - [`profile`]: the velocity profile, a convex program solved with clarabel.
+//! - [`check`]: the independent feasibility checker of paths and trajectories.
 //! - [`planner`]: the facade: robot + world + config -> plan or the reason there is none.
 //! - [`evidence`]: the plan record (DESIGN §6).
+//! - [`render`]: SVG pictures of plans, maps and check reports.
+//! - [`panel`]: benchmark panels (JSON Lines) and a seeded generator of random panels.
 //! - [`ros`]: ROS conventions without ROS: Nav2 footprint strings, quaternions, nav_msgs/Path JSON.
 //! - `capi` (feature `capi`): the C ABI, header `include/kinoplan.h`.
 //!
@@ -25,15 +28,18 @@
 
 #[cfg(feature = "capi")]
 pub mod capi;
+pub mod check;
 pub mod collision;
 pub mod curves;
 pub mod evidence;
 pub mod geom;
 pub mod lattice;
 pub mod map;
+pub mod panel;
 pub mod path;
 pub mod planner;
 pub mod profile;
+pub mod render;
 pub mod robot;
 pub mod ros;
 pub mod scenario;

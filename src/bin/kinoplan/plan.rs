@@ -6,7 +6,6 @@ use std::time::Instant;
 
 use kinoplan::evidence::{self, EvidenceRecord, PlanStatus, Sources};
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
-use kinoplan::profile::{ProfileOptions, profile_path};
 use kinoplan::scenario::Scenario;
 
 use crate::cli_err;
@@ -41,6 +40,9 @@ pub struct Args {
     /// Write the record here (atomically) instead of stdout.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Also write an SVG picture of the plan here (atomically).
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 fn absolute(p: &Path) -> Result<String, CliError> {
@@ -169,6 +171,15 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         inputs.push(m);
     }
     let output = Output::new(args.out.clone(), &inputs)?;
+    let mut svg_inputs = inputs.clone();
+    if let Some(o) = &args.out {
+        svg_inputs.push(o);
+    }
+    let svg_output = args
+        .svg
+        .as_ref()
+        .map(|p| Output::new(Some(p.clone()), &svg_inputs))
+        .transpose()?;
     let mut config = PlannerConfig::from_toml_table(&scenario.planner)
         .map_err(|e| cli_err!("{}: {e}", scenario.source.display()))?;
     if let Some(n) = args.max_expansions {
@@ -180,29 +191,23 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     config.validate()?;
     let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?;
     let tolerance = scenario.goal_tolerance;
-    let result = planner.plan(scenario.start, scenario.goal, tolerance, &Budget::default());
-    let mut profile_ms = 0.0;
-    let mut record: EvidenceRecord = match &result {
-        Ok(plan) => {
-            let t1 = Instant::now();
-            let trajectory = profile_path(&scenario.robot, &plan.path, &ProfileOptions::default());
-            profile_ms = t1.elapsed().as_secs_f64() * 1e3;
-            evidence::record_plan(&planner, &sources, plan, tolerance, trajectory)
-        }
-        Err(e) => evidence::record_failure(
-            &planner,
-            &sources,
-            scenario.start,
-            scenario.goal,
-            tolerance,
-            e,
-        ),
-    };
-    record.stats.profile_ms = profile_ms;
+    let mut record: EvidenceRecord = evidence::plan_and_record(
+        &planner,
+        &sources,
+        scenario.start,
+        scenario.goal,
+        tolerance,
+        &Budget::default(),
+    );
     record.stats.total_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut text = serde_json::to_string_pretty(&record)?;
     text.push('\n');
     output.write(text.as_bytes())?;
+    if let Some(o) = svg_output {
+        let value = serde_json::to_value(&record)?;
+        let options = kinoplan::render::RenderOptions::default();
+        o.write(crate::render::svg_of_record(&value, scenario.world.grid(), &options)?.as_bytes())?;
+    }
     if let Some(f) = &record.failure {
         eprintln!(
             "kinoplan: {}: {} ({}): {}",
