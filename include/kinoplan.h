@@ -70,11 +70,56 @@ typedef enum KpPrimitiveKind {
   KP_PRIMITIVE_ROTATE = 2,
 } KpPrimitiveKind;
 
+// What breaks in a checked path (DESIGN §7; the names of [`crate::check::ViolationKind`]).
+typedef enum KpViolationKind {
+  // The first pose is not the requested start.
+  KP_VIOLATION_START_MISMATCH = 0,
+  // Motion not along the heading (the nonholonomic constraint).
+  KP_VIOLATION_LATERAL_MOTION = 1,
+  // Consecutive poses too far apart to be one motion.
+  KP_VIOLATION_POSE_JUMP = 2,
+  // A car rotates in place.
+  KP_VIOLATION_ROTATION_IN_PLACE_FORBIDDEN = 3,
+  // The path reverses but the robot may not.
+  KP_VIOLATION_REVERSE_FORBIDDEN = 4,
+  // Tighter than the steering allows.
+  KP_VIOLATION_CURVATURE_EXCEEDED = 5,
+  // The footprint hits an obstacle.
+  KP_VIOLATION_COLLISION = 6,
+  // The footprint leaves the map.
+  KP_VIOLATION_OUT_OF_MAP = 7,
+  // The footprint enters unknown space.
+  KP_VIOLATION_UNKNOWN_SPACE = 8,
+  // Time stamps do not increase.
+  KP_VIOLATION_TIME_NOT_INCREASING = 9,
+  // Speed above its limit.
+  KP_VIOLATION_SPEED_EXCEEDED = 10,
+  // Acceleration or deceleration above its limit.
+  KP_VIOLATION_ACCEL_EXCEEDED = 11,
+  // A wheel speed above its limit.
+  KP_VIOLATION_WHEEL_SPEED_EXCEEDED = 12,
+  // A wheel acceleration above its limit.
+  KP_VIOLATION_WHEEL_ACCEL_EXCEEDED = 13,
+  // Yaw rate above its limit.
+  KP_VIOLATION_YAW_RATE_EXCEEDED = 14,
+  // Steering rate above its limit.
+  KP_VIOLATION_STEER_RATE_EXCEEDED = 15,
+  // Lateral acceleration above its limit.
+  KP_VIOLATION_LATERAL_ACCEL_EXCEEDED = 16,
+  // The commands do not reproduce the poses.
+  KP_VIOLATION_COMMAND_MISMATCH = 17,
+  // The last pose is not the requested goal.
+  KP_VIOLATION_GOAL_MISMATCH = 18,
+} KpViolationKind;
+
 // A plan, or a profiled path: samples, motions and trajectory (opaque).
 typedef struct KpPlan KpPlan;
 
 // A planner for one robot in one world (opaque). Thread-safe.
 typedef struct KpPlanner KpPlanner;
+
+// A feasibility report (opaque).
+typedef struct KpReport KpReport;
 
 // A robot model (opaque).
 typedef struct KpRobot KpRobot;
@@ -221,6 +266,72 @@ typedef struct KpTrajectorySample {
   // The motion leaving this sample.
   enum KpMotionKind motion;
 } KpTrajectorySample;
+
+// The requested start and goal a checked path is held to (adds `start_mismatch` and
+// `goal_mismatch`).
+typedef struct KpCheckRequest {
+  // The requested start.
+  struct KpPose start;
+  // The requested goal.
+  struct KpPose goal;
+  // How far the first / last pose may be from them.
+  struct KpGoalTolerance tolerance;
+} KpCheckRequest;
+
+// The verdict in numbers.
+typedef struct KpReportSummary {
+  // 1 when the path is feasible (no violation), 0 otherwise.
+  uint32_t feasible;
+  // Number of violations ([`kp_report_violation`]); runs of similar consecutive ones count
+  // once.
+  size_t violation_count;
+  // Poses checked.
+  size_t poses;
+  // 1 when time stamps were checked.
+  uint32_t timed;
+  // Distance travelled by the reference point, metres.
+  double length_m;
+  // Duration, seconds (NaN when untimed).
+  double duration_s;
+  // Gear changes.
+  size_t cusps;
+  // Smallest clearance lower bound of the swept checks, metres (negative when colliding;
+  // NaN when unknown).
+  double min_clearance_m;
+} KpReportSummary;
+
+// One violation (or a run of `count` similar consecutive ones). The strings belong to the
+// report and live until [`kp_report_free`].
+typedef struct KpViolation {
+  // What breaks.
+  enum KpViolationKind kind;
+  // The kind as written in reports (`"collision"`, ...).
+  const char *kind_name;
+  // The DESIGN §7 label: `"planning_error"` or `"control_error"`.
+  const char *label;
+  // First pose index where it breaks.
+  size_t index;
+  // Last pose index of the run.
+  size_t end_index;
+  // Index where `value` was reached.
+  size_t worst_index;
+  // Consecutive motions or samples in the run.
+  size_t count;
+  // Distance travelled where it breaks, metres.
+  double s_m;
+  // The worst value, in `unit` (collisions: signed clearance, negative = depth).
+  double value;
+  // The limit, in `unit`.
+  double limit;
+  // The unit of `value` and `limit`.
+  const char *unit;
+  // 1 when `pose` is set (where it breaks; for swept hits the first contact found).
+  uint32_t has_pose;
+  // The pose where it breaks (zeros when `has_pose == 0`).
+  struct KpPose pose;
+  // One sentence with the values.
+  const char *message;
+} KpViolation;
 
 #ifdef __cplusplus
 extern "C" {
@@ -431,6 +542,56 @@ enum KpStatus kp_plan_trajectory(const struct KpPlan *plan,
 // # Safety
 // `plan` is NULL or a live plan not used afterwards.
 void kp_plan_free(struct KpPlan *plan);
+
+// Checks a path handed in by a navigation stack with the independent feasibility checker
+// ([`crate::check::check_path`]), against the planner's robot and world: `n` poses, with
+// `t_s` NULL (geometry only) or `n` time stamps (adds the timing and limit checks), and an
+// optional `request` (NULL: no start/goal comparison). An infeasible path is a successful
+// check (`KP_OK`) whose report lists the violations; a failing status means the check could
+// not run (NULL pointers, non-finite values, `n == 0`: [`KpStatus::KP_ERR_CHECK`] or
+// [`KpStatus::KP_ERR_INVALID_ARGUMENT`]).
+//
+// # Safety
+// `planner` is a live planner; `poses` is valid for `n` reads and `t_s` is NULL or valid for
+// `n` reads; `request` is NULL or readable; `out` is valid for one pointer write.
+enum KpStatus kp_check_path(const struct KpPlanner *planner,
+                            const struct KpPose *poses,
+                            const double *t_s,
+                            size_t n,
+                            const struct KpCheckRequest *request,
+                            struct KpReport **out);
+
+// Writes the report's numbers into `*summary`.
+//
+// # Safety
+// `report` is a live report; `summary` is writable.
+enum KpStatus kp_report_summary(const struct KpReport *report, struct KpReportSummary *summary);
+
+// Writes violation `index` (0-based, in path order) into `*violation`; an index at or past
+// the count is [`KpStatus::KP_ERR_INVALID_ARGUMENT`].
+//
+// # Safety
+// `report` is a live report; `violation` is writable.
+enum KpStatus kp_report_violation(const struct KpReport *report,
+                                  size_t index,
+                                  struct KpViolation *violation);
+
+// Copies the report as JSON (schema `kinoplan/check/v1`, as `kinoplan check` prints it) into
+// `out[0..capacity]`, NUL-terminated; `*len` gets the bytes needed including the NUL (length
+// query and errors as [`kp_plan_path`]).
+//
+// # Safety
+// `report` is a live report; `out` is NULL or valid for `capacity` writes; `len` is writable.
+enum KpStatus kp_report_json(const struct KpReport *report,
+                             char *out,
+                             size_t capacity,
+                             size_t *len);
+
+// Frees a report (NULL is ignored).
+//
+// # Safety
+// `report` is NULL or a live report not used afterwards (its violation strings die with it).
+void kp_report_free(struct KpReport *report);
 
 #ifdef __cplusplus
 }  // extern "C"

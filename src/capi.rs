@@ -12,6 +12,9 @@
 //! - results: [`kp_plan_summary`], [`kp_plan_path`], [`kp_plan_motions`],
 //!   [`kp_plan_trajectory`] (copied into caller arrays), [`kp_plan_free`];
 //! - profiling an existing path: [`kp_profile_poses`];
+//! - checking a path from elsewhere: [`kp_check_path`] -> a [`KpReport`] with
+//!   [`kp_report_summary`], [`kp_report_violation`] (kinds [`KpViolationKind`]),
+//!   [`kp_report_json`], [`kp_report_free`];
 //! - errors: every fallible call returns a [`KpStatus`]; [`kp_last_error_message`],
 //!   [`kp_last_error_label`] and [`kp_last_error_kind`] describe the last failure on the
 //!   calling thread.
@@ -45,11 +48,12 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 use std::time::{Duration, Instant};
 
+use crate::check::{CheckOptions, FeasibilityReport, PathRequest, ViolationKind, check_path};
 use crate::collision::Primitive;
 use crate::geom::Pose2;
 use crate::lattice::GoalTolerance;
 use crate::map::{Cell, OccupancyGrid, World, load_ros_map};
-use crate::path::{Motion, Path};
+use crate::path::{Motion, Path, TimedPose};
 use crate::planner::{Budget, PlanError, Planner, PlannerConfig};
 use crate::profile::{ProfileOptions, Trajectory, profile_path};
 use crate::robot::{Platform, Robot, load_robot};
@@ -1315,6 +1319,363 @@ pub unsafe extern "C" fn kp_plan_trajectory(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kp_plan_free(plan: *mut KpPlan) {
     free_handle(plan);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Feasibility check
+
+/// What breaks in a checked path (DESIGN §7; the names of [`crate::check::ViolationKind`]).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KpViolationKind {
+    /// The first pose is not the requested start.
+    KP_VIOLATION_START_MISMATCH = 0,
+    /// Motion not along the heading (the nonholonomic constraint).
+    KP_VIOLATION_LATERAL_MOTION = 1,
+    /// Consecutive poses too far apart to be one motion.
+    KP_VIOLATION_POSE_JUMP = 2,
+    /// A car rotates in place.
+    KP_VIOLATION_ROTATION_IN_PLACE_FORBIDDEN = 3,
+    /// The path reverses but the robot may not.
+    KP_VIOLATION_REVERSE_FORBIDDEN = 4,
+    /// Tighter than the steering allows.
+    KP_VIOLATION_CURVATURE_EXCEEDED = 5,
+    /// The footprint hits an obstacle.
+    KP_VIOLATION_COLLISION = 6,
+    /// The footprint leaves the map.
+    KP_VIOLATION_OUT_OF_MAP = 7,
+    /// The footprint enters unknown space.
+    KP_VIOLATION_UNKNOWN_SPACE = 8,
+    /// Time stamps do not increase.
+    KP_VIOLATION_TIME_NOT_INCREASING = 9,
+    /// Speed above its limit.
+    KP_VIOLATION_SPEED_EXCEEDED = 10,
+    /// Acceleration or deceleration above its limit.
+    KP_VIOLATION_ACCEL_EXCEEDED = 11,
+    /// A wheel speed above its limit.
+    KP_VIOLATION_WHEEL_SPEED_EXCEEDED = 12,
+    /// A wheel acceleration above its limit.
+    KP_VIOLATION_WHEEL_ACCEL_EXCEEDED = 13,
+    /// Yaw rate above its limit.
+    KP_VIOLATION_YAW_RATE_EXCEEDED = 14,
+    /// Steering rate above its limit.
+    KP_VIOLATION_STEER_RATE_EXCEEDED = 15,
+    /// Lateral acceleration above its limit.
+    KP_VIOLATION_LATERAL_ACCEL_EXCEEDED = 16,
+    /// The commands do not reproduce the poses.
+    KP_VIOLATION_COMMAND_MISMATCH = 17,
+    /// The last pose is not the requested goal.
+    KP_VIOLATION_GOAL_MISMATCH = 18,
+}
+
+fn kp_violation_kind(k: ViolationKind) -> KpViolationKind {
+    use KpViolationKind as K;
+    match k {
+        ViolationKind::StartMismatch => K::KP_VIOLATION_START_MISMATCH,
+        ViolationKind::LateralMotion => K::KP_VIOLATION_LATERAL_MOTION,
+        ViolationKind::PoseJump => K::KP_VIOLATION_POSE_JUMP,
+        ViolationKind::RotationInPlaceForbidden => K::KP_VIOLATION_ROTATION_IN_PLACE_FORBIDDEN,
+        ViolationKind::ReverseForbidden => K::KP_VIOLATION_REVERSE_FORBIDDEN,
+        ViolationKind::CurvatureExceeded => K::KP_VIOLATION_CURVATURE_EXCEEDED,
+        ViolationKind::Collision => K::KP_VIOLATION_COLLISION,
+        ViolationKind::OutOfMap => K::KP_VIOLATION_OUT_OF_MAP,
+        ViolationKind::UnknownSpace => K::KP_VIOLATION_UNKNOWN_SPACE,
+        ViolationKind::TimeNotIncreasing => K::KP_VIOLATION_TIME_NOT_INCREASING,
+        ViolationKind::SpeedExceeded => K::KP_VIOLATION_SPEED_EXCEEDED,
+        ViolationKind::AccelExceeded => K::KP_VIOLATION_ACCEL_EXCEEDED,
+        ViolationKind::WheelSpeedExceeded => K::KP_VIOLATION_WHEEL_SPEED_EXCEEDED,
+        ViolationKind::WheelAccelExceeded => K::KP_VIOLATION_WHEEL_ACCEL_EXCEEDED,
+        ViolationKind::YawRateExceeded => K::KP_VIOLATION_YAW_RATE_EXCEEDED,
+        ViolationKind::SteerRateExceeded => K::KP_VIOLATION_STEER_RATE_EXCEEDED,
+        ViolationKind::LateralAccelExceeded => K::KP_VIOLATION_LATERAL_ACCEL_EXCEEDED,
+        ViolationKind::CommandMismatch => K::KP_VIOLATION_COMMAND_MISMATCH,
+        ViolationKind::GoalMismatch => K::KP_VIOLATION_GOAL_MISMATCH,
+    }
+}
+
+/// The requested start and goal a checked path is held to (adds `start_mismatch` and
+/// `goal_mismatch`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KpCheckRequest {
+    /// The requested start.
+    pub start: KpPose,
+    /// The requested goal.
+    pub goal: KpPose,
+    /// How far the first / last pose may be from them.
+    pub tolerance: KpGoalTolerance,
+}
+
+/// The verdict in numbers.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KpReportSummary {
+    /// 1 when the path is feasible (no violation), 0 otherwise.
+    pub feasible: u32,
+    /// Number of violations ([`kp_report_violation`]); runs of similar consecutive ones count
+    /// once.
+    pub violation_count: usize,
+    /// Poses checked.
+    pub poses: usize,
+    /// 1 when time stamps were checked.
+    pub timed: u32,
+    /// Distance travelled by the reference point, metres.
+    pub length_m: f64,
+    /// Duration, seconds (NaN when untimed).
+    pub duration_s: f64,
+    /// Gear changes.
+    pub cusps: usize,
+    /// Smallest clearance lower bound of the swept checks, metres (negative when colliding;
+    /// NaN when unknown).
+    pub min_clearance_m: f64,
+}
+
+/// One violation (or a run of `count` similar consecutive ones). The strings belong to the
+/// report and live until [`kp_report_free`].
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KpViolation {
+    /// What breaks.
+    pub kind: KpViolationKind,
+    /// The kind as written in reports (`"collision"`, ...).
+    pub kind_name: *const c_char,
+    /// The DESIGN §7 label: `"planning_error"` or `"control_error"`.
+    pub label: *const c_char,
+    /// First pose index where it breaks.
+    pub index: usize,
+    /// Last pose index of the run.
+    pub end_index: usize,
+    /// Index where `value` was reached.
+    pub worst_index: usize,
+    /// Consecutive motions or samples in the run.
+    pub count: usize,
+    /// Distance travelled where it breaks, metres.
+    pub s_m: f64,
+    /// The worst value, in `unit` (collisions: signed clearance, negative = depth).
+    pub value: f64,
+    /// The limit, in `unit`.
+    pub limit: f64,
+    /// The unit of `value` and `limit`.
+    pub unit: *const c_char,
+    /// 1 when `pose` is set (where it breaks; for swept hits the first contact found).
+    pub has_pose: u32,
+    /// The pose where it breaks (zeros when `has_pose == 0`).
+    pub pose: KpPose,
+    /// One sentence with the values.
+    pub message: *const c_char,
+}
+
+/// A feasibility report (opaque).
+pub struct KpReport {
+    report: FeasibilityReport,
+    /// kind name, label, unit, message of each violation.
+    strings: Vec<[CString; 4]>,
+    /// The report as JSON (the schema of `kinoplan check`), NUL-terminated.
+    json: Vec<u8>,
+}
+
+/// Checks a path handed in by a navigation stack with the independent feasibility checker
+/// ([`crate::check::check_path`]), against the planner's robot and world: `n` poses, with
+/// `t_s` NULL (geometry only) or `n` time stamps (adds the timing and limit checks), and an
+/// optional `request` (NULL: no start/goal comparison). An infeasible path is a successful
+/// check (`KP_OK`) whose report lists the violations; a failing status means the check could
+/// not run (NULL pointers, non-finite values, `n == 0`: [`KpStatus::KP_ERR_CHECK`] or
+/// [`KpStatus::KP_ERR_INVALID_ARGUMENT`]).
+///
+/// # Safety
+/// `planner` is a live planner; `poses` is valid for `n` reads and `t_s` is NULL or valid for
+/// `n` reads; `request` is NULL or readable; `out` is valid for one pointer write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_check_path(
+    planner: *const KpPlanner,
+    poses: *const KpPose,
+    t_s: *const f64,
+    n: usize,
+    request: *const KpCheckRequest,
+    out: *mut *mut KpReport,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let slot = unsafe { out_slot(out, "out") }?;
+        let planner = &unsafe { handle(planner, "planner") }?.planner;
+        let poses = unsafe { slice_arg(poses, n, "poses") }?;
+        let times = if t_s.is_null() {
+            None
+        } else {
+            Some(unsafe { slice_arg(t_s, n, "t_s") }?)
+        };
+        let timed: Vec<TimedPose> = poses
+            .iter()
+            .enumerate()
+            .map(|(i, p)| TimedPose {
+                pose: Pose2::new(p.x_m, p.y_m, p.theta_rad),
+                t_s: times.map(|t| t[i]),
+            })
+            .collect();
+        let request = unsafe { request.as_ref() }.map(|r| PathRequest {
+            start: Pose2::new(r.start.x_m, r.start.y_m, r.start.theta_rad),
+            goal: Pose2::new(r.goal.x_m, r.goal.y_m, r.goal.theta_rad),
+            tolerance: GoalTolerance {
+                position_m: r.tolerance.position_m,
+                heading_rad: r.tolerance.heading_rad,
+            },
+        });
+        let report = check_path(
+            planner.robot(),
+            planner.checker(),
+            &timed,
+            request.as_ref(),
+            &CheckOptions::default(),
+        )
+        .map_err(|e| {
+            Failure::new(
+                KpStatus::KP_ERR_CHECK,
+                "invalid_input",
+                "invalid_check_input",
+                e.to_string(),
+            )
+        })?;
+        let strings = report
+            .violations
+            .iter()
+            .map(|v| {
+                [
+                    c_string(v.kind.name()),
+                    c_string(v.label.name()),
+                    c_string(v.unit),
+                    c_string(&v.message),
+                ]
+            })
+            .collect();
+        let mut json = serde_json::to_string_pretty(&report)
+            .map_err(|e| {
+                Failure::new(
+                    KpStatus::KP_ERR_INTERNAL,
+                    "evaluation_error",
+                    "internal",
+                    e.to_string(),
+                )
+            })?
+            .replace('\0', "?")
+            .into_bytes();
+        json.push(0);
+        boxed(
+            slot,
+            KpReport {
+                report,
+                strings,
+                json,
+            },
+        );
+        Ok(())
+    })
+}
+
+/// Writes the report's numbers into `*summary`.
+///
+/// # Safety
+/// `report` is a live report; `summary` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_report_summary(
+    report: *const KpReport,
+    summary: *mut KpReportSummary,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let r = &unsafe { handle(report, "report") }?.report;
+        let summary = unsafe { summary.as_mut() }.ok_or_else(|| Failure::null("summary"))?;
+        *summary = KpReportSummary {
+            feasible: u32::from(r.feasible),
+            violation_count: r.violations.len(),
+            poses: r.poses,
+            timed: u32::from(r.timed),
+            length_m: r.length_m,
+            duration_s: r.duration_s.unwrap_or(f64::NAN),
+            cusps: r.cusps,
+            min_clearance_m: r.margins.min_clearance_m.unwrap_or(f64::NAN),
+        };
+        Ok(())
+    })
+}
+
+/// Writes violation `index` (0-based, in path order) into `*violation`; an index at or past
+/// the count is [`KpStatus::KP_ERR_INVALID_ARGUMENT`].
+///
+/// # Safety
+/// `report` is a live report; `violation` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_report_violation(
+    report: *const KpReport,
+    index: usize,
+    violation: *mut KpViolation,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let rep = unsafe { handle(report, "report") }?;
+        let out = unsafe { violation.as_mut() }.ok_or_else(|| Failure::null("violation"))?;
+        let (Some(v), Some(s)) = (rep.report.violations.get(index), rep.strings.get(index)) else {
+            return Err(Failure::invalid(
+                "index_out_of_range",
+                format!(
+                    "violation index {index} but the report has {} violations",
+                    rep.report.violations.len()
+                ),
+            ));
+        };
+        *out = KpViolation {
+            kind: kp_violation_kind(v.kind),
+            kind_name: s[0].as_ptr(),
+            label: s[1].as_ptr(),
+            index: v.index,
+            end_index: v.end_index,
+            worst_index: v.worst_index,
+            count: v.count,
+            s_m: v.s_m,
+            value: v.value,
+            limit: v.limit,
+            unit: s[2].as_ptr(),
+            has_pose: u32::from(v.pose.is_some()),
+            pose: v.pose.as_ref().map_or(
+                KpPose {
+                    x_m: 0.0,
+                    y_m: 0.0,
+                    theta_rad: 0.0,
+                },
+                kp_pose,
+            ),
+            message: s[3].as_ptr(),
+        };
+        Ok(())
+    })
+}
+
+/// Copies the report as JSON (schema `kinoplan/check/v1`, as `kinoplan check` prints it) into
+/// `out[0..capacity]`, NUL-terminated; `*len` gets the bytes needed including the NUL (length
+/// query and errors as [`kp_plan_path`]).
+///
+/// # Safety
+/// `report` is a live report; `out` is NULL or valid for `capacity` writes; `len` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_report_json(
+    report: *const KpReport,
+    out: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract; c_char and u8 have the same layout.
+        let rep = unsafe { handle(report, "report") }?;
+        unsafe { copy_out(&rep.json, out.cast::<u8>(), capacity, len) }
+    })
+}
+
+/// Frees a report (NULL is ignored).
+///
+/// # Safety
+/// `report` is NULL or a live report not used afterwards (its violation strings die with it).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_report_free(report: *mut KpReport) {
+    free_handle(report);
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
-/* C test of the kinoplan C API (include/kinoplan.h): plans shipped scenarios and checks the
- * error paths. Run by tests/c/run.sh; argument 1 is the repository root. Exit 0 = all passed. */
+/* C test of the kinoplan C API (include/kinoplan.h): plans shipped scenarios, checks planned
+ * and bad paths with the feasibility checker, and exercises the error paths. Run by tests/c/run.sh; argument 1 is the repository root. Exit 0 = all passed. */
 #include "kinoplan.h"
 
 #include <math.h>
@@ -82,6 +82,137 @@ static size_t check_plan(const KpPlan *plan, KpPose start, KpPose goal, KpGoalTo
     return sum.cusps;
 }
 
+
+/* Checks `n` poses (times optional) and returns the report's summary; *report_out keeps it. */
+static KpReportSummary check(const KpPlanner *planner, const KpPose *poses, const double *t_s,
+                             size_t n, const KpCheckRequest *req, KpReport **report_out) {
+    KpReportSummary sum;
+    memset(&sum, 0, sizeof sum);
+    KpReport *report = NULL;
+    KpStatus st = kp_check_path(planner, poses, t_s, n, req, &report);
+    EXPECT(st == KP_OK && report != NULL, "check status %d", (int)st);
+    if (report) EXPECT(kp_report_summary(report, &sum) == KP_OK, "report summary");
+    *report_out = report;
+    return sum;
+}
+
+/* True when the report has a violation of `kind`; *first gets the first one. */
+static int has_violation(const KpReport *report, KpViolationKind kind, KpViolation *first) {
+    KpReportSummary sum;
+    if (kp_report_summary(report, &sum) != KP_OK) return 0;
+    for (size_t i = 0; i < sum.violation_count; i++) {
+        KpViolation v;
+        if (kp_report_violation(report, i, &v) == KP_OK && v.kind == kind) {
+            if (first) *first = v;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void test_check(const KpPlanner *planner, const KpPlan *plan, KpPose start, KpPose goal,
+                       KpGoalTolerance tol) {
+    KpCheckRequest req = {start, goal, tol};
+    KpReport *report = NULL;
+
+    /* The planned path, as poses a navigation stack would hand back: feasible. */
+    size_t n = 0;
+    kp_plan_path(plan, NULL, 0, &n);
+    KpPathSample *path = calloc(n, sizeof *path);
+    kp_plan_path(plan, path, n, &n);
+    KpPose *poses = calloc(n, sizeof *poses);
+    for (size_t i = 0; i < n; i++) poses[i] = path[i].pose;
+    KpReportSummary sum = check(planner, poses, NULL, n, &req, &report);
+    EXPECT(sum.feasible == 1 && sum.violation_count == 0 && sum.poses == n && sum.timed == 0,
+           "planned path: feasible %u, %zu violations", sum.feasible, sum.violation_count);
+    EXPECT(sum.cusps >= 1 && sum.min_clearance_m > 0.0, "cusps %zu clearance %f", sum.cusps, sum.min_clearance_m);
+    kp_report_free(report);
+
+    /* The planned trajectory with its time stamps: feasible, timed. */
+    size_t m = 0;
+    kp_plan_trajectory(plan, NULL, 0, &m);
+    KpTrajectorySample *traj = calloc(m, sizeof *traj);
+    kp_plan_trajectory(plan, traj, m, &m);
+    KpPose *tposes = calloc(m, sizeof *tposes);
+    double *times = calloc(m, sizeof *times);
+    for (size_t i = 0; i < m; i++) {
+        tposes[i] = traj[i].pose;
+        times[i] = traj[i].t_s;
+    }
+    sum = check(planner, tposes, times, m, &req, &report);
+    EXPECT(sum.feasible == 1 && sum.timed == 1, "timed trajectory: %zu violations", sum.violation_count);
+    EXPECT(fabs(sum.duration_s - times[m - 1]) < 1e-9, "duration %f", sum.duration_s);
+    if (sum.violation_count > 0) {
+        KpViolation v;
+        kp_report_violation(report, 0, &v);
+        fprintf(stderr, "  first violation: %s: %s\n", v.kind_name, v.message);
+    }
+    kp_report_free(report);
+
+    /* The same trajectory twice as fast: the car would exceed its speed limit. */
+    for (size_t i = 0; i < m; i++) times[i] *= 0.5;
+    sum = check(planner, tposes, times, m, &req, &report);
+    KpViolation v;
+    EXPECT(sum.feasible == 0 && has_violation(report, KP_VIOLATION_SPEED_EXCEEDED, &v),
+           "twice as fast is infeasible");
+    if (sum.feasible == 0 && has_violation(report, KP_VIOLATION_SPEED_EXCEEDED, &v)) {
+        EXPECT(strcmp(v.label, "control_error") == 0 && v.value > v.limit, "%s %f %f", v.label, v.value, v.limit);
+        EXPECT(strcmp(v.unit, "m/s") == 0, "unit %s", v.unit);
+    }
+    kp_report_free(report);
+
+    /* A bad path: forward 1 m, then the heading turns on the spot. A car cannot do that. */
+    KpPose spin[4] = {{4.0, 8.75, 0.0}, {4.5, 8.75, 0.0}, {5.0, 8.75, 0.0}, {5.0, 8.75, 0.3}};
+    sum = check(planner, spin, NULL, 4, NULL, &report);
+    EXPECT(sum.feasible == 0, "rotation in place is infeasible for a car");
+    EXPECT(has_violation(report, KP_VIOLATION_ROTATION_IN_PLACE_FORBIDDEN, &v), "rotation kind");
+    if (has_violation(report, KP_VIOLATION_ROTATION_IN_PLACE_FORBIDDEN, &v)) {
+        EXPECT(v.index == 2 && strcmp(v.label, "planning_error") == 0, "index %zu label %s", v.index, v.label);
+        EXPECT(strcmp(v.kind_name, "rotation_in_place_forbidden") == 0, "%s", v.kind_name);
+        EXPECT(strlen(v.message) > 10, "a message");
+    }
+    /* The JSON report, through the length-query protocol. */
+    size_t len = 0;
+    EXPECT(kp_report_json(report, NULL, 0, &len) == KP_OK && len > 1, "json length");
+    char *json = malloc(len);
+    EXPECT(kp_report_json(report, json, len, &len) == KP_OK && json[len - 1] == '\0', "json");
+    EXPECT(strstr(json, "kinoplan/check/v1") && strstr(json, "rotation_in_place_forbidden"), "json content");
+    free(json);
+    EXPECT(kp_report_violation(report, sum.violation_count, &v) == KP_ERR_INVALID_ARGUMENT, "past the end");
+    EXPECT(strcmp(kp_last_error_kind(), "index_out_of_range") == 0, "%s", kp_last_error_kind());
+    kp_report_free(report);
+
+    /* Sideways: the position moves across the heading (the nonholonomic constraint). */
+    KpPose slide[3] = {{4.0, 8.75, 0.0}, {4.0, 9.25, 0.0}, {4.0, 9.75, 0.0}};
+    sum = check(planner, slide, NULL, 3, NULL, &report);
+    EXPECT(sum.feasible == 0 && (has_violation(report, KP_VIOLATION_LATERAL_MOTION, NULL) ||
+                                 has_violation(report, KP_VIOLATION_POSE_JUMP, NULL)),
+           "sideways motion is infeasible");
+    kp_report_free(report);
+
+    /* Straight down into the parked car at x = 8.8 (the goal-in-car scenario's bay). */
+    KpPose crash[12];
+    for (int i = 0; i < 12; i++) crash[i] = (KpPose){8.8, 8.75 - 0.5 * i, -PI / 2};
+    sum = check(planner, crash, NULL, 12, NULL, &report);
+    EXPECT(sum.feasible == 0 && has_violation(report, KP_VIOLATION_COLLISION, &v), "collision");
+    if (has_violation(report, KP_VIOLATION_COLLISION, &v)) EXPECT(v.value < 0.0, "depth %f", v.value);
+    EXPECT(sum.min_clearance_m < 0.0, "clearance %f", sum.min_clearance_m);
+    kp_report_free(report);
+
+    /* Inputs the check cannot run on. */
+    KpPose nan_pose[2] = {{NAN, 0, 0}, {1, 0, 0}};
+    EXPECT(kp_check_path(planner, nan_pose, NULL, 2, NULL, &report) == KP_ERR_CHECK && report == NULL, "NaN");
+    EXPECT(kp_check_path(planner, NULL, NULL, 2, NULL, &report) == KP_ERR_NULL_POINTER, "NULL poses");
+    EXPECT(kp_check_path(planner, spin, NULL, 0, NULL, &report) == KP_ERR_CHECK, "no poses");
+    kp_report_free(NULL);
+
+    free(path);
+    free(poses);
+    free(traj);
+    free(tposes);
+    free(times);
+}
+
 static void test_car_scenario(const char *root) {
     char file[4096];
     path_of(root, "maps/scenarios/parking-lot-perpendicular.toml", file, sizeof file);
@@ -115,6 +246,7 @@ static void test_car_scenario(const char *root) {
             EXPECT(isnan(traj[i].wheel_left_radps), "a car has no wheel speeds");
         }
         free(traj);
+        test_check(planner, plan, start, goal, tol);
     }
     kp_plan_free(plan);
 
