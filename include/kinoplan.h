@@ -112,6 +112,10 @@ typedef enum KpViolationKind {
   KP_VIOLATION_GOAL_MISMATCH = 18,
 } KpViolationKind;
 
+// A cancellation flag shared between the thread that plans and the one that cancels
+// (opaque, thread-safe).
+typedef struct KpCancel KpCancel;
+
 // A plan, or a profiled path: samples, motions and trajectory (opaque).
 typedef struct KpPlan KpPlan;
 
@@ -469,20 +473,46 @@ enum KpStatus kp_planner_new(const struct KpRobot *robot,
 
 // Plans from `start` to `goal` within `*tolerance` (NULL: [`kp_goal_tolerance_default`]) and
 // profiles the path into a trajectory. `timeout_ms > 0` adds a deadline to the planner's own
-// `time_budget_ms`; `timeout_ms <= 0` adds none. On failure `*out` stays NULL and the status
+// `time_budget_ms`; `timeout_ms <= 0` adds none. `cancel` is NULL or a flag another thread
+// may raise with [`kp_cancel_request`] to stop the search ([`KpStatus::KP_ERR_CANCELLED`]). On failure `*out` stays NULL and the status
 // says why: [`KpStatus::KP_ERR_START_INVALID`], [`KpStatus::KP_ERR_GOAL_INVALID`],
 // [`KpStatus::KP_ERR_NO_PATH`], [`KpStatus::KP_ERR_BUDGET_EXHAUSTED`],
 // [`KpStatus::KP_ERR_PROFILE`], ... with the details in the last-error getters.
 //
 // # Safety
-// `planner` is a live planner; `tolerance` is NULL or readable; `out` is valid for one
-// pointer write.
+// `planner` is a live planner; `tolerance` is NULL or readable; `cancel` is NULL or a live
+// flag; `out` is valid for one pointer write.
 enum KpStatus kp_plan(const struct KpPlanner *planner,
                       struct KpPose start,
                       struct KpPose goal,
                       const struct KpGoalTolerance *tolerance,
                       double timeout_ms,
+                      const struct KpCancel *cancel,
                       struct KpPlan **out);
+
+// A new, lowered cancellation flag for [`kp_plan`].
+//
+// # Safety
+// `out` is valid for one pointer write.
+enum KpStatus kp_cancel_new(struct KpCancel **out);
+
+// Raises the flag (from any thread): searches using it stop at their next poll.
+//
+// # Safety
+// `cancel` is a live flag.
+enum KpStatus kp_cancel_request(const struct KpCancel *cancel);
+
+// Lowers the flag again, for the next query.
+//
+// # Safety
+// `cancel` is a live flag.
+enum KpStatus kp_cancel_reset(const struct KpCancel *cancel);
+
+// Frees a cancellation flag (NULL is ignored) once no search uses it.
+//
+// # Safety
+// `cancel` is NULL or a live flag not used afterwards.
+void kp_cancel_free(struct KpCancel *cancel);
 
 // Frees a planner (NULL is ignored).
 //

@@ -8,7 +8,8 @@
 //! - scenarios: [`kp_scenario_load`], [`kp_scenario_query`], [`kp_scenario_robot`],
 //!   [`kp_scenario_world`], [`kp_planner_from_scenario`], [`kp_scenario_free`];
 //! - planning: [`kp_planner_new`] (optional `[planner]`-style TOML settings), [`kp_plan`],
-//!   [`kp_planner_free`];
+//!   [`kp_planner_free`]; cancellation from another thread: [`kp_cancel_new`],
+//!   [`kp_cancel_request`], [`kp_cancel_reset`], [`kp_cancel_free`];
 //! - results: [`kp_plan_summary`], [`kp_plan_path`], [`kp_plan_motions`],
 //!   [`kp_plan_trajectory`] (copied into caller arrays), [`kp_plan_free`];
 //! - profiling an existing path: [`kp_profile_poses`];
@@ -46,6 +47,8 @@ use std::cell::RefCell;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::check::{CheckOptions, FeasibilityReport, PathRequest, ViolationKind, check_path};
@@ -296,6 +299,21 @@ pub struct KpScenario {
 pub struct KpPlanner {
     planner: Planner,
 }
+
+/// A cancellation flag shared between the thread that plans and the one that cancels
+/// (opaque, thread-safe).
+pub struct KpCancel {
+    flag: Arc<AtomicBool>,
+}
+
+// Handles cross threads: the planner is shared by reference, the flag is set from anywhere.
+const _: () = {
+    const fn shared<T: Send + Sync>() {}
+    shared::<KpPlanner>();
+    shared::<KpCancel>();
+    shared::<KpRobot>();
+    shared::<KpWorld>();
+};
 
 /// A plan, or a profiled path: samples, motions and trajectory (opaque).
 pub struct KpPlan {
@@ -1133,14 +1151,15 @@ pub unsafe extern "C" fn kp_planner_new(
 
 /// Plans from `start` to `goal` within `*tolerance` (NULL: [`kp_goal_tolerance_default`]) and
 /// profiles the path into a trajectory. `timeout_ms > 0` adds a deadline to the planner's own
-/// `time_budget_ms`; `timeout_ms <= 0` adds none. On failure `*out` stays NULL and the status
+/// `time_budget_ms`; `timeout_ms <= 0` adds none. `cancel` is NULL or a flag another thread
+/// may raise with [`kp_cancel_request`] to stop the search ([`KpStatus::KP_ERR_CANCELLED`]). On failure `*out` stays NULL and the status
 /// says why: [`KpStatus::KP_ERR_START_INVALID`], [`KpStatus::KP_ERR_GOAL_INVALID`],
 /// [`KpStatus::KP_ERR_NO_PATH`], [`KpStatus::KP_ERR_BUDGET_EXHAUSTED`],
 /// [`KpStatus::KP_ERR_PROFILE`], ... with the details in the last-error getters.
 ///
 /// # Safety
-/// `planner` is a live planner; `tolerance` is NULL or readable; `out` is valid for one
-/// pointer write.
+/// `planner` is a live planner; `tolerance` is NULL or readable; `cancel` is NULL or a live
+/// flag; `out` is valid for one pointer write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kp_plan(
     planner: *const KpPlanner,
@@ -1148,6 +1167,7 @@ pub unsafe extern "C" fn kp_plan(
     goal: KpPose,
     tolerance: *const KpGoalTolerance,
     timeout_ms: f64,
+    cancel: *const KpCancel,
     out: *mut *mut KpPlan,
 ) -> KpStatus {
     boundary(|| {
@@ -1173,7 +1193,8 @@ pub unsafe extern "C" fn kp_plan(
             deadline: (timeout_ms > 0.0 && timeout_ms.is_finite())
                 .then(|| Instant::now().checked_add(Duration::from_secs_f64(timeout_ms / 1e3)))
                 .flatten(),
-            cancel: None,
+            // SAFETY: the caller's contract.
+            cancel: unsafe { cancel.as_ref() }.map(|c| c.flag.clone()),
         };
         let plan = planner
             .plan(start, goal, tol, &budget)
@@ -1192,6 +1213,64 @@ pub unsafe extern "C" fn kp_plan(
         );
         Ok(())
     })
+}
+
+/// A new, lowered cancellation flag for [`kp_plan`].
+///
+/// # Safety
+/// `out` is valid for one pointer write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_cancel_new(out: *mut *mut KpCancel) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let slot = unsafe { out_slot(out, "out") }?;
+        boxed(
+            slot,
+            KpCancel {
+                flag: Arc::new(AtomicBool::new(false)),
+            },
+        );
+        Ok(())
+    })
+}
+
+/// Raises the flag (from any thread): searches using it stop at their next poll.
+///
+/// # Safety
+/// `cancel` is a live flag.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_cancel_request(cancel: *const KpCancel) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        unsafe { handle(cancel, "cancel") }?
+            .flag
+            .store(true, Ordering::Relaxed);
+        Ok(())
+    })
+}
+
+/// Lowers the flag again, for the next query.
+///
+/// # Safety
+/// `cancel` is a live flag.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_cancel_reset(cancel: *const KpCancel) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        unsafe { handle(cancel, "cancel") }?
+            .flag
+            .store(false, Ordering::Relaxed);
+        Ok(())
+    })
+}
+
+/// Frees a cancellation flag (NULL is ignored) once no search uses it.
+///
+/// # Safety
+/// `cancel` is NULL or a live flag not used afterwards.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_cancel_free(cancel: *mut KpCancel) {
+    free_handle(cancel);
 }
 
 /// Frees a planner (NULL is ignored).

@@ -93,7 +93,7 @@ int main() {
 
         const KpPose start{0.0, 2.0, 0.0}, goal{4.0, 2.0, 0.0};
         KpPlan* plp = nullptr;
-        ok(kp_plan(planner.get(), start, goal, nullptr, 0.0, &plp), "plan");
+        ok(kp_plan(planner.get(), start, goal, nullptr, 0.0, nullptr, &plp), "plan");
         Handle<KpPlan> plan(plp);
         auto path = copy_array<KpPathSample>(kp_plan_path, plan.get());
         auto traj = copy_array<KpTrajectorySample>(kp_plan_trajectory, plan.get());
@@ -123,10 +123,25 @@ int main() {
 
         // A goal in the unknown corner is refused as a state error.
         KpPlan* none = nullptr;
-        const KpStatus st = kp_plan(planner.get(), start, KpPose{5.5, 2.5, 0.0}, nullptr, 0.0, &none);
+        const KpStatus st = kp_plan(planner.get(), start, KpPose{5.5, 2.5, 0.0}, nullptr, 0.0, nullptr, &none);
         expect(st == KP_ERR_GOAL_INVALID && none == nullptr, "goal in unknown space refused");
         expect(std::string(kp_last_error_kind()) == "goal_in_unknown_space",
                std::string("kind ") + kp_last_error_kind());
+
+        // A raised cancellation flag stops the search (a navigation stack's cancel checker).
+        KpCancel* cp = nullptr;
+        ok(kp_cancel_new(&cp), "cancel flag");
+        std::unique_ptr<KpCancel, void (*)(KpCancel*)> cancel(cp, kp_cancel_free);
+        ok(kp_cancel_request(cancel.get()), "cancel");
+        KpPlan* cancelled = nullptr;
+        const KpStatus cst =
+            kp_plan(planner.get(), start, goal, nullptr, 0.0, cancel.get(), &cancelled);
+        expect(cst == KP_ERR_CANCELLED && cancelled == nullptr,
+               "a cancelled search returns KP_ERR_CANCELLED, got " + std::to_string(cst));
+        expect(std::string(kp_last_error_label()) == "planning_error", kp_last_error_label());
+        ok(kp_cancel_reset(cancel.get()), "reset");
+        ok(kp_plan(planner.get(), start, goal, nullptr, 0.0, cancel.get(), &cancelled), "replan");
+        kp_plan_free(cancelled);
 
         // A bad planner setting names itself.
         KpPlanner* bad = nullptr;

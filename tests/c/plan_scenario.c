@@ -231,7 +231,7 @@ static void test_car_scenario(const char *root) {
     KpPlanner *planner = NULL;
     EXPECT(kp_planner_from_scenario(scn, &planner) == KP_OK, "planner");
     KpPlan *plan = NULL;
-    KpStatus st = kp_plan(planner, start, goal, &tol, 0.0, &plan);
+    KpStatus st = kp_plan(planner, start, goal, &tol, 0.0, NULL, &plan);
     EXPECT(st == KP_OK && plan != NULL, "plan status %d", (int)st);
     if (plan) {
         size_t cusps = check_plan(plan, start, goal, tol, 1);
@@ -253,7 +253,7 @@ static void test_car_scenario(const char *root) {
     /* The goal inside a parked car: a state_error, no plan. */
     KpPose bad_goal = {8.8, 1.5, PI / 2};
     plan = NULL;
-    st = kp_plan(planner, start, bad_goal, &tol, 0.0, &plan);
+    st = kp_plan(planner, start, bad_goal, &tol, 0.0, NULL, &plan);
     EXPECT(st == KP_ERR_GOAL_INVALID && plan == NULL, "status %d", (int)st);
     EXPECT(strcmp(kp_last_error_label(), "state_error") == 0, "label %s", kp_last_error_label());
     EXPECT(strcmp(kp_last_error_kind(), "goal_in_collision") == 0, "kind %s", kp_last_error_kind());
@@ -261,10 +261,10 @@ static void test_car_scenario(const char *root) {
 
     /* NaN poses and a NaN timeout are argument errors. */
     KpPose nan_pose = {NAN, 0.0, 0.0};
-    EXPECT(kp_plan(planner, nan_pose, goal, &tol, 0.0, &plan) == KP_ERR_INVALID_ARGUMENT, "NaN");
-    EXPECT(kp_plan(planner, start, goal, &tol, NAN, &plan) == KP_ERR_INVALID_ARGUMENT, "NaN timeout");
-    EXPECT(kp_plan(NULL, start, goal, &tol, 0.0, &plan) == KP_ERR_NULL_POINTER, "NULL planner");
-    EXPECT(kp_plan(planner, start, goal, &tol, 0.0, NULL) == KP_ERR_NULL_POINTER, "NULL out");
+    EXPECT(kp_plan(planner, nan_pose, goal, &tol, 0.0, NULL, &plan) == KP_ERR_INVALID_ARGUMENT, "NaN");
+    EXPECT(kp_plan(planner, start, goal, &tol, NAN, NULL, &plan) == KP_ERR_INVALID_ARGUMENT, "NaN timeout");
+    EXPECT(kp_plan(NULL, start, goal, &tol, 0.0, NULL, &plan) == KP_ERR_NULL_POINTER, "NULL planner");
+    EXPECT(kp_plan(planner, start, goal, &tol, 0.0, NULL, NULL) == KP_ERR_NULL_POINTER, "NULL out");
 
     kp_planner_free(planner);
     kp_robot_free(robot);
@@ -289,7 +289,7 @@ static void test_diff_drive_from_files(const char *root) {
     KpPose start = {1.0, 10.0, 0.0}, goal = {10.0, 15.0, PI / 2};
     KpGoalTolerance tol = kp_goal_tolerance_default();
     KpPlan *plan = NULL;
-    KpStatus st = kp_plan(planner, start, goal, NULL, 0.0, &plan);
+    KpStatus st = kp_plan(planner, start, goal, NULL, 0.0, NULL, &plan);
     EXPECT(st == KP_OK, "plan status %d", (int)st);
     if (plan) check_plan(plan, start, goal, tol, 0);
     kp_plan_free(plan);
