@@ -567,6 +567,33 @@ enum KpStatus kp_plan_trajectory(const struct KpPlan *plan,
                                  size_t capacity,
                                  size_t *len);
 
+// Copies the plan as `nav_msgs/Path` JSON ([`crate::ros::NavPath`]: header with `frame_id`
+// and stamp, poses with position and orientation quaternion) into `out[0..capacity]`,
+// NUL-terminated; `*len` gets the bytes needed including the NUL (length query and errors as
+// [`kp_plan_path`]). `timed == 0`: the path samples, every stamp `start_s`; `timed != 0`: the
+// trajectory samples, pose `i` stamped `start_s + t_s[i]`.
+//
+// # Safety
+// `plan` is a live plan; `frame_id` is a NUL-terminated string; `out` is NULL or valid for
+// `capacity` writes; `len` is writable.
+enum KpStatus kp_plan_nav_path_json(const struct KpPlan *plan,
+                                    const char *frame_id,
+                                    uint32_t timed,
+                                    double start_s,
+                                    char *out,
+                                    size_t capacity,
+                                    size_t *len);
+
+// A copy of `robot` with its footprint replaced by a Nav2 footprint string
+// (`"[[x, y], [x, y], ...]"`, metres, robot base frame; see [`crate::ros::parse_footprint`]).
+//
+// # Safety
+// `robot` is a live robot; `footprint` is a NUL-terminated string; `out` is valid for one
+// pointer write.
+enum KpStatus kp_robot_with_nav2_footprint(const struct KpRobot *robot,
+                                           const char *footprint,
+                                           struct KpRobot **out);
+
 // Frees a plan (NULL is ignored).
 //
 // # Safety

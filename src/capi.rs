@@ -11,7 +11,9 @@
 //!   [`kp_planner_free`]; cancellation from another thread: [`kp_cancel_new`],
 //!   [`kp_cancel_request`], [`kp_cancel_reset`], [`kp_cancel_free`];
 //! - results: [`kp_plan_summary`], [`kp_plan_path`], [`kp_plan_motions`],
-//!   [`kp_plan_trajectory`] (copied into caller arrays), [`kp_plan_free`];
+//!   [`kp_plan_trajectory`] (copied into caller arrays), [`kp_plan_nav_path_json`]
+//!   (`nav_msgs/Path` JSON), [`kp_plan_free`];
+//! - ROS: [`kp_robot_with_nav2_footprint`] (a Nav2 footprint string on a robot);
 //! - profiling an existing path: [`kp_profile_poses`];
 //! - checking a path from elsewhere: [`kp_check_path`] -> a [`KpReport`] with
 //!   [`kp_report_summary`], [`kp_report_violation`] (kinds [`KpViolationKind`]),
@@ -60,6 +62,7 @@ use crate::path::{Motion, Path, TimedPose};
 use crate::planner::{Budget, PlanError, Planner, PlannerConfig};
 use crate::profile::{ProfileOptions, Trajectory, profile_path};
 use crate::robot::{Platform, Robot, load_robot};
+use crate::ros::{Stamp, nav_path_of_path, nav_path_of_trajectory, parse_footprint};
 use crate::scenario::Scenario;
 
 /// The result of every fallible call. `KP_OK` is 0; every other value is a failure whose
@@ -317,6 +320,8 @@ const _: () = {
 
 /// A plan, or a profiled path: samples, motions and trajectory (opaque).
 pub struct KpPlan {
+    source_path: Path,
+    source_trajectory: Trajectory,
     path: Vec<KpPathSample>,
     motions: Vec<KpMotion>,
     trajectory: Vec<KpTrajectorySample>,
@@ -653,6 +658,8 @@ fn plan_record(
         search_ms,
     };
     KpPlan {
+        source_path: path.clone(),
+        source_trajectory: trajectory.clone(),
         path: path_samples,
         motions,
         trajectory: traj,
@@ -1388,6 +1395,96 @@ pub unsafe extern "C" fn kp_plan_trajectory(
         // SAFETY: the caller's contract.
         let plan = unsafe { handle(plan, "plan") }?;
         unsafe { copy_out(&plan.trajectory, out, capacity, len) }
+    })
+}
+
+/// Copies the plan as `nav_msgs/Path` JSON ([`crate::ros::NavPath`]: header with `frame_id`
+/// and stamp, poses with position and orientation quaternion) into `out[0..capacity]`,
+/// NUL-terminated; `*len` gets the bytes needed including the NUL (length query and errors as
+/// [`kp_plan_path`]). `timed == 0`: the path samples, every stamp `start_s`; `timed != 0`: the
+/// trajectory samples, pose `i` stamped `start_s + t_s[i]`.
+///
+/// # Safety
+/// `plan` is a live plan; `frame_id` is a NUL-terminated string; `out` is NULL or valid for
+/// `capacity` writes; `len` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_plan_nav_path_json(
+    plan: *const KpPlan,
+    frame_id: *const c_char,
+    timed: u32,
+    start_s: f64,
+    out: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let plan = unsafe { handle(plan, "plan") }?;
+        let frame_id = unsafe { str_arg(frame_id, "frame_id") }?;
+        if !start_s.is_finite() {
+            return Err(Failure::invalid(
+                "not_finite",
+                format!("start_s = {start_s} is not finite"),
+            ));
+        }
+        let msg = if timed != 0 {
+            nav_path_of_trajectory(&plan.source_trajectory, frame_id, start_s)
+        } else {
+            nav_path_of_path(&plan.source_path, frame_id, Stamp::from_s(start_s))
+        };
+        let mut json = serde_json::to_string(&msg)
+            .map_err(|e| {
+                Failure::new(
+                    KpStatus::KP_ERR_INTERNAL,
+                    "evaluation_error",
+                    "internal",
+                    e.to_string(),
+                )
+            })?
+            .into_bytes();
+        json.push(0);
+        // SAFETY: the caller's contract; c_char and u8 have the same layout.
+        unsafe { copy_out(&json, out.cast::<u8>(), capacity, len) }
+    })
+}
+
+/// A copy of `robot` with its footprint replaced by a Nav2 footprint string
+/// (`"[[x, y], [x, y], ...]"`, metres, robot base frame; see [`crate::ros::parse_footprint`]).
+///
+/// # Safety
+/// `robot` is a live robot; `footprint` is a NUL-terminated string; `out` is valid for one
+/// pointer write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_robot_with_nav2_footprint(
+    robot: *const KpRobot,
+    footprint: *const c_char,
+    out: *mut *mut KpRobot,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let slot = unsafe { out_slot(out, "out") }?;
+        let robot = &unsafe { handle(robot, "robot") }?.robot;
+        let text = unsafe { str_arg(footprint, "footprint") }?;
+        let fp = parse_footprint(text).map_err(|e| {
+            Failure::new(
+                KpStatus::KP_ERR_ROBOT,
+                "invalid_input",
+                "invalid_footprint",
+                e.to_string(),
+            )
+        })?;
+        let mut robot = robot.clone();
+        robot.footprint = fp;
+        robot.validate().map_err(|e| {
+            Failure::new(
+                KpStatus::KP_ERR_ROBOT,
+                "invalid_input",
+                "invalid_robot",
+                e.to_string(),
+            )
+        })?;
+        boxed(slot, KpRobot { robot });
+        Ok(())
     })
 }
 

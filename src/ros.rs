@@ -523,4 +523,40 @@ mod tests {
             serde_json::from_value(json["poses"][2]["pose"]["orientation"].clone()).unwrap();
         assert!((yaw_of_quaternion(&q).unwrap() - PI / 2.0).abs() < 1e-12);
     }
+
+    #[test]
+    fn nav_path_of_a_trajectory_is_stamped_by_time() {
+        let robot = crate::robot::Robot::from_toml_str(
+            r#"name = "disk"
+model = "diff-drive"
+footprint_radius_m = 0.1
+[diff_drive]
+wheel_radius_m = 0.05
+track_width_m = 0.2
+max_wheel_speed_radps = 10.0
+max_wheel_accel_radps2 = 20.0
+reverse = true
+"#,
+            "<test>",
+        )
+        .unwrap();
+        let path =
+            Path::from_poses(&[Pose2::new(0.0, 0.0, 0.0), Pose2::new(2.0, 0.0, 0.0)]).unwrap();
+        let traj =
+            crate::profile::profile_path(&robot, &path, &crate::profile::ProfileOptions::default())
+                .unwrap();
+        let msg = nav_path_of_trajectory(&traj, "odom", 10.0);
+        assert_eq!(msg.poses.len(), traj.samples.len());
+        assert_eq!(
+            msg.header.stamp,
+            Stamp {
+                sec: 10,
+                nanosec: 0
+            }
+        );
+        let last = msg.poses.last().unwrap();
+        assert_eq!(last.header.stamp, Stamp::from_s(10.0 + traj.duration_s));
+        assert!(traj.duration_s > 0.0 && last.header.frame_id == "odom");
+        assert!((last.pose.position.x - 2.0).abs() < 1e-12);
+    }
 }

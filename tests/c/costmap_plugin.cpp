@@ -128,6 +128,36 @@ int main() {
         expect(std::string(kp_last_error_kind()) == "goal_in_unknown_space",
                std::string("kind ") + kp_last_error_kind());
 
+        // The plan as nav_msgs/Path JSON, for the plugin to publish.
+        size_t jlen = 0;
+        ok(kp_plan_nav_path_json(plan.get(), "map", 1, 100.0, nullptr, 0, &jlen), "json length");
+        std::string json(jlen, '\0');
+        ok(kp_plan_nav_path_json(plan.get(), "map", 1, 100.0, json.data(), json.size(), &jlen),
+           "json");
+        json.resize(jlen - 1);
+        expect(json.rfind("{\"header\":{\"stamp\":{\"sec\":100,\"nanosec\":0},\"frame_id\":\"map\"}", 0) == 0,
+               "nav_msgs/Path header: " + json.substr(0, 80));
+        expect(json.find("\"orientation\":{\"x\":0.0,\"y\":0.0,\"z\":") != std::string::npos,
+               "orientation quaternions");
+        expect(kp_plan_nav_path_json(plan.get(), "map", 0, 0.0, json.data(), 8, &jlen) ==
+                   KP_ERR_BUFFER_TOO_SMALL,
+               "a small buffer is an error");
+
+        // The footprint parameter of a Nav2 costmap replaces the robot file's disk.
+        KpRobot* sq = nullptr;
+        ok(kp_robot_with_nav2_footprint(robot.get(), "[[0.12, 0.1], [0.12, -0.1], [-0.08, -0.1], [-0.08, 0.1]]", &sq),
+           "nav2 footprint");
+        Handle<KpRobot> square(sq);
+        KpRobotInfo info{};
+        ok(kp_robot_info(square.get(), &info), "info");
+        expect(std::fabs(info.max_radius_m - std::hypot(0.12, 0.1)) < 1e-12, "footprint radius");
+        KpRobot* bad_fp = nullptr;
+        expect(kp_robot_with_nav2_footprint(robot.get(), "[[0.1, 0.1], [0.1]]", &bad_fp) == KP_ERR_ROBOT &&
+                   bad_fp == nullptr,
+               "a malformed footprint string is refused");
+        expect(std::string(kp_last_error_message()).find("point 1 has 1 coordinates") != std::string::npos,
+               std::string("message ") + kp_last_error_message());
+
         // A raised cancellation flag stops the search (a navigation stack's cancel checker).
         KpCancel* cp = nullptr;
         ok(kp_cancel_new(&cp), "cancel flag");
