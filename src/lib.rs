@@ -18,12 +18,16 @@
 //! - [`evidence`]: the plan record (DESIGN §6).
 //! - [`render`]: SVG pictures of plans, maps and check reports.
 //! - [`panel`]: benchmark panels (JSON Lines) and a seeded generator of random panels.
+//! - [`ros`]: ROS conventions without ROS: Nav2 footprint strings, quaternions, nav_msgs/Path JSON.
+//! - `capi` (feature `capi`): the C ABI, header `include/kinoplan.h`.
 //!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,
 //! y north, heading counter-clockwise from +x in (-pi, pi]. Robot base frame: x forward,
 //! y left.
 
+#[cfg(feature = "capi")]
+pub mod capi;
 pub mod check;
 pub mod collision;
 pub mod curves;
@@ -37,6 +41,7 @@ pub mod planner;
 pub mod profile;
 pub mod render;
 pub mod robot;
+pub mod ros;
 pub mod scenario;
 pub mod search;
 
