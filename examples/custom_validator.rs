@@ -1,22 +1,21 @@
 //! Plug in a custom validity checker: the caller's own costmap (a `u8` buffer as a navigation
 //! stack has it: 0 free, 254 lethal) decides which motions are free, through a closure wrapped
-//! in [`kinoplan::lattice::FnValidator`]. The lattice search runs on it directly.
+//! in [`kinoplan::lattice::FnValidator`].
 //! Run: `cargo run --example custom_validator`. Exits non-zero when an assertion fails.
 //!
-//! Note: [`kinoplan::planner::Planner`] always validates with its own swept collision checker;
-//! it does not take a custom validator yet, so this example drives the lattice search
-//! ([`kinoplan::lattice::LatticeProblem`] + [`kinoplan::search::astar`]) itself.
+//! The planner is built on a world that holds only the costmap's bounds, and
+//! [`kinoplan::planner::Planner::with_validator`] makes the closure decide every motion.
 
+use std::path::Path;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use kinoplan::Pose2;
 use kinoplan::collision::{CollisionChecker, CollisionOptions, Primitive};
-use kinoplan::lattice::{
-    CostModel, FnValidator, GoalTolerance, LatticeProblem, LatticeSpec, MotionValidator,
-    ObstacleHeuristic,
-};
+use kinoplan::lattice::{FnValidator, GoalTolerance, MotionValidator};
 use kinoplan::map::{Cell, OccupancyGrid, World};
-use kinoplan::search::{SearchOptions, SearchStatus, astar};
+use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::robot::load_robot;
 
 /// The caller's costmap: row-major, row 0 at the bottom, origin at (0, 0).
 struct Costmap {
@@ -80,28 +79,15 @@ impl Costmap {
         }
         true
     }
-
-    /// Distance to the nearest lethal cell centre (an upper bound on the obstacle distance).
-    fn clearance_upper_bound_m(&self, p: [f64; 2]) -> f64 {
-        let h = self.resolution_m;
-        let mut best = f64::INFINITY;
-        for (i, &c) in self.cost.iter().enumerate() {
-            if c >= LETHAL {
-                let (col, row) = (i % self.width, i / self.width);
-                let d = ((col as f64 + 0.5) * h - p[0]).hypot((row as f64 + 0.5) * h - p[1]);
-                best = best.min(d);
-            }
-        }
-        best
-    }
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let costmap = Costmap::with_wall();
-    let radius_m = 0.105; // a TurtleBot3 Burger
-    let calls = AtomicUsize::new(0);
-    // The custom validator: sample the motion every 2 cm (and 0.05 rad) and test the disk.
-    let validator = FnValidator(|start: &Pose2, motion: &Primitive| {
+/// The custom validator: sample the motion every 2 cm (and 0.05 rad) and test the disk.
+fn validator_of(
+    costmap: Arc<Costmap>,
+    radius_m: f64,
+    calls: Arc<AtomicUsize>,
+) -> impl Fn(&Pose2, &Primitive) -> bool + Send + Sync + 'static {
+    move |start: &Pose2, motion: &Primitive| {
         calls.fetch_add(1, Ordering::Relaxed);
         let extent = motion.signed_extent();
         let step = if matches!(motion, Primitive::Rotate { .. }) {
@@ -114,63 +100,42 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let p = motion.pose_at(start, extent * k as f64 / n as f64);
             costmap.is_disk_free(p.x, p.y, radius_m)
         })
-    });
+    }
+}
 
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let costmap = Arc::new(Costmap::with_wall());
+    let radius_m = 0.105; // a TurtleBot3 Burger
+    let calls = Arc::new(AtomicUsize::new(0));
     let start = Pose2::new(1.0, 3.0, 0.0);
     let goal = Pose2::new(7.0, 3.0, 0.0);
     let tolerance = GoalTolerance {
         position_m: 0.05,
         heading_rad: 0.02,
     };
-    let cell_m = 0.1;
-    let spec = LatticeSpec::diff_drive(start, cell_m, true);
-    let bounds = [0.0, 0.0, 8.0, 4.0];
-    let heuristic = ObstacleHeuristic::build(bounds, cell_m, [goal.x, goal.y], radius_m, |p| {
-        costmap.clearance_upper_bound_m(p)
-    });
-    // Costs: reverse 1.5x, rotations charged as the distance driven in the same time at
-    // 0.22 m/s while turning at 2.84 rad/s.
-    let costs = CostModel {
-        reverse_factor: 1.5,
-        turn_factor: 1.05,
-        gear_change_m: 2.0,
-        rotation_m_per_rad: 0.22 / 2.84,
-    };
-    let never_stop = || false;
-    let mut problem = LatticeProblem::new(
-        &spec,
-        costs,
-        &validator,
-        &heuristic,
-        goal,
-        tolerance,
-        None,
-        true,
-        &never_stop,
-    );
-    let start_state = problem.start_state();
-    let outcome = astar(&mut problem, start_state, &SearchOptions::default());
-    assert_eq!(
-        outcome.status,
-        SearchStatus::Found,
-        "the gap is wide enough"
-    );
-
-    let mut motions: Vec<(Pose2, Primitive)> = outcome
-        .path
-        .iter()
-        .filter_map(|(_, edge)| edge.as_ref())
-        .flatten()
-        .copied()
-        .collect();
-    motions.extend(outcome.finish.iter().flatten().copied());
+    // kinoplan's own world holds only the bounds of the costmap: the caller's validator is the
+    // obstacle check. `Planner::with_validator` applies it to every lattice motion and shot.
+    let robot = load_robot(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/turtlebot3-burger.toml"),
+    )?;
+    let world = World::from_polygons([0.0, 0.0, 8.0, 4.0], vec![])?;
+    let planner = Planner::new(robot, world, PlannerConfig::default())?.with_validator(Arc::new(
+        FnValidator(validator_of(costmap.clone(), radius_m, calls.clone())),
+    ));
+    let plan = planner.plan(start, goal, tolerance, &Budget::default())?;
+    let validator = FnValidator(validator_of(
+        costmap.clone(),
+        radius_m,
+        Arc::new(AtomicUsize::new(0)),
+    ));
+    let motions: Vec<(Pose2, Primitive)> = plan.motions.clone();
     let last = motions.last().expect("motions");
     let end = last.1.pose_at(&last.0, last.1.signed_extent());
     println!(
         "{} motions, cost {:.2}, {} expansions, {} validator calls; ends {:.3} m from the goal",
         motions.len(),
-        outcome.cost,
-        outcome.stats.expansions,
+        plan.cost,
+        plan.stats.expansions,
         calls.load(Ordering::Relaxed),
         end.distance_m(&goal)
     );

@@ -448,3 +448,16 @@ fn a_custom_validator_is_honoured_on_every_motion() {
     );
     recheck(&amr, &w, &plan);
 }
+
+#[test]
+fn planner_settings_errors_name_the_key() {
+    let table: toml::Table = "heading_bins = -3\nturn_penalty = 1.2".parse().unwrap();
+    let e = PlannerConfig::from_toml_table(&table).unwrap_err();
+    assert!(e.contains("`heading_bins` = -3"), "{e}");
+    let table: toml::Table = "turbo = true".parse().unwrap();
+    let e = PlannerConfig::from_toml_table(&table).unwrap_err();
+    assert!(e.contains("turbo"), "{e}");
+    let table: toml::Table = "reverse_penalty = 0.5".parse().unwrap();
+    let e = PlannerConfig::from_toml_table(&table).unwrap_err();
+    assert!(e.contains("reverse_penalty") && e.contains("0.5"), "{e}");
+}

@@ -263,13 +263,14 @@ mod tests {
             0.25,
             [8.0, 1.0],
             0.3,
-            wall_clearance,
+            |p| (wall_clearance(p), wall_clearance(p)),
         );
         let from = [2.0, 1.0];
         let lb = h.lower_bound_m(from);
         // True shortest path for a point with clearance 0.3: over the wall end at (5, 8.4).
         let true_len = (3.0f64).hypot(7.4) * 2.0;
         assert!(lb <= true_len, "{lb} > {true_len}");
+        assert!(h.estimate_m(from) >= lb && h.estimate_m(from) <= true_len * 1.05);
         assert!(lb > 6.0 * 1.5, "the wall must lengthen the bound: {lb}");
         assert!(h.lower_bound_m([8.0, 1.0]) == 0.0);
         assert!(h.lower_bound_m([20.0, 1.0]).is_infinite());

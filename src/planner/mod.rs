@@ -160,9 +160,23 @@ impl PlannerConfig {
 
     /// Settings from a TOML table (a scenario's `[planner]`), over the defaults.
     pub fn from_toml_table(table: &toml::Table) -> Result<Self, String> {
-        let config: PlannerConfig = toml::Value::Table(table.clone())
-            .try_into()
-            .map_err(|e: toml::de::Error| format!("[planner]: {}", e.message().trim()))?;
+        let parse = |t: &toml::Table| -> Result<PlannerConfig, String> {
+            toml::Value::Table(t.clone())
+                .try_into()
+                .map_err(|e: toml::de::Error| e.message().trim().to_string())
+        };
+        let config = parse(table).map_err(|message| {
+            // Name the key at fault: the first key that fails on its own.
+            let culprit = table.iter().find(|(k, v)| {
+                let mut one = toml::Table::new();
+                one.insert((*k).clone(), (*v).clone());
+                parse(&one).is_err()
+            });
+            match culprit {
+                Some((k, v)) => format!("[planner] `{k}` = {v}: {message}"),
+                None => format!("[planner]: {message}"),
+            }
+        })?;
         config.validate().map_err(|e| format!("[planner]: {e}"))?;
         Ok(config)
     }
