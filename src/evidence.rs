@@ -26,7 +26,7 @@ use crate::scenario::GoalTolerance;
 pub const SCHEMA: &str = "kinoplan/evidence/v1";
 
 /// The outcome of a planning request.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanStatus {
     /// A path was found and passed its checks.
@@ -38,7 +38,7 @@ pub enum PlanStatus {
 }
 
 /// Why a request failed: a label of DESIGN §7, a finer kind, and one sentence.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Failure {
     /// `perception_error`, `state_error`, `planning_error`, `control_error`,
     /// `evaluation_error` or `invalid_input`.
@@ -50,7 +50,7 @@ pub struct Failure {
 }
 
 /// The map as used.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct MapInputs {
     /// The map file, as given.
     pub path: Option<String>,
@@ -71,7 +71,7 @@ pub struct MapInputs {
 }
 
 /// The robot as used, with derived quantities.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct RobotInputs {
     /// The robot file, as given.
     pub path: Option<String>,
@@ -87,7 +87,7 @@ pub struct RobotInputs {
 }
 
 /// Every input of the request.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Inputs {
     /// The scenario file, when one was given.
     pub scenario: Option<String>,
@@ -104,7 +104,7 @@ pub struct Inputs {
 }
 
 /// Every planner setting as used.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ConfigRecord {
     /// The settings.
     #[serde(flatten)]
@@ -114,7 +114,7 @@ pub struct ConfigRecord {
 }
 
 /// Quality of the path.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Metrics {
     /// Distance travelled by the reference point, metres.
     pub length_m: f64,
@@ -137,7 +137,7 @@ pub struct Metrics {
 }
 
 /// Counters and wall times of every stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Default, schemars::JsonSchema)]
 pub struct Stats {
     /// Search counters and stage times.
     #[serde(flatten)]
@@ -151,7 +151,7 @@ pub struct Stats {
 }
 
 /// The plan record.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, schemars::JsonSchema)]
 pub struct EvidenceRecord {
     /// [`SCHEMA`].
     pub schema: &'static str,

@@ -26,7 +26,7 @@ use crate::geom::{Pose2, angle_diff, normalize_angle};
 pub const SAME_POSITION_M: f64 = 1e-9;
 
 /// How the robot moves from one sample to the next.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Motion {
     /// Driving forward along the heading.
@@ -64,7 +64,7 @@ impl fmt::Display for Motion {
 }
 
 /// One sample of a path: exactly the `path` sample of the plan record (DESIGN §6).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PathSample {
     /// The pose of the reference point.
     #[serde(flatten)]

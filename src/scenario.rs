@@ -75,7 +75,7 @@ pub enum ScenarioError {
 }
 
 /// How close to the goal counts as arrived.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GoalTolerance {
     /// Position tolerance, metres.

@@ -128,7 +128,7 @@ pub const REPORT_SCHEMA: &str = "kinoplan/check/v1";
 /// Tolerances and switches of the checker, with documented defaults (sized so that any path
 /// sampled from an exact curve passes at any step, while a 1 cm sideways jump on steps up to
 /// about 3 m, or a 5 % curvature excess, fails).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct CheckOptions {
     /// Lateral offset allowed on every step, metres. Default 0.002 (2 mm).
     pub lateral_tolerance_m: f64,
@@ -277,7 +277,7 @@ pub enum CheckError {
 }
 
 /// The failure label of DESIGN §7 that a violation carries.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Label {
     /// The path does not solve the problem for this robot.
@@ -301,7 +301,7 @@ impl Label {
 
 /// What breaks (DESIGN §7 kinds, plus `wheel_accel_exceeded`, `yaw_rate_exceeded` and
 /// `command_mismatch`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ViolationKind {
     /// The first pose is not the requested start.
@@ -398,7 +398,7 @@ impl std::fmt::Display for ViolationKind {
 }
 
 /// One violation, or a run of similar consecutive ones (`count > 1`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Violation {
     /// What breaks.
     pub kind: ViolationKind,
@@ -428,7 +428,7 @@ pub struct Violation {
 }
 
 /// How far the path stays from its limits.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default, schemars::JsonSchema)]
 pub struct Margins {
     /// The smallest clearance lower bound of the swept checks, metres (negative when
     /// colliding). A lower bound: exact near obstacles, the distance field's bound far away.
@@ -444,7 +444,7 @@ pub struct Margins {
 }
 
 /// Counters of the work done.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default, schemars::JsonSchema)]
 pub struct CheckStats {
     /// Motions reconstructed.
     pub motions: usize,
@@ -455,7 +455,7 @@ pub struct CheckStats {
 }
 
 /// The verdict on a path or trajectory.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct FeasibilityReport {
     /// Schema name, [`REPORT_SCHEMA`].
     pub schema: &'static str,
@@ -923,7 +923,7 @@ pub fn check_trajectory(
 
 /// The final check of one of kinoplan's own plans, as the plan record carries it: the report
 /// on the plan's path and, when the profile produced one, the report on its trajectory.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PlanCheck {
     /// True when both reports are feasible.
     pub feasible: bool,

@@ -39,7 +39,7 @@ pub fn angle_diff(to_rad: f64, from_rad: f64) -> f64 {
 ///
 /// The heading is kept as given; [`Pose2::normalized`] maps it to (-pi, pi]. Serialised with
 /// unit-suffixed keys `x_m`, `y_m`, `theta_rad`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 pub struct Pose2 {
     /// x position, metres.
     #[serde(rename = "x_m")]

@@ -29,7 +29,7 @@ use crate::search::{SearchOptions, SearchStatus, astar};
 
 /// Planner settings. Every field has a documented default; a scenario's `[planner]` table
 /// overrides them by name (unknown names are errors).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerConfig {
     /// Cell size of the search lattice, metres; `None` = automatic: for a car
@@ -343,7 +343,7 @@ pub struct Budget {
 }
 
 /// Counters and timings of one query.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, schemars::JsonSchema)]
 pub struct PlanStats {
     /// Lattice states expanded.
     pub expansions: usize,

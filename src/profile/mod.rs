@@ -171,7 +171,7 @@ impl Limit {
 /// in [`crate::path`]). The command fields are the instantaneous commands at `t_s`
 /// (`wheels_of_twist(v, omega)` or `atan(L kappa)`); [`Trajectory::hold_commands`] gives the
 /// zero-order-hold commands that reproduce the path exactly.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct TrajectorySample {
     /// Time from the start, seconds.
     pub t_s: f64,
@@ -203,7 +203,7 @@ pub struct TrajectorySample {
 }
 
 /// What the solver did, summed over the stop-to-stop segments.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct SolverReport {
     /// The solver.
     pub solver: &'static str,
@@ -225,7 +225,7 @@ pub struct SolverReport {
 }
 
 /// A time-parameterised path with its platform commands.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Trajectory {
     /// The robot model: `"diff-drive"` or `"car"`.
     pub model: &'static str,

@@ -8,7 +8,7 @@ use super::RobotError;
 ///
 /// Polygons are stored counter-clockwise. The reference point (origin of the base frame) need
 /// not lie inside the footprint.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Footprint {
     /// A simple polygon, counter-clockwise vertices `[x_m, y_m]`.
