@@ -69,7 +69,12 @@ pub fn evidence_schema() -> Value {
         json!({ "const": REPORT_SCHEMA }),
     );
     for def in ["FeasibilityReport", "Trajectory"] {
-        pin(&mut schema, Some(def), "model", json!({ "enum": MODEL_NAMES }));
+        pin(
+            &mut schema,
+            Some(def),
+            "model",
+            json!({ "enum": MODEL_NAMES }),
+        );
     }
     schema
 }

@@ -150,6 +150,20 @@ fn every_record_the_cli_writes_validates() {
             "3,10,1.5",
         ],
     ));
+    // A polygon-only world (no grid: the map's cell fields are null, obstacles_m is not empty).
+    let polygon_world = dir.path().join("polygon-world.toml");
+    let robot = root().join("maps/robots/small-ackermann.toml");
+    std::fs::write(
+        &polygon_world,
+        format!(
+            "robot = {robot:?}\nbounds_m = [0, 0, 12, 8]\nstart = [2, 2, 0]\n\
+             goal = [10, 6, 0]\n[[obstacles]]\npolygon_m = [[5, 0], [7, 0], [7, 4], [5, 4]]\n",
+            robot = robot.display().to_string()
+        ),
+    )
+    .expect("the scenario is written");
+    problems.push((polygon_world.display().to_string(), vec![]));
+    let mut grid_free = false;
     for (i, (scenario, flags)) in problems.iter().enumerate() {
         let mut args: Vec<&str> = Vec::new();
         if !scenario.is_empty() {
@@ -174,13 +188,26 @@ fn every_record_the_cli_writes_validates() {
         );
         if let Some(label) = record["failure"]["label"].as_str() {
             labels.insert(label.to_string());
-            kinds.insert(record["failure"]["kind"].as_str().expect("a kind").to_string());
+            kinds.insert(
+                record["failure"]["kind"]
+                    .as_str()
+                    .expect("a kind")
+                    .to_string(),
+            );
         }
         if let Some(m) = record["trajectory"]["model"].as_str() {
             models.insert(m.to_string());
         }
+        if record["inputs"]["map"]["width_cells"].is_null() {
+            assert!(
+                !record["inputs"]["map"]["obstacles_m"][0].is_null(),
+                "{args:?}"
+            );
+            grid_free = true;
+        }
         statuses.insert(status);
     }
+    assert!(grid_free, "no polygon-only record was validated");
     // The records covered both outcomes, both platforms, and the failures the task names.
     assert!(statuses.contains("planned"), "{statuses:?}");
     assert!(statuses.contains("no_path"), "{statuses:?}");

@@ -301,7 +301,9 @@ impl Label {
 
 /// What breaks (DESIGN §7 kinds, plus `wheel_accel_exceeded`, `yaw_rate_exceeded` and
 /// `command_mismatch`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, schemars::JsonSchema)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum ViolationKind {
     /// The first pose is not the requested start.
