@@ -329,3 +329,106 @@ fn records_are_byte_identical_across_runs_apart_from_ms_fields() {
         assert!(ma == mb, "{scenario}: the masked records differ");
     }
 }
+
+/// Records of the outcomes no scenario produces through the CLI, built with the library: an
+/// `evaluation_error` (a tampered plan, so the check carries violations with poses), a
+/// `control_error` (no trajectory) and an `invalid_input`.
+#[test]
+fn library_records_of_every_outcome_validate() {
+    use kinoplan::check::{CheckOptions, PathRequest, check_plan};
+    use kinoplan::evidence::{PlanStatus, Sources, record_failure, record_plan};
+    use kinoplan::planner::{Budget, PlanError, Planner, PlannerConfig};
+    use kinoplan::profile::{ProfileError, ProfileOptions, profile_path};
+    use kinoplan::scenario::Scenario;
+
+    let v = validator();
+    let s = Scenario::load(&root().join("maps/scenarios/parking-lot-perpendicular.toml"))
+        .expect("the scenario loads");
+    let planner = Planner::new(s.robot.clone(), s.world.clone(), PlannerConfig::default())
+        .expect("a planner");
+    let mut plan = planner
+        .plan(s.start, s.goal, s.goal_tolerance, &Budget::default())
+        .expect("a plan");
+    let request = PathRequest {
+        start: plan.start,
+        goal: plan.goal,
+        tolerance: s.goal_tolerance,
+    };
+    // The plan as found, but no velocity profile: a control_error without a trajectory.
+    let no_profile = record_plan(
+        &planner,
+        &Sources::default(),
+        &plan,
+        s.goal_tolerance,
+        Err(ProfileError::InvalidOption {
+            field: "jerk_weight",
+            value: "-1".to_string(),
+            reason: "must be >= 0",
+        }),
+        check_plan(
+            &s.robot,
+            planner.checker(),
+            &plan.path,
+            None,
+            Some(&request),
+            &CheckOptions::default(),
+        ),
+    );
+    assert!(no_profile.trajectory.is_none() && no_profile.check.is_some());
+    // One sample 5 cm sideways: the independent check must reject the plan.
+    let k = plan.path.samples.len() / 2;
+    let p = &mut plan.path.samples[k].pose;
+    p.x -= 0.05 * p.theta.sin();
+    p.y += 0.05 * p.theta.cos();
+    let trajectory = profile_path(&s.robot, &plan.path, &ProfileOptions::default());
+    let tampered = record_plan(
+        &planner,
+        &Sources::default(),
+        &plan,
+        s.goal_tolerance,
+        trajectory.clone(),
+        check_plan(
+            &s.robot,
+            planner.checker(),
+            &plan.path,
+            trajectory.as_ref().ok(),
+            Some(&request),
+            &CheckOptions::default(),
+        ),
+    );
+    let violations = tampered
+        .check
+        .as_ref()
+        .map_or(0, |c| c.path.violations.len());
+    assert!(violations > 0, "the tampered plan passes its check");
+    let invalid = record_failure(
+        &planner,
+        &Sources::default(),
+        s.start,
+        s.goal,
+        s.goal_tolerance,
+        &PlanError::InvalidConfig {
+            field: "heading_bins",
+            value: "0".to_string(),
+            reason: "must be at least 4",
+        },
+    );
+    assert_eq!(invalid.status, PlanStatus::InvalidInput);
+    let mut labels = BTreeSet::new();
+    for record in [tampered, no_profile, invalid] {
+        let value = serde_json::to_value(&record).expect("the record serialises");
+        let problems = errors(&v, &value);
+        assert!(
+            problems.is_empty(),
+            "{:?}: the record does not follow the schema:\n{}",
+            record.failure,
+            problems.join("\n")
+        );
+        labels.insert(record.failure.expect("a failure").label);
+    }
+    let expected: BTreeSet<String> = ["control_error", "evaluation_error", "invalid_input"]
+        .map(String::from)
+        .into_iter()
+        .collect();
+    assert_eq!(labels, expected);
+}
