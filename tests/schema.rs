@@ -1,8 +1,10 @@
 //! The JSON Schema of the plan record (`schema/evidence-v1.schema.json`): the committed file is
 //! what the generator writes, it is a valid draft 2020-12 schema, every record the real
-//! `kinoplan plan` writes validates against it (planned and failing scenarios, a problem from
-//! flags alone), it rejects records that break the format, and records are byte-identical
-//! across runs once the wall-clock fields (`*_ms`) are masked.
+//! `kinoplan plan` writes validates against it (every scenario in maps/scenarios, planned and
+//! failing, a problem from flags alone, a polygon-only world), so do library-built records of
+//! the outcomes no scenario reaches (control_error, evaluation_error, invalid_input), it rejects
+//! records that break the format, and records are byte-identical across runs once the
+//! wall-clock fields (`*_ms`) are masked.
 
 mod common;
 
@@ -37,7 +39,20 @@ fn errors(v: &jsonschema::Validator, record: &Value) -> Vec<String> {
 /// Runs `kinoplan plan ARGS --out FILE` in the repository root; returns the exit code, the
 /// record's bytes and stderr.
 fn plan_to_file(args: &[&str], out: &Path) -> (i32, Vec<u8>, String) {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_kinoplan"))
+    plan_to_file_threads(args, out, None)
+}
+
+/// [`plan_to_file`] with `RAYON_NUM_THREADS` set when `threads` is given.
+fn plan_to_file_threads(
+    args: &[&str],
+    out: &Path,
+    threads: Option<&str>,
+) -> (i32, Vec<u8>, String) {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_kinoplan"));
+    if let Some(t) = threads {
+        cmd.env("RAYON_NUM_THREADS", t);
+    }
+    let o = cmd
         .arg("plan")
         .args(args)
         .arg("--out")
@@ -307,7 +322,7 @@ fn masking_touches_only_the_numbers_of_ms_fields() {
 }
 
 #[test]
-fn records_are_byte_identical_across_runs_apart_from_ms_fields() {
+fn records_are_byte_identical_across_runs_and_threads_apart_from_ms_fields() {
     let dir = tempfile::tempdir().expect("a temporary directory");
     for scenario in [
         "maps/scenarios/narrow-street-three-point-turn.toml",
@@ -315,8 +330,9 @@ fn records_are_byte_identical_across_runs_apart_from_ms_fields() {
         "maps/scenarios/parking-lot-goal-in-car.toml",
     ] {
         let (a_out, b_out) = (dir.path().join("a.json"), dir.path().join("b.json"));
-        let (ca, a, _) = plan_to_file(&[scenario], &a_out);
-        let (cb, b, _) = plan_to_file(&[scenario], &b_out);
+        // Two runs, on one and on two worker threads.
+        let (ca, a, _) = plan_to_file_threads(&[scenario], &a_out, Some("1"));
+        let (cb, b, _) = plan_to_file_threads(&[scenario], &b_out, Some("2"));
         assert_eq!(ca, cb, "{scenario}");
         let (a, b) = (
             String::from_utf8(a).expect("UTF-8"),
