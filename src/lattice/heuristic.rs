@@ -258,13 +258,9 @@ mod tests {
 
     #[test]
     fn detours_around_a_wall_and_stays_below_the_true_length() {
-        let h = ObstacleHeuristic::build(
-            [0.0, 0.0, 10.0, 10.0],
-            0.25,
-            [8.0, 1.0],
-            0.3,
-            |p| (wall_clearance(p), wall_clearance(p)),
-        );
+        let h = ObstacleHeuristic::build([0.0, 0.0, 10.0, 10.0], 0.25, [8.0, 1.0], 0.3, |p| {
+            (wall_clearance(p), wall_clearance(p))
+        });
         let from = [2.0, 1.0];
         let lb = h.lower_bound_m(from);
         // True shortest path for a point with clearance 0.3: over the wall end at (5, 8.4).
