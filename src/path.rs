@@ -487,13 +487,21 @@ pub fn parse_path_csv(text: &str) -> Result<Vec<TimedPose>, PathError> {
 /// Reads a path file, choosing the format by extension (`.json` or `.csv`). Errors name the
 /// file.
 pub fn load_path(file: &std::path::Path) -> Result<Vec<TimedPose>, PathError> {
+    load_path_with(file, parse_path_json)
+}
+
+/// [`load_path`] with another parser for `.json` files (the checker adds nav_msgs/Path).
+pub(crate) fn load_path_with(
+    file: &std::path::Path,
+    parse_json: fn(&str) -> Result<Vec<TimedPose>, PathError>,
+) -> Result<Vec<TimedPose>, PathError> {
     let name = file.display().to_string();
     let ext = file
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     let parse: fn(&str) -> Result<Vec<TimedPose>, PathError> = match ext.as_deref() {
-        Some("json") => parse_path_json,
+        Some("json") => parse_json,
         Some("csv") => parse_path_csv,
         _ => return Err(PathError::UnknownFormat { file: name }),
     };

@@ -191,7 +191,7 @@ impl Scenario {
         let file = source.display().to_string();
         let raw: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Parse {
             file: file.clone(),
-            message: e.to_string().trim().replace('\n', " "),
+            message: crate::robot::toml_error_sentence(text, &e),
         })?;
         let start = pose(&file, "start", raw.start)?;
         let goal = pose(&file, "goal", raw.goal)?;

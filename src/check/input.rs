@@ -20,7 +20,7 @@
 use serde_json::Value;
 
 use crate::geom::Pose2;
-use crate::path::{PathError, TimedPose, parse_path_csv, parse_path_json};
+use crate::path::{PathError, TimedPose, parse_path_json};
 
 fn number(v: Option<&Value>, what: &str) -> Result<f64, PathError> {
     match v {
@@ -125,24 +125,7 @@ pub fn parse_path_any_json(text: &str) -> Result<Vec<TimedPose>, PathError> {
 /// Reads a path file by extension (`.json`: any JSON form above; `.csv`). Errors name the
 /// file.
 pub fn load_path_any(file: &std::path::Path) -> Result<Vec<TimedPose>, PathError> {
-    let name = file.display().to_string();
-    let ext = file
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let parse: fn(&str) -> Result<Vec<TimedPose>, PathError> = match ext.as_deref() {
-        Some("json") => parse_path_any_json,
-        Some("csv") => parse_path_csv,
-        _ => return Err(PathError::UnknownFormat { file: name }),
-    };
-    let text = std::fs::read_to_string(file).map_err(|e| PathError::Io {
-        file: name.clone(),
-        message: e.to_string(),
-    })?;
-    parse(&text).map_err(|e| PathError::InFile {
-        file: name,
-        message: e.to_string(),
-    })
+    crate::path::load_path_with(file, parse_path_any_json)
 }
 
 #[cfg(test)]

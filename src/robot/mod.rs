@@ -16,6 +16,7 @@ use std::f64::consts::FRAC_PI_2;
 use serde::Serialize;
 
 pub use file::load_robot;
+pub(crate) use file::toml_error_sentence;
 pub use footprint::Footprint;
 
 /// An error in a robot description: a bad value, a missing or unknown key, or an unreadable

@@ -98,18 +98,29 @@ fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
         };
         return Ok((s, sources));
     }
-    let (mut table, source, base) = match &args.scenario {
+    let (mut table, source, base, original) = match &args.scenario {
         Some(path) => {
             let text = read_text(path, "scenario file")?;
-            let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-                cli_err!("{}: {}", path.display(), e.message().trim())
-            })?;
             let base = path
                 .parent()
                 .filter(|p| !p.as_os_str().is_empty())
                 .unwrap_or(Path::new("."))
                 .to_path_buf();
-            (table, path.clone(), base)
+            // Parsed as a table only to apply flag overrides; without any, the scenario's own
+            // text is read so that error messages point at its lines.
+            let table: toml::Table = match text.parse() {
+                Ok(t) => t,
+                // Not TOML: the scenario loader's own error names the line.
+                Err(_) => {
+                    return Err(Scenario::from_toml_str(&text, path, &base)
+                        .err()
+                        .map_or_else(
+                            || cli_err!("{}: not a valid TOML table", path.display()),
+                            CliError::from,
+                        ));
+                }
+            };
+            (table, path.clone(), base, Some(text))
         }
         None => {
             for (flag, given) in [
@@ -128,6 +139,7 @@ fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
                 toml::Table::new(),
                 PathBuf::from("<command line>"),
                 PathBuf::from("."),
+                None,
             )
         }
     };
@@ -148,7 +160,15 @@ fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
     if let Some(t) = &args.goal {
         table.insert("goal".into(), pose_value("--goal", t)?);
     }
-    let text = toml::to_string(&table).map_err(|e| cli_err!("internal: {e}"))?;
+    let overridden = args.map.is_some()
+        || args.map_resolution_m.is_some()
+        || args.robot.is_some()
+        || args.start.is_some()
+        || args.goal.is_some();
+    let text = match original {
+        Some(text) if !overridden => text,
+        _ => toml::to_string(&table).map_err(|e| cli_err!("internal: {e}"))?,
+    };
     let scenario = Scenario::from_toml_str(&text, &source, &base)?;
     let sources = Sources {
         scenario: args.scenario.as_ref().map(|p| p.display().to_string()),
