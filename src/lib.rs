@@ -21,6 +21,75 @@
 //! - [`ros`]: ROS conventions without ROS: Nav2 footprint strings, quaternions, nav_msgs/Path JSON.
 //! - `capi` (feature `capi`): the C ABI, header `include/kinoplan.h`.
 //!
+//! # Quick start
+//!
+//! Plan for a car with reverse in a polygon world, smooth the velocity profile and re-check the
+//! result with the independent feasibility checker (no files needed; loaders such as
+//! [`robot::load_robot`], [`map::load_ros_map`] and [`scenario::Scenario::load`] read the same
+//! things from disk):
+//!
+//! ```
+//! use kinoplan::check::{CheckOptions, check_plan};
+//! use kinoplan::map::{PolygonObstacle, World};
+//! use kinoplan::planner::{Budget, PlanError, Planner, PlannerConfig};
+//! use kinoplan::profile::{ProfileOptions, profile_path};
+//! use kinoplan::scenario::GoalTolerance;
+//! use kinoplan::{Pose2, Robot};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let robot = Robot::from_toml_str(
+//!     r#"
+//! name = "compact-car"
+//! model = "car"
+//! footprint_m = [[-0.9, -0.85], [3.6, -0.85], [3.6, 0.85], [-0.9, 0.85]]
+//! [car]
+//! wheelbase_m = 2.6
+//! max_steer_rad = 0.55
+//! reverse = true
+//! max_speed_mps = 3.0
+//! max_reverse_speed_mps = 1.5
+//! max_accel_mps2 = 1.0
+//! max_decel_mps2 = 2.0
+//! max_lateral_accel_mps2 = 1.5
+//! "#,
+//!     "compact-car.toml",
+//! )?;
+//! // A 40 m x 30 m lot with one block in the middle.
+//! let block = PolygonObstacle::new(
+//!     vec![[18.0, 10.0], [22.0, 10.0], [22.0, 20.0], [18.0, 20.0]],
+//!     "<doc>",
+//!     "block",
+//! )?;
+//! let world = World::from_polygons([0.0, 0.0, 40.0, 30.0], vec![block])?;
+//! let planner = Planner::new(robot, world, PlannerConfig::default())?;
+//!
+//! let start = Pose2::new(6.0, 15.0, 0.0);
+//! let goal = Pose2::new(34.0, 15.0, std::f64::consts::PI);
+//! let plan = planner.plan(start, goal, GoalTolerance::default(), &Budget::default())?;
+//! assert!(plan.path.length_m() > start.distance_m(&goal));
+//!
+//! // Velocity profile within every actuator limit, then the independent re-check.
+//! let trajectory = profile_path(planner.robot(), &plan.path, &ProfileOptions::default())?;
+//! let check = check_plan(
+//!     planner.robot(),
+//!     planner.checker(),
+//!     &plan.path,
+//!     Some(&trajectory),
+//!     None,
+//!     &CheckOptions::default(),
+//! )?;
+//! assert!(check.feasible);
+//!
+//! // A goal inside the block is rejected with the exact reason and its DESIGN §7 label.
+//! let err = planner
+//!     .plan(start, Pose2::new(20.0, 15.0, 0.0), GoalTolerance::default(), &Budget::default())
+//!     .unwrap_err();
+//! assert!(matches!(err, PlanError::GoalInvalid { .. }));
+//! assert_eq!(err.label(), "state_error");
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! Conventions (DESIGN §3): SI units everywhere (metres, radians, seconds), and every field
 //! with a unit carries it as a suffix (`_m`, `_rad`, `_s`, `_mps`, ...). World frame: x east,
 //! y north, heading counter-clockwise from +x in (-pi, pi]. Robot base frame: x forward,
