@@ -461,3 +461,39 @@ fn planner_settings_errors_name_the_key() {
     let e = PlannerConfig::from_toml_table(&table).unwrap_err();
     assert!(e.contains("reverse_penalty") && e.contains("0.5"), "{e}");
 }
+
+/// The time budget is one deadline for the whole query: a deadline already past stops the
+/// query before it expands anything, and the forward-only robot's reverse probe, left with no
+/// time, answers "unknown" rather than "reverse would not have helped".
+#[test]
+fn a_passed_deadline_stops_before_searching_and_leaves_the_reverse_probe_unknown() {
+    let w = world([0.0, 0.0, 40.0, 30.0], vec![rect(18.0, 0.0, 22.0, 26.0)]);
+    let start = Pose2::new(6.0, 8.0, 0.0);
+    let goal = Pose2::new(34.0, 8.0, PI);
+    let past = Budget {
+        deadline: Some(std::time::Instant::now()),
+        cancel: None,
+    };
+    for name in ["compact-car-forward", "compact-car"] {
+        let planner = Planner::new(robot(name), w.clone(), PlannerConfig::default()).unwrap();
+        let err = planner.plan(start, goal, tol(), &past).unwrap_err();
+        match &err {
+            PlanError::BudgetExhausted {
+                budget,
+                stats,
+                reverse_would_help,
+            } => {
+                assert!(budget.starts_with("time_budget_ms"), "{name}: {budget}");
+                assert_eq!(stats.expansions, 0, "{name}");
+                assert_eq!(*reverse_would_help, None, "{name}");
+            }
+            other => panic!("{name}: expected budget_exhausted, got {other:?}"),
+        }
+        assert_eq!(err.kind(), "budget_exhausted");
+        assert!(!err.to_string().contains("reverse"), "{name}: {err}");
+        // The same query with time to spare succeeds.
+        planner
+            .plan(start, goal, tol(), &Budget::default())
+            .unwrap();
+    }
+}

@@ -57,7 +57,16 @@ pub struct PlannerConfig {
     pub max_gear_changes: Option<u32>,
     /// Expansion budget. Default 200,000.
     pub max_expansions: usize,
-    /// Wall-time budget of the search, milliseconds. Default 10,000.
+    /// Wall-time budget of one [`Planner::plan`] call, milliseconds. Default 10,000.
+    ///
+    /// It counts from the call's entry and covers the heuristic table, the search and, for a
+    /// forward-only robot that found no path, the probe that asks whether reverse would help.
+    /// The search polls the clock every [`POLL_EVERY_EXPANSIONS`] expansions, so it stops
+    /// within one such batch after the deadline (measured: under 1 ms, see README "Limits").
+    /// The heuristic table build is not interruptible (reported as `heuristic_ms`, linear in
+    /// the table's cells); when it alone passes the deadline the query fails with
+    /// `budget_exhausted` before searching. Building the [`Planner`] (the collision checker's
+    /// distance field) and, in the CLI, the profile and re-check afterwards are not counted.
     pub time_budget_ms: f64,
     /// Try analytic expansions (a Dubins / Reeds-Shepp or rotate-straight-rotate shot to the
     /// exact goal). Default true.
@@ -347,6 +356,12 @@ impl PlanError {
     }
 }
 
+/// How often the search looks at the clock and the cancellation flag, in expansions. One
+/// expansion generates and checks a few dozen swept motions and at most one analytic shot
+/// (tens of microseconds on a 2 GHz core), so a time budget is overshot by well under a
+/// millisecond of search; see [`PlannerConfig::time_budget_ms`] for what else counts.
+pub const POLL_EVERY_EXPANSIONS: usize = 16;
+
 /// External limits of one query: a deadline and a cancellation flag, both optional.
 #[derive(Debug, Clone, Default)]
 pub struct Budget {
@@ -588,6 +603,12 @@ impl Planner {
                 reason: "must be a finite number of radians >= 0",
             });
         }
+        // One deadline for the whole query: heuristic table, search and the reverse probe.
+        let own_deadline =
+            Instant::now() + Duration::from_secs_f64(self.config.time_budget_ms / 1e3);
+        let deadline = budget
+            .deadline
+            .map_or(own_deadline, |d| d.min(own_deadline));
         let start = start.normalized();
         let goal = goal.normalized();
         if let Some(problem) = self.pose_problem(&start) {
@@ -603,31 +624,41 @@ impl Planner {
             });
         }
         let reverse = self.robot.platform.allows_reverse();
-        let result = self.search(start, goal, tolerance, budget, reverse);
+        let result = self.search(start, goal, tolerance, budget, deadline, reverse);
         match result {
             Err(PlanError::NoPath { stats, .. }) if !reverse => Err(PlanError::NoPath {
                 stats,
-                reverse_would_help: Some(self.reverse_would_help(start, goal, tolerance, budget)),
+                reverse_would_help: self
+                    .reverse_would_help(start, goal, tolerance, budget, deadline),
             }),
             Err(PlanError::BudgetExhausted {
                 budget: b, stats, ..
             }) if !reverse => Err(PlanError::BudgetExhausted {
                 budget: b,
                 stats,
-                reverse_would_help: Some(self.reverse_would_help(start, goal, tolerance, budget)),
+                reverse_would_help: self
+                    .reverse_would_help(start, goal, tolerance, budget, deadline),
             }),
             other => other,
         }
     }
 
+    /// For a forward-only robot that found no path: whether a search that may reverse finds
+    /// one within what is left of the same budget. `None` when that search ran out of budget
+    /// (or was cancelled) too: unknown.
     fn reverse_would_help(
         &self,
         start: Pose2,
         goal: Pose2,
         tol: GoalTolerance,
         budget: &Budget,
-    ) -> bool {
-        self.search(start, goal, tol, budget, true).is_ok()
+        deadline: Instant,
+    ) -> Option<bool> {
+        match self.search(start, goal, tol, budget, deadline, true) {
+            Ok(_) => Some(true),
+            Err(PlanError::NoPath { .. } | PlanError::GoalUnreachable) => Some(false),
+            Err(_) => None,
+        }
     }
 
     fn search(
@@ -636,6 +667,7 @@ impl Planner {
         goal: Pose2,
         tolerance: GoalTolerance,
         budget: &Budget,
+        deadline: Instant,
         reverse: bool,
     ) -> Result<Plan, PlanError> {
         let cell_m = self.lattice_cell_m();
@@ -644,6 +676,18 @@ impl Planner {
         let heuristic_ms = t0.elapsed().as_secs_f64() * 1e3;
         if !h2d.is_reachable([start.x, start.y]) {
             return Err(PlanError::GoalUnreachable);
+        }
+        if Instant::now() >= deadline {
+            return Err(PlanError::BudgetExhausted {
+                budget: format!("time_budget_ms = {}", self.config.time_budget_ms),
+                stats: PlanStats {
+                    heuristic_cells: h2d.cell_count(),
+                    heuristic_cached: cached,
+                    heuristic_ms,
+                    ..PlanStats::default()
+                },
+                reverse_would_help: None,
+            });
         }
         let spec = match &self.robot.platform {
             Platform::Car(c) => LatticeSpec::car(
@@ -661,10 +705,6 @@ impl Planner {
             extra: self.validator.as_deref(),
         };
         let t1 = Instant::now();
-        let own_deadline = t1 + Duration::from_secs_f64(self.config.time_budget_ms / 1e3);
-        let deadline = budget
-            .deadline
-            .map_or(own_deadline, |d| d.min(own_deadline));
         let cancelled = AtomicBool::new(false);
         let stop = || {
             if budget
@@ -694,7 +734,7 @@ impl Planner {
         let options = SearchOptions {
             max_expansions: self.config.max_expansions,
             accept_first_finish: self.config.accept_first_solution,
-            poll_every: 64,
+            poll_every: POLL_EVERY_EXPANSIONS,
         };
         let outcome = astar(&mut problem, start_state, &options);
         let search_ms = t1.elapsed().as_secs_f64() * 1e3;
