@@ -5,14 +5,12 @@ use kinoplan::Pose2;
 use kinoplan::collision::{CollisionChecker, CollisionOptions};
 use kinoplan::map::{Cell, OccupancyGrid, PolygonObstacle, World};
 use kinoplan::path::TimedPose;
-use kinoplan::robot::kinematics::integrate_exact;
-use kinoplan::robot::{Robot, load_robot};
+use kinoplan::robot::Robot;
 
-/// A robot from maps/robots.
-pub fn robot(name: &str) -> Robot {
-    let file = format!("{}/maps/robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    load_robot(std::path::Path::new(&file)).expect("robot file loads")
-}
+#[path = "../path_pieces/mod.rs"]
+mod path_pieces;
+#[allow(unused_imports)]
+pub use path_pieces::{Piece, poses, robot};
 
 /// An empty polygon-only world inside `bounds`.
 pub fn open_world(bounds: [f64; 4]) -> World {
@@ -47,44 +45,6 @@ pub fn grid_world(w: usize, h: usize, res: f64, occupied: &[(usize, usize)]) -> 
 /// The collision checker of `robot` in `world`.
 pub fn checker(robot: &Robot, world: &World) -> CollisionChecker {
     CollisionChecker::new(world, &robot.footprint, CollisionOptions::default()).expect("checker")
-}
-
-/// A piece of a test path.
-#[derive(Clone, Copy, Debug)]
-pub enum Piece {
-    /// Signed length (negative = reverse) and curvature.
-    Arc(f64, f64),
-    /// In-place rotation by an angle.
-    Turn(f64),
-}
-
-/// Poses along `pieces` from `start`, about `step_m` apart (rotations every 0.1 rad).
-pub fn poses(start: Pose2, pieces: &[Piece], step_m: f64) -> Vec<Pose2> {
-    let mut out = vec![start];
-    let mut p = start;
-    for piece in pieces {
-        match *piece {
-            Piece::Arc(len, kappa) => {
-                let n = ((len.abs() / step_m).ceil() as usize).max(1);
-                let sigma = len.signum();
-                let q0 = p;
-                for k in 1..=n {
-                    let u = len.abs() * k as f64 / n as f64;
-                    p = integrate_exact(q0, sigma, sigma * kappa, u);
-                    out.push(p);
-                }
-            }
-            Piece::Turn(angle) => {
-                let n = ((angle.abs() / 0.1).ceil() as usize).max(1);
-                let q0 = p;
-                for k in 1..=n {
-                    p = Pose2::new(q0.x, q0.y, q0.theta + angle * k as f64 / n as f64).normalized();
-                    out.push(p);
-                }
-            }
-        }
-    }
-    out
 }
 
 /// Untimed poses.
