@@ -11,8 +11,11 @@
 use std::path::Path;
 use std::time::Instant;
 
+use kinoplan::Pose2;
+use kinoplan::map::World;
 use kinoplan::planner::{Budget, PlanError, Planner, PlannerConfig};
-use kinoplan::scenario::Scenario;
+use kinoplan::robot::load_robot;
+use kinoplan::scenario::{GoalTolerance, Scenario};
 
 const SCENARIOS: [&str; 3] = [
     "parking-lot-gap-too-short",
@@ -88,4 +91,34 @@ fn main() {
         }
     }
     println!("worst overshoot past the budget: {worst:.3} ms");
+
+    // The part that is not interruptible: the heuristic table. A 200 m x 200 m open world with
+    // a 0.1 m table (4 million cells) and a 1 ms budget: the query fails before searching, late
+    // by about the table build.
+    let robot = load_robot(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/turtlebot3-burger.toml"),
+    )
+    .expect("shipped");
+    let world = World::from_polygons([0.0, 0.0, 200.0, 200.0], vec![]).expect("bounds");
+    let config = PlannerConfig {
+        time_budget_ms: 1.0,
+        lattice_cell_m: Some(0.1),
+        ..PlannerConfig::default()
+    };
+    let planner = Planner::new(robot, world, config).expect("planner");
+    let t = Instant::now();
+    let r = planner.plan(
+        Pose2::new(5.0, 5.0, 0.0),
+        Pose2::new(195.0, 195.0, 0.0),
+        GoalTolerance::default(),
+        &Budget::default(),
+    );
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    match r {
+        Err(PlanError::BudgetExhausted { stats, .. }) => println!(
+            "heuristic table of {} cells: built in {:.1} ms; the 1 ms query returned after {ms:.1} ms ({} expansions)",
+            stats.heuristic_cells, stats.heuristic_ms, stats.expansions
+        ),
+        other => panic!("a 1 ms budget over a 4 million cell table must run out: {other:?}"),
+    }
 }

@@ -497,3 +497,52 @@ fn a_passed_deadline_stops_before_searching_and_leaves_the_reverse_probe_unknown
             .unwrap();
     }
 }
+
+/// The heuristic table build polls the budget too: a cancelled query or a budget far shorter
+/// than building a large table stops before searching, and a table cut short is not cached.
+#[test]
+fn the_heuristic_table_build_honours_cancellation_and_the_time_budget() {
+    let w = world([0.0, 0.0, 30.0, 30.0], vec![rect(14.0, 0.0, 16.0, 24.0)]);
+    let config = PlannerConfig::default();
+    let planner = Planner::new(robot("turtlebot3-burger"), w.clone(), config).unwrap();
+    let (start, goal) = (Pose2::new(3.0, 3.0, 0.0), Pose2::new(27.0, 3.0, 0.0));
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+    let cancelled = Budget {
+        deadline: None,
+        cancel: Some(cancel),
+    };
+    match planner.plan(start, goal, tol(), &cancelled) {
+        Err(PlanError::Cancelled { stats }) => {
+            assert_eq!(stats.expansions, 0);
+            assert_eq!(stats.heuristic_cells, 0, "no table was finished");
+        }
+        other => panic!("expected cancelled, got {other:?}"),
+    }
+    // A microsecond is far less than the table's 80,000 cells take.
+    let hurried = Planner::new(
+        robot("turtlebot3-burger"),
+        w,
+        PlannerConfig {
+            time_budget_ms: 1e-3,
+            ..config
+        },
+    )
+    .unwrap();
+    match hurried.plan(start, goal, tol(), &Budget::default()) {
+        Err(PlanError::BudgetExhausted { stats, .. }) => assert_eq!(stats.expansions, 0),
+        other => panic!("expected budget_exhausted, got {other:?}"),
+    }
+    // With time to spare the same planner builds the table afresh (nothing half-built was
+    // cached) and finds the way around the wall.
+    let plan = planner
+        .plan(start, goal, tol(), &Budget::default())
+        .unwrap();
+    assert!(!plan.stats.heuristic_cached);
+    assert!(
+        plan.stats.heuristic_cells > 80_000,
+        "{}",
+        plan.stats.heuristic_cells
+    );
+    // Around the wall's end at y = 24: at least 2 x hypot(11, 21) + 2 m.
+    assert!(plan.path.length_m() > 2.0 * 11.0f64.hypot(21.0) + 2.0);
+}

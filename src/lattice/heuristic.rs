@@ -22,6 +22,10 @@ use rayon::prelude::*;
 /// `1 / cos(atan(1/2) / 2)`.
 const GRID_RATIO: f64 = 1.027_676_857_684_744;
 
+/// How many cells of work [`ObstacleHeuristic::build_until`] does between polls of its stop
+/// condition.
+pub const STOP_POLL_CELLS: usize = 4096;
+
 /// A distance-to-goal table over a coarse grid.
 #[derive(Debug, Clone)]
 pub struct ObstacleHeuristic {
@@ -63,19 +67,41 @@ impl ObstacleHeuristic {
         inscribed_m: f64,
         clearance_m: impl Fn([f64; 2]) -> (f64, f64) + Sync,
     ) -> Self {
+        Self::build_until(bounds_m, cell_m, goal_m, inscribed_m, clearance_m, &|| {
+            false
+        })
+        .unwrap_or_else(|| unreachable!("a build that never stops completes"))
+    }
+
+    /// [`ObstacleHeuristic::build`] that gives up, returning `None`, once `stop()` returns
+    /// true; `stop` is polled every [`STOP_POLL_CELLS`] cells of work (a time budget's
+    /// deadline or a cancellation flag).
+    pub fn build_until(
+        bounds_m: [f64; 4],
+        cell_m: f64,
+        goal_m: [f64; 2],
+        inscribed_m: f64,
+        clearance_m: impl Fn([f64; 2]) -> (f64, f64) + Sync,
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Option<Self> {
         let width = (((bounds_m[2] - bounds_m[0]) / cell_m).ceil() as usize).max(1);
         let height = (((bounds_m[3] - bounds_m[1]) / cell_m).ceil() as usize).max(1);
         let origin_m = [bounds_m[0], bounds_m[1]];
         let half_diag = 0.5 * cell_m * std::f64::consts::SQRT_2;
-        let bounds: Vec<(f64, f64)> = (0..width * height)
-            .into_par_iter()
-            .map(|k| {
+        let cells = width * height;
+        let mut bounds: Vec<(f64, f64)> = Vec::with_capacity(cells);
+        for chunk0 in (0..cells).step_by(STOP_POLL_CELLS * 16) {
+            if stop() {
+                return None;
+            }
+            let chunk1 = (chunk0 + STOP_POLL_CELLS * 16).min(cells);
+            bounds.par_extend((chunk0..chunk1).into_par_iter().map(|k| {
                 clearance_m([
                     origin_m[0] + ((k % width) as f64 + 0.5) * cell_m,
                     origin_m[1] + ((k / width) as f64 + 0.5) * cell_m,
                 ])
-            })
-            .collect();
+            }));
+        }
         // Sound: open unless no point of the cell can hold the inscribed disk.
         let sound: Vec<bool> = bounds
             .iter()
@@ -97,12 +123,12 @@ impl ObstacleHeuristic {
         };
         let goal = table.index_of(goal_m);
         let (a, b) = rayon::join(
-            || dijkstra(width, height, cell_m, &sound, goal),
-            || dijkstra(width, height, cell_m, &centre, goal),
+            || dijkstra(width, height, cell_m, &sound, goal, stop),
+            || dijkstra(width, height, cell_m, &centre, goal, stop),
         );
-        table.dist_m = a;
-        table.centre_dist_m = b;
-        table
+        table.dist_m = a?;
+        table.centre_dist_m = b?;
+        Some(table)
     }
 
     fn index_of(&self, p: [f64; 2]) -> Option<usize> {
@@ -163,18 +189,20 @@ impl ObstacleHeuristic {
 }
 
 /// 16-connected Dijkstra from `goal` over the `open` cells (a knight move needs its two
-/// crossed cells open too).
+/// crossed cells open too); `None` when `stop()` said so.
 fn dijkstra(
     width: usize,
     height: usize,
     cell_m: f64,
     open: &[bool],
     goal: Option<usize>,
-) -> Vec<f32> {
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<Vec<f32>> {
     let mut dist_m = vec![f32::INFINITY; width * height];
     let Some(g) = goal else {
-        return dist_m;
+        return Some(dist_m);
     };
+    let mut pops = 0usize;
     let mut heap = BinaryHeap::new();
     dist_m[g] = 0.0;
     heap.push(Entry(0.0, g as u32));
@@ -213,6 +241,10 @@ fn dijkstra(
             && open[y as usize * width + x as usize]
     };
     while let Some(Entry(d, k)) = heap.pop() {
+        pops += 1;
+        if pops % STOP_POLL_CELLS == 0 && stop() {
+            return None;
+        }
         let k = k as usize;
         if d > dist_m[k] {
             continue;
@@ -237,7 +269,7 @@ fn dijkstra(
             }
         }
     }
-    dist_m
+    Some(dist_m)
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@
 
 mod heuristic;
 
-pub use heuristic::ObstacleHeuristic;
+pub use heuristic::{ObstacleHeuristic, STOP_POLL_CELLS};
 
 use std::f64::consts::TAU;
 use std::hash::{Hash, Hasher};

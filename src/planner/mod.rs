@@ -63,9 +63,9 @@ pub struct PlannerConfig {
     /// forward-only robot that found no path, the probe that asks whether reverse would help.
     /// The search polls the clock every [`POLL_EVERY_EXPANSIONS`] expansions, so it stops
     /// within one such batch after the deadline (measured: under 1 ms, see README "Limits").
-    /// The heuristic table build is not interruptible (reported as `heuristic_ms`, linear in
-    /// the table's cells); when it alone passes the deadline the query fails with
-    /// `budget_exhausted` before searching. Building the [`Planner`] (the collision checker's
+    /// The heuristic table build polls the same deadline every
+    /// [`crate::lattice::STOP_POLL_CELLS`] cells; a build cut short is not cached.
+    /// Building the [`Planner`] (the collision checker's
     /// distance field) and, in the CLI, the profile and re-check afterwards are not counted.
     pub time_budget_ms: f64,
     /// Try analytic expansions (a Dubins / Reeds-Shepp or rotate-straight-rotate shot to the
@@ -546,7 +546,14 @@ impl Planner {
         }
     }
 
-    fn heuristic_for(&self, goal: &Pose2, cell_m: f64) -> (Arc<ObstacleHeuristic>, bool) {
+    /// The heuristic table for `goal`, from the cache or built (`None` when `stop` ended the
+    /// build), and whether it came from the cache.
+    fn heuristic_for(
+        &self,
+        goal: &Pose2,
+        cell_m: f64,
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Option<(Arc<ObstacleHeuristic>, bool)> {
         let key = (
             (goal.x / cell_m).floor() as i64,
             (goal.y / cell_m).floor() as i64,
@@ -558,12 +565,12 @@ impl Planner {
             .ok()
             .and_then(|m| m.get(&key).cloned())
         {
-            return (h, true);
+            return Some((h, true));
         }
         let bounds = self.world.bounds_m();
         let inscribed = self.robot.footprint.inscribed_radius_m();
         let checker = &self.checker;
-        let table = Arc::new(ObstacleHeuristic::build(
+        let table = Arc::new(ObstacleHeuristic::build_until(
             bounds,
             cell_m,
             [goal.x, goal.y],
@@ -574,11 +581,12 @@ impl Planner {
                     checker.obstacle_distance_upper_bound_m(p),
                 )
             },
-        ));
+            stop,
+        )?);
         if let Ok(mut m) = self.heuristics.lock() {
             m.insert(key, table.clone());
         }
-        (table, false)
+        Some((table, false))
     }
 
     /// Plans from `start` to `goal` within `tolerance` and `budget`.
@@ -671,23 +679,37 @@ impl Planner {
         reverse: bool,
     ) -> Result<Plan, PlanError> {
         let cell_m = self.lattice_cell_m();
+        let cancelled = AtomicBool::new(false);
+        let stop = || {
+            if budget
+                .cancel
+                .as_ref()
+                .is_some_and(|c| c.load(Ordering::Relaxed))
+            {
+                cancelled.store(true, Ordering::Relaxed);
+                return true;
+            }
+            Instant::now() >= deadline
+        };
         let t0 = Instant::now();
-        let (h2d, cached) = self.heuristic_for(&goal, cell_m.clamp(0.1, 0.5));
+        let heuristic = self.heuristic_for(&goal, cell_m.clamp(0.1, 0.5), &stop);
         let heuristic_ms = t0.elapsed().as_secs_f64() * 1e3;
-        if !h2d.is_reachable([start.x, start.y]) {
-            return Err(PlanError::GoalUnreachable);
-        }
-        if Instant::now() >= deadline {
+        let Some((h2d, cached)) = heuristic else {
+            let stats = PlanStats {
+                heuristic_ms,
+                ..PlanStats::default()
+            };
+            if cancelled.load(Ordering::Relaxed) {
+                return Err(PlanError::Cancelled { stats });
+            }
             return Err(PlanError::BudgetExhausted {
                 budget: format!("time_budget_ms = {}", self.config.time_budget_ms),
-                stats: PlanStats {
-                    heuristic_cells: h2d.cell_count(),
-                    heuristic_cached: cached,
-                    heuristic_ms,
-                    ..PlanStats::default()
-                },
+                stats,
                 reverse_would_help: None,
             });
+        };
+        if !h2d.is_reachable([start.x, start.y]) {
+            return Err(PlanError::GoalUnreachable);
         }
         let spec = match &self.robot.platform {
             Platform::Car(c) => LatticeSpec::car(
@@ -705,18 +727,6 @@ impl Planner {
             extra: self.validator.as_deref(),
         };
         let t1 = Instant::now();
-        let cancelled = AtomicBool::new(false);
-        let stop = || {
-            if budget
-                .cancel
-                .as_ref()
-                .is_some_and(|c| c.load(Ordering::Relaxed))
-            {
-                cancelled.store(true, Ordering::Relaxed);
-                return true;
-            }
-            Instant::now() >= deadline
-        };
         let max_gear_changes = self.config.max_gear_changes;
         let mut problem = LatticeProblem::new(
             &spec,
