@@ -242,7 +242,7 @@ fn dijkstra(
     };
     while let Some(Entry(d, k)) = heap.pop() {
         pops += 1;
-        if pops % STOP_POLL_CELLS == 0 && stop() {
+        if pops.is_multiple_of(STOP_POLL_CELLS) && stop() {
             return None;
         }
         let k = k as usize;
