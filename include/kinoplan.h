@@ -8,6 +8,7 @@
 #ifndef KINOPLAN_H
 #define KINOPLAN_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -50,16 +51,6 @@ typedef enum KpStatus {
   KP_ERR_PANIC = 16,
 } KpStatus;
 
-// How the robot moves from one path sample to the next.
-typedef enum KpMotionKind {
-  // Driving forward.
-  KP_MOTION_FORWARD = 0,
-  // Driving in reverse.
-  KP_MOTION_REVERSE = 1,
-  // Rotating in place (differential drive only).
-  KP_MOTION_ROTATE = 2,
-} KpMotionKind;
-
 // The shape of one planned motion.
 typedef enum KpPrimitiveKind {
   // A straight segment (`length_m` signed, negative = reverse).
@@ -69,6 +60,16 @@ typedef enum KpPrimitiveKind {
   // An in-place rotation by `angle_rad` (signed, counter-clockwise positive).
   KP_PRIMITIVE_ROTATE = 2,
 } KpPrimitiveKind;
+
+// How the robot moves from one path sample to the next.
+typedef enum KpMotionKind {
+  // Driving forward.
+  KP_MOTION_FORWARD = 0,
+  // Driving in reverse.
+  KP_MOTION_REVERSE = 1,
+  // Rotating in place (differential drive only).
+  KP_MOTION_ROTATE = 2,
+} KpMotionKind;
 
 // What breaks in a checked path (DESIGN §7; the names of [`crate::check::ViolationKind`]).
 typedef enum KpViolationKind {
@@ -198,6 +199,73 @@ typedef struct KpPose {
   double theta_rad;
 } KpPose;
 
+// One planned motion (a lattice primitive or a piece of an analytic curve) from its start pose.
+typedef struct KpMotion {
+  // Where the motion starts.
+  struct KpPose start;
+  // Its shape.
+  enum KpPrimitiveKind kind;
+  // Signed length of the reference point's travel, metres (0 for rotations).
+  double length_m;
+  // Curvature, 1/m (0 for straights and rotations).
+  double curvature_per_m;
+  // Signed rotation angle, radians (0 unless a rotation).
+  double angle_rad;
+} KpMotion;
+
+// The caller's motion check: true when the whole continuous motion `*motion` (which starts at
+// `*start`, equal to `motion->start`) is free in the caller's own world model (a costmap, a
+// keep-out zone, ...). Both pointers are valid only during the call. Must not unwind (no C++
+// exception, no `longjmp` out of it): catch everything and return false.
+typedef bool (*kp_motion_valid_fn)(void *user_data,
+                                   const struct KpPose *start,
+                                   const struct KpMotion *motion);
+
+// The caller's pose check: true when the robot at `*pose` (heading normalised to (-pi, pi]) is
+// free in the caller's own world model. The pointer is valid only during the call. Must not
+// unwind (as [`kp_motion_valid_fn`]).
+typedef bool (*kp_pose_valid_fn)(void *user_data, const struct KpPose *pose);
+
+// The caller's validity check for [`kp_planner_with_validator`], as a navigation stack's
+// planner plugin checks motions against its own costmap: the OMPL motion-validator role. A
+// motion is taken only when the planner's world calls it free (the exact swept footprint check)
+// and every callback set here does too. At least one callback is set; start from
+// [`kp_validator_default`].
+//
+// - `motion_valid` gets each candidate motion whole (a lattice primitive or a piece of an
+//   analytic curve): exact if the callback checks the continuous sweep.
+// - `pose_valid` gets poses the library samples along each motion: both ends and poses in
+//   between, consecutive ones at most `pose_step_m` of reference-point travel and
+//   `pose_step_rad` of heading apart. It is only as sound as that sampling: between two samples
+//   a footprint point at distance `r` from the reference point moves up to
+//   `pose_step_m + r * pose_step_rad`, so an obstacle thinner than that can be jumped over.
+//   Choose steps below the costmap resolution (and inflate the obstacles by that bound) when
+//   that matters. The pose callback also vets the start and goal of [`kp_plan`].
+//
+// Threading: the callbacks are called only inside [`kp_plan`], synchronously, on the thread
+// that called it (the lattice search is sequential; rayon works only on the 2-D heuristic,
+// which never calls them). A planner used by several threads at once calls them concurrently,
+// one call per planning thread. By creating the planner the caller promises that `user_data`
+// and the functions may be used from every thread that plans with it, concurrently when it
+// plans concurrently, and stay valid until [`kp_planner_free`]. The heuristic does not know
+// the callbacks' obstacles: a callback that blocks much space slows the search, and a goal
+// walled off only by the callbacks is reported as [`KpStatus::KP_ERR_NO_PATH`] or
+// [`KpStatus::KP_ERR_BUDGET_EXHAUSTED`] after the search has run.
+typedef struct KpValidator {
+  // The motion callback, or NULL.
+  kp_motion_valid_fn motion_valid;
+  // The pose callback, or NULL.
+  kp_pose_valid_fn pose_valid;
+  // Largest reference-point travel between two poses given to `pose_valid`, metres
+  // (finite, >= 1e-4; ignored without `pose_valid`).
+  double pose_step_m;
+  // Largest heading change between two poses given to `pose_valid`, radians (finite,
+  // >= 1e-4; ignored without `pose_valid`).
+  double pose_step_rad;
+  // Passed unchanged to every callback (may be NULL).
+  void *user_data;
+} KpValidator;
+
 // Numbers of a plan.
 typedef struct KpPlanSummary {
   // Number of path samples ([`kp_plan_path`]).
@@ -234,20 +302,6 @@ typedef struct KpPathSample {
   enum KpMotionKind motion;
 } KpPathSample;
 
-// One planned motion (a lattice primitive or a piece of an analytic curve) from its start pose.
-typedef struct KpMotion {
-  // Where the motion starts.
-  struct KpPose start;
-  // Its shape.
-  enum KpPrimitiveKind kind;
-  // Signed length of the reference point's travel, metres (0 for rotations).
-  double length_m;
-  // Curvature, 1/m (0 for straights and rotations).
-  double curvature_per_m;
-  // Signed rotation angle, radians (0 unless a rotation).
-  double angle_rad;
-} KpMotion;
-
 // One sample of the time-parameterised trajectory (the velocity profile). Platform commands
 // that do not apply to the robot are NaN.
 typedef struct KpTrajectorySample {
@@ -271,6 +325,35 @@ typedef struct KpTrajectorySample {
   enum KpMotionKind motion;
 } KpTrajectorySample;
 
+// The checker's tolerances and switches ([`crate::check::CheckOptions`], same names, units and
+// defaults: [`kp_check_options_default`]). Its `own_plan` switch is not exposed: a path handed
+// in through the C ABI is checked as a path from elsewhere.
+typedef struct KpCheckOptions {
+  // Lateral offset allowed on every step, metres. Default 0.002.
+  double lateral_tolerance_m;
+  // Heading disagreement allowed between the chord and the mean heading, radians (< 1).
+  // Default 0.005.
+  double angle_tolerance_rad;
+  // Relative curvature excess allowed over `tan(delta_max)/L`. Default 0.01.
+  double curvature_tolerance;
+  // Headings closer than this are equal, radians. Default 1e-5; raise it for coarse input
+  // (float32 quaternions, few decimals).
+  double heading_noise_rad;
+  // Positions closer than this are the same point (a rotation in place), metres.
+  // Default 1e-6.
+  double position_tolerance_m;
+  // An inconsistent step longer than this is a `pose_jump` (shorter: `lateral_motion`),
+  // metres (> 0). Default 0.5.
+  double max_step_m;
+  // Relative tolerance on every actuator limit checked from time stamps. Default 1e-6.
+  double limit_tolerance;
+  // Relative tolerance of the agreement between commands and motion. Default 0.01.
+  double command_tolerance;
+  // Non-zero: a timed path starts and ends at rest (its ends are rest points of the
+  // acceleration checks). Default 1.
+  uint32_t rest_at_ends;
+} KpCheckOptions;
+
 // The requested start and goal a checked path is held to (adds `start_mismatch` and
 // `goal_mismatch`).
 typedef struct KpCheckRequest {
@@ -281,6 +364,14 @@ typedef struct KpCheckRequest {
   // How far the first / last pose may be from them.
   struct KpGoalTolerance tolerance;
 } KpCheckRequest;
+
+// One pose of a timed trajectory (for example another planner's or a controller's output).
+typedef struct KpTimedPose {
+  // Time from the start, seconds (finite, increasing).
+  double t_s;
+  // The pose.
+  struct KpPose pose;
+} KpTimedPose;
 
 // The verdict in numbers.
 typedef struct KpReportSummary {
@@ -477,11 +568,16 @@ enum KpStatus kp_planner_new(const struct KpRobot *robot,
 // may raise with [`kp_cancel_request`] to stop the search ([`KpStatus::KP_ERR_CANCELLED`]). On failure `*out` stays NULL and the status
 // says why: [`KpStatus::KP_ERR_START_INVALID`], [`KpStatus::KP_ERR_GOAL_INVALID`],
 // [`KpStatus::KP_ERR_NO_PATH`], [`KpStatus::KP_ERR_BUDGET_EXHAUSTED`],
-// [`KpStatus::KP_ERR_PROFILE`], ... with the details in the last-error getters.
+// [`KpStatus::KP_ERR_PROFILE`], ... with the details in the last-error getters. A planner made
+// by [`kp_planner_with_validator`] calls the caller's callbacks during this call, on this
+// thread (see [`KpValidator`]); with a pose callback, a start or goal it rejects is
+// [`KpStatus::KP_ERR_START_INVALID`] / [`KpStatus::KP_ERR_GOAL_INVALID`] (kind
+// `start_rejected_by_validator` / `goal_rejected_by_validator`, label `state_error`).
 //
 // # Safety
 // `planner` is a live planner; `tolerance` is NULL or readable; `cancel` is NULL or a live
-// flag; `out` is valid for one pointer write.
+// flag; `out` is valid for one pointer write. The callbacks of a validator planner uphold the
+// contract of [`KpValidator`].
 enum KpStatus kp_plan(const struct KpPlanner *planner,
                       struct KpPose start,
                       struct KpPose goal,
@@ -519,6 +615,25 @@ void kp_cancel_free(struct KpCancel *cancel);
 // # Safety
 // `planner` is NULL or a live planner not used afterwards (and not in use on another thread).
 void kp_planner_free(struct KpPlanner *planner);
+
+// A [`KpValidator`] with no callbacks (set at least one), `user_data = NULL`, and pose steps
+// of 0.05 m and 0.05 rad.
+struct KpValidator kp_validator_default(void);
+
+// A new planner: `planner`'s robot, world and settings, with the caller's validity check
+// `*validator` on top of the world's (see [`KpValidator`] for what is called when, on which
+// threads, and the caller's promises). `planner` is unchanged (handles are immutable, so a
+// planner in use on other threads is never modified); the new one rebuilds the collision
+// checker, as [`kp_planner_new`] does, and replaces any validator `planner` had. Errors:
+// NULL pointers, no callback set or a bad pose step ([`KpStatus::KP_ERR_INVALID_ARGUMENT`],
+// kinds `no_callback`, `bad_step`).
+//
+// # Safety
+// `planner` is a live planner; `validator` is readable and upholds the contract of
+// [`KpValidator`]; `out` is valid for one pointer write.
+enum KpStatus kp_planner_with_validator(const struct KpPlanner *planner,
+                                        const struct KpValidator *validator,
+                                        struct KpPlanner **out);
 
 // Profiles an existing path, given as `n >= 2` poses (the motion between two poses is the
 // circular arc tangent to the first heading, or a rotation in place), into a plan whose
@@ -600,23 +715,62 @@ enum KpStatus kp_robot_with_nav2_footprint(const struct KpRobot *robot,
 // `plan` is NULL or a live plan not used afterwards.
 void kp_plan_free(struct KpPlan *plan);
 
+// The checker's default options (those of `kinoplan check`).
+struct KpCheckOptions kp_check_options_default(void);
+
 // Checks a path handed in by a navigation stack with the independent feasibility checker
-// ([`crate::check::check_path`]), against the planner's robot and world: `n` poses, with
-// `t_s` NULL (geometry only) or `n` time stamps (adds the timing and limit checks), and an
-// optional `request` (NULL: no start/goal comparison). An infeasible path is a successful
-// check (`KP_OK`) whose report lists the violations; a failing status means the check could
-// not run (NULL pointers, non-finite values, `n == 0`: [`KpStatus::KP_ERR_CHECK`] or
-// [`KpStatus::KP_ERR_INVALID_ARGUMENT`]).
+// ([`crate::check::check_path`]), against the planner's robot and world, with the default
+// options: [`kp_check_path_with_options`] with `options = NULL`.
 //
 // # Safety
-// `planner` is a live planner; `poses` is valid for `n` reads and `t_s` is NULL or valid for
-// `n` reads; `request` is NULL or readable; `out` is valid for one pointer write.
+// As [`kp_check_path_with_options`].
 enum KpStatus kp_check_path(const struct KpPlanner *planner,
                             const struct KpPose *poses,
                             const double *t_s,
                             size_t n,
                             const struct KpCheckRequest *request,
                             struct KpReport **out);
+
+// Checks a path handed in by a navigation stack with the independent feasibility checker
+// ([`crate::check::check_path`]), against the planner's robot and world (not its
+// [`KpValidator`] callbacks): `n` poses, with `t_s` NULL (geometry only) or `n` time stamps
+// (adds the timing and actuator-limit checks), an optional `request` (NULL: no start/goal
+// comparison) and `options` (NULL: [`kp_check_options_default`]). An infeasible path is a
+// successful check (`KP_OK`) whose report lists the violations; a failing status means the
+// check could not run: NULL pointers ([`KpStatus::KP_ERR_NULL_POINTER`]), non-finite values
+// or `n == 0` ([`KpStatus::KP_ERR_CHECK`], kind `invalid_check_input`), an out-of-range option
+// ([`KpStatus::KP_ERR_CHECK`], kind `invalid_check_options`, the message names it).
+//
+// # Safety
+// `planner` is a live planner; `poses` is valid for `n` reads and `t_s` is NULL or valid for
+// `n` reads; `request` and `options` are NULL or readable; `out` is valid for one pointer
+// write.
+enum KpStatus kp_check_path_with_options(const struct KpPlanner *planner,
+                                         const struct KpPose *poses,
+                                         const double *t_s,
+                                         size_t n,
+                                         const struct KpCheckRequest *request,
+                                         const struct KpCheckOptions *options,
+                                         struct KpReport **out);
+
+// Checks a timed trajectory (`n` samples of time and pose, for example another planner's or a
+// controller's output) against the planner's robot and world: everything
+// [`kp_check_path_with_options`] checks with time stamps, that is the geometry (collisions,
+// curvature, gear, the nonholonomic constraint) and, from poses and times alone, times
+// increasing and the actuator limits: speed, acceleration, wheel speeds and accelerations,
+// yaw rate, steering rate, lateral acceleration (violations labelled `control_error`; see
+// [`crate::check`] for the bounds, which never reject a feasible motion). Errors as
+// [`kp_check_path_with_options`].
+//
+// # Safety
+// `planner` is a live planner; `samples` is valid for `n` reads; `request` and `options` are
+// NULL or readable; `out` is valid for one pointer write.
+enum KpStatus kp_check_trajectory(const struct KpPlanner *planner,
+                                  const struct KpTimedPose *samples,
+                                  size_t n,
+                                  const struct KpCheckRequest *request,
+                                  const struct KpCheckOptions *options,
+                                  struct KpReport **out);
 
 // Writes the report's numbers into `*summary`.
 //

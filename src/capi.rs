@@ -10,12 +10,18 @@
 //! - planning: [`kp_planner_new`] (optional `[planner]`-style TOML settings), [`kp_plan`],
 //!   [`kp_planner_free`]; cancellation from another thread: [`kp_cancel_new`],
 //!   [`kp_cancel_request`], [`kp_cancel_reset`], [`kp_cancel_free`];
+//! - the caller's own validity check (a costmap, a keep-out zone): [`kp_planner_with_validator`]
+//!   with a [`KpValidator`] ([`kp_validator_default`]) holding a motion callback
+//!   ([`kp_motion_valid_fn`]) and/or a pose callback sampled along each motion
+//!   ([`kp_pose_valid_fn`]); threading and soundness rules on [`KpValidator`];
 //! - results: [`kp_plan_summary`], [`kp_plan_path`], [`kp_plan_motions`],
 //!   [`kp_plan_trajectory`] (copied into caller arrays), [`kp_plan_nav_path_json`]
 //!   (`nav_msgs/Path` JSON), [`kp_plan_free`];
 //! - ROS: [`kp_robot_with_nav2_footprint`] (a Nav2 footprint string on a robot);
 //! - profiling an existing path: [`kp_profile_poses`];
-//! - checking a path from elsewhere: [`kp_check_path`] -> a [`KpReport`] with
+//! - checking a path or a timed trajectory from elsewhere: [`kp_check_path`],
+//!   [`kp_check_path_with_options`] ([`KpCheckOptions`], [`kp_check_options_default`]),
+//!   [`kp_check_trajectory`] ([`KpTimedPose`] samples, actuator limits) -> a [`KpReport`] with
 //!   [`kp_report_summary`], [`kp_report_violation`] (kinds [`KpViolationKind`]),
 //!   [`kp_report_json`], [`kp_report_free`];
 //! - errors: every fallible call returns a [`KpStatus`]; [`kp_last_error_message`],
@@ -25,8 +31,11 @@
 //! # Contract
 //! - Ownership: every `kp_*_new` / `_from_*` / `_load` / [`kp_plan`] result is owned by the
 //!   caller and released with its `kp_*_free` (which accepts NULL). Handles are immutable after
-//!   creation; a [`KpPlanner`] may be used from several threads at once (it is `Sync`), the other
-//!   handles may be shared read-only.
+//!   creation (a validator makes a new planner: [`kp_planner_with_validator`]); a [`KpPlanner`]
+//!   may be used from several threads at once (it is `Sync`), the other handles may be shared
+//!   read-only.
+//! - Callbacks ([`KpValidator`]) are called only inside [`kp_plan`], on the calling thread, and
+//!   must not unwind: a C++ callback catches every exception (mark the trampoline `noexcept`).
 //! - Output handles are set to NULL on entry and only set on success.
 //! - Arrays are copied into caller buffers: pass `out = NULL, capacity = 0` to learn the
 //!   length, then a buffer of at least that many elements. A smaller non-zero capacity gives
@@ -46,17 +55,19 @@
 #![allow(non_camel_case_types)]
 
 use std::cell::RefCell;
-use std::ffi::{CStr, CString, c_char};
+use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use crate::check::{CheckOptions, FeasibilityReport, PathRequest, ViolationKind, check_path};
+use crate::check::{
+    CheckError, CheckOptions, FeasibilityReport, PathRequest, ViolationKind, check_path,
+};
 use crate::collision::Primitive;
 use crate::geom::Pose2;
-use crate::lattice::GoalTolerance;
+use crate::lattice::{GoalTolerance, MotionValidator};
 use crate::map::{Cell, OccupancyGrid, World, load_ros_map};
 use crate::path::{Motion, Path, TimedPose};
 use crate::planner::{Budget, PlanError, Planner, PlannerConfig};
@@ -301,6 +312,9 @@ pub struct KpScenario {
 /// A planner for one robot in one world (opaque). Thread-safe.
 pub struct KpPlanner {
     planner: Planner,
+    /// The caller's callbacks, when made by [`kp_planner_with_validator`] (the planner holds
+    /// the same validator; this copy checks start and goal with the pose callback).
+    validator: Option<Arc<CValidator>>,
 }
 
 /// A cancellation flag shared between the thread that plans and the one that cancels
@@ -574,6 +588,33 @@ fn kp_motion_kind(m: Motion) -> KpMotionKind {
     }
 }
 
+fn kp_motion(start: &Pose2, p: &Primitive) -> KpMotion {
+    let (kind, length_m, curvature_per_m, angle_rad) = match *p {
+        Primitive::Straight { length_m } => {
+            (KpPrimitiveKind::KP_PRIMITIVE_STRAIGHT, length_m, 0.0, 0.0)
+        }
+        Primitive::Arc {
+            curvature_per_m,
+            length_m,
+        } => (
+            KpPrimitiveKind::KP_PRIMITIVE_ARC,
+            length_m,
+            curvature_per_m,
+            0.0,
+        ),
+        Primitive::Rotate { angle_rad } => {
+            (KpPrimitiveKind::KP_PRIMITIVE_ROTATE, 0.0, 0.0, angle_rad)
+        }
+    };
+    KpMotion {
+        start: kp_pose(start),
+        kind,
+        length_m,
+        curvature_per_m,
+        angle_rad,
+    }
+}
+
 fn boxed<T>(slot: &mut *mut T, value: T) {
     *slot = Box::into_raw(Box::new(value));
 }
@@ -603,32 +644,7 @@ fn plan_record(
         .collect();
     let motions: Vec<KpMotion> = motions
         .iter()
-        .map(|(start, p)| {
-            let (kind, length_m, curvature_per_m, angle_rad) = match *p {
-                Primitive::Straight { length_m } => {
-                    (KpPrimitiveKind::KP_PRIMITIVE_STRAIGHT, length_m, 0.0, 0.0)
-                }
-                Primitive::Arc {
-                    curvature_per_m,
-                    length_m,
-                } => (
-                    KpPrimitiveKind::KP_PRIMITIVE_ARC,
-                    length_m,
-                    curvature_per_m,
-                    0.0,
-                ),
-                Primitive::Rotate { angle_rad } => {
-                    (KpPrimitiveKind::KP_PRIMITIVE_ROTATE, 0.0, 0.0, angle_rad)
-                }
-            };
-            KpMotion {
-                start: kp_pose(start),
-                kind,
-                length_m,
-                curvature_per_m,
-                angle_rad,
-            }
-        })
+        .map(|(start, p)| kp_motion(start, p))
         .collect();
     let traj: Vec<KpTrajectorySample> = trajectory
         .samples
@@ -1091,7 +1107,13 @@ pub unsafe extern "C" fn kp_planner_from_scenario(
         })?;
         let planner = Planner::new(s.robot.clone(), s.world.clone(), config)
             .map_err(|e| Failure::plan(&e))?;
-        boxed(slot, KpPlanner { planner });
+        boxed(
+            slot,
+            KpPlanner {
+                planner,
+                validator: None,
+            },
+        );
         Ok(())
     })
 }
@@ -1151,7 +1173,13 @@ pub unsafe extern "C" fn kp_planner_new(
         };
         let planner =
             Planner::new(robot.clone(), world.clone(), config).map_err(|e| Failure::plan(&e))?;
-        boxed(slot, KpPlanner { planner });
+        boxed(
+            slot,
+            KpPlanner {
+                planner,
+                validator: None,
+            },
+        );
         Ok(())
     })
 }
@@ -1162,11 +1190,16 @@ pub unsafe extern "C" fn kp_planner_new(
 /// may raise with [`kp_cancel_request`] to stop the search ([`KpStatus::KP_ERR_CANCELLED`]). On failure `*out` stays NULL and the status
 /// says why: [`KpStatus::KP_ERR_START_INVALID`], [`KpStatus::KP_ERR_GOAL_INVALID`],
 /// [`KpStatus::KP_ERR_NO_PATH`], [`KpStatus::KP_ERR_BUDGET_EXHAUSTED`],
-/// [`KpStatus::KP_ERR_PROFILE`], ... with the details in the last-error getters.
+/// [`KpStatus::KP_ERR_PROFILE`], ... with the details in the last-error getters. A planner made
+/// by [`kp_planner_with_validator`] calls the caller's callbacks during this call, on this
+/// thread (see [`KpValidator`]); with a pose callback, a start or goal it rejects is
+/// [`KpStatus::KP_ERR_START_INVALID`] / [`KpStatus::KP_ERR_GOAL_INVALID`] (kind
+/// `start_rejected_by_validator` / `goal_rejected_by_validator`, label `state_error`).
 ///
 /// # Safety
 /// `planner` is a live planner; `tolerance` is NULL or readable; `cancel` is NULL or a live
-/// flag; `out` is valid for one pointer write.
+/// flag; `out` is valid for one pointer write. The callbacks of a validator planner uphold the
+/// contract of [`KpValidator`].
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kp_plan(
     planner: *const KpPlanner,
@@ -1180,7 +1213,8 @@ pub unsafe extern "C" fn kp_plan(
     boundary(|| {
         // SAFETY: the caller's contract.
         let slot = unsafe { out_slot(out, "out") }?;
-        let planner = &unsafe { handle(planner, "planner") }?.planner;
+        let kp = unsafe { handle(planner, "planner") }?;
+        let planner = &kp.planner;
         let tol = match unsafe { tolerance.as_ref() } {
             Some(t) => GoalTolerance {
                 position_m: t.position_m,
@@ -1196,6 +1230,14 @@ pub unsafe extern "C" fn kp_plan(
         }
         let start = finite_pose(&start, "start")?;
         let goal = finite_pose(&goal, "goal")?;
+        // The world's verdict on start and goal comes first (Planner::plan reports it).
+        if let Some(v) = &kp.validator
+            && planner.pose_problem(&start).is_none()
+            && planner.pose_problem(&goal).is_none()
+        {
+            v.check_endpoint(&start, "start", KpStatus::KP_ERR_START_INVALID)?;
+            v.check_endpoint(&goal, "goal", KpStatus::KP_ERR_GOAL_INVALID)?;
+        }
         let budget = Budget {
             deadline: (timeout_ms > 0.0 && timeout_ms.is_finite())
                 .then(|| Instant::now().checked_add(Duration::from_secs_f64(timeout_ms / 1e3)))
@@ -1287,6 +1329,226 @@ pub unsafe extern "C" fn kp_cancel_free(cancel: *mut KpCancel) {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kp_planner_free(planner: *mut KpPlanner) {
     free_handle(planner);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The caller's validity check
+
+/// The caller's motion check: true when the whole continuous motion `*motion` (which starts at
+/// `*start`, equal to `motion->start`) is free in the caller's own world model (a costmap, a
+/// keep-out zone, ...). Both pointers are valid only during the call. Must not unwind (no C++
+/// exception, no `longjmp` out of it): catch everything and return false.
+pub type kp_motion_valid_fn = Option<
+    unsafe extern "C" fn(
+        user_data: *mut c_void,
+        start: *const KpPose,
+        motion: *const KpMotion,
+    ) -> bool,
+>;
+
+/// The caller's pose check: true when the robot at `*pose` (heading normalised to (-pi, pi]) is
+/// free in the caller's own world model. The pointer is valid only during the call. Must not
+/// unwind (as [`kp_motion_valid_fn`]).
+pub type kp_pose_valid_fn =
+    Option<unsafe extern "C" fn(user_data: *mut c_void, pose: *const KpPose) -> bool>;
+
+/// The caller's validity check for [`kp_planner_with_validator`], as a navigation stack's
+/// planner plugin checks motions against its own costmap: the OMPL motion-validator role. A
+/// motion is taken only when the planner's world calls it free (the exact swept footprint check)
+/// and every callback set here does too. At least one callback is set; start from
+/// [`kp_validator_default`].
+///
+/// - `motion_valid` gets each candidate motion whole (a lattice primitive or a piece of an
+///   analytic curve): exact if the callback checks the continuous sweep.
+/// - `pose_valid` gets poses the library samples along each motion: both ends and poses in
+///   between, consecutive ones at most `pose_step_m` of reference-point travel and
+///   `pose_step_rad` of heading apart. It is only as sound as that sampling: between two samples
+///   a footprint point at distance `r` from the reference point moves up to
+///   `pose_step_m + r * pose_step_rad`, so an obstacle thinner than that can be jumped over.
+///   Choose steps below the costmap resolution (and inflate the obstacles by that bound) when
+///   that matters. The pose callback also vets the start and goal of [`kp_plan`].
+///
+/// Threading: the callbacks are called only inside [`kp_plan`], synchronously, on the thread
+/// that called it (the lattice search is sequential; rayon works only on the 2-D heuristic,
+/// which never calls them). A planner used by several threads at once calls them concurrently,
+/// one call per planning thread. By creating the planner the caller promises that `user_data`
+/// and the functions may be used from every thread that plans with it, concurrently when it
+/// plans concurrently, and stay valid until [`kp_planner_free`]. The heuristic does not know
+/// the callbacks' obstacles: a callback that blocks much space slows the search, and a goal
+/// walled off only by the callbacks is reported as [`KpStatus::KP_ERR_NO_PATH`] or
+/// [`KpStatus::KP_ERR_BUDGET_EXHAUSTED`] after the search has run.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct KpValidator {
+    /// The motion callback, or NULL.
+    pub motion_valid: kp_motion_valid_fn,
+    /// The pose callback, or NULL.
+    pub pose_valid: kp_pose_valid_fn,
+    /// Largest reference-point travel between two poses given to `pose_valid`, metres
+    /// (finite, >= 1e-4; ignored without `pose_valid`).
+    pub pose_step_m: f64,
+    /// Largest heading change between two poses given to `pose_valid`, radians (finite,
+    /// >= 1e-4; ignored without `pose_valid`).
+    pub pose_step_rad: f64,
+    /// Passed unchanged to every callback (may be NULL).
+    pub user_data: *mut c_void,
+}
+
+/// A [`KpValidator`] with no callbacks (set at least one), `user_data = NULL`, and pose steps
+/// of 0.05 m and 0.05 rad.
+#[unsafe(no_mangle)]
+pub extern "C" fn kp_validator_default() -> KpValidator {
+    KpValidator {
+        motion_valid: None,
+        pose_valid: None,
+        pose_step_m: 0.05,
+        pose_step_rad: 0.05,
+        user_data: ptr::null_mut(),
+    }
+}
+
+/// The smallest pose step accepted, metres or radians.
+const MIN_POSE_STEP: f64 = 1e-4;
+
+/// A [`KpValidator`] behind the Rust [`MotionValidator`] trait.
+struct CValidator {
+    v: KpValidator,
+}
+
+// SAFETY: `user_data` and the functions are only used by calling the callbacks; the caller of
+// `kp_planner_with_validator` promised (see `KpValidator`) that they may be called from every
+// thread that plans with the planner, concurrently.
+unsafe impl Send for CValidator {}
+// SAFETY: as above.
+unsafe impl Sync for CValidator {}
+
+impl CValidator {
+    fn new(v: KpValidator) -> Result<Self, Failure> {
+        if v.motion_valid.is_none() && v.pose_valid.is_none() {
+            return Err(Failure::invalid(
+                "no_callback",
+                "the validator has neither `motion_valid` nor `pose_valid` set".to_string(),
+            ));
+        }
+        if v.pose_valid.is_some() {
+            for (field, step) in [
+                ("pose_step_m", v.pose_step_m),
+                ("pose_step_rad", v.pose_step_rad),
+            ] {
+                if !(step.is_finite() && step >= MIN_POSE_STEP) {
+                    return Err(Failure::invalid(
+                        "bad_step",
+                        format!(
+                            "validator `{field}` = {step}: must be a finite number >= {MIN_POSE_STEP}"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(Self { v })
+    }
+
+    fn is_pose_free(&self, pose: &Pose2) -> bool {
+        let Some(f) = self.v.pose_valid else {
+            return true;
+        };
+        let p = kp_pose(&pose.normalized());
+        // SAFETY: the caller's contract of `KpValidator`; `p` lives for the call.
+        unsafe { f(self.v.user_data, &p) }
+    }
+
+    /// With a pose callback: refuses a start or goal it calls occupied.
+    fn check_endpoint(&self, pose: &Pose2, which: &str, status: KpStatus) -> Result<(), Failure> {
+        if self.is_pose_free(pose) {
+            return Ok(());
+        }
+        Err(Failure::new(
+            status,
+            "state_error",
+            &format!("{which}_rejected_by_validator"),
+            format!(
+                "{which} pose ({}, {}, {}) is rejected by the caller's pose validator",
+                pose.x, pose.y, pose.theta
+            ),
+        ))
+    }
+}
+
+/// The poses handed to a pose callback along `p` from `start`: both ends, consecutive ones at
+/// most `step_m` of reference-point travel and `step_rad` of heading apart.
+fn sample_motion(start: &Pose2, p: &Primitive, step_m: f64, step_rad: f64) -> Vec<Pose2> {
+    let (travel_m, turn_rad) = match *p {
+        Primitive::Straight { length_m } => (length_m.abs(), 0.0),
+        Primitive::Arc {
+            curvature_per_m,
+            length_m,
+        } => (length_m.abs(), (curvature_per_m * length_m).abs()),
+        Primitive::Rotate { angle_rad } => (0.0, angle_rad.abs()),
+    };
+    let steps = (travel_m / step_m).max(turn_rad / step_rad).ceil().max(1.0);
+    // Bounded: the steps are at least 1e-4 and the motions of one planning query a few hundred
+    // metres at most; the cast saturates on anything else.
+    let n = steps as usize;
+    let extent = p.signed_extent();
+    (0..=n)
+        .map(|i| p.pose_at(start, extent * i as f64 / n as f64))
+        .collect()
+}
+
+impl MotionValidator for CValidator {
+    fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
+        if let Some(f) = self.v.motion_valid {
+            let s = kp_pose(start);
+            let m = kp_motion(start, primitive);
+            // SAFETY: the caller's contract of `KpValidator`; `s` and `m` live for the call.
+            if !unsafe { f(self.v.user_data, &s, &m) } {
+                return false;
+            }
+        }
+        if self.v.pose_valid.is_some() {
+            return sample_motion(start, primitive, self.v.pose_step_m, self.v.pose_step_rad)
+                .iter()
+                .all(|q| self.is_pose_free(q));
+        }
+        true
+    }
+}
+
+/// A new planner: `planner`'s robot, world and settings, with the caller's validity check
+/// `*validator` on top of the world's (see [`KpValidator`] for what is called when, on which
+/// threads, and the caller's promises). `planner` is unchanged (handles are immutable, so a
+/// planner in use on other threads is never modified); the new one rebuilds the collision
+/// checker, as [`kp_planner_new`] does, and replaces any validator `planner` had. Errors:
+/// NULL pointers, no callback set or a bad pose step ([`KpStatus::KP_ERR_INVALID_ARGUMENT`],
+/// kinds `no_callback`, `bad_step`).
+///
+/// # Safety
+/// `planner` is a live planner; `validator` is readable and upholds the contract of
+/// [`KpValidator`]; `out` is valid for one pointer write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_planner_with_validator(
+    planner: *const KpPlanner,
+    validator: *const KpValidator,
+    out: *mut *mut KpPlanner,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let slot = unsafe { out_slot(out, "out") }?;
+        let base = &unsafe { handle(planner, "planner") }?.planner;
+        let v = *unsafe { handle(validator, "validator") }?;
+        let validator = Arc::new(CValidator::new(v)?);
+        let planner = Planner::new(base.robot().clone(), base.world().clone(), *base.config())
+            .map_err(|e| Failure::plan(&e))?
+            .with_validator(validator.clone());
+        boxed(
+            slot,
+            KpPlanner {
+                planner,
+                validator: Some(validator),
+            },
+        );
+        Ok(())
+    })
 }
 
 /// Profiles an existing path, given as `n >= 2` poses (the motion between two poses is the
@@ -1650,17 +1912,159 @@ pub struct KpReport {
     json: Vec<u8>,
 }
 
-/// Checks a path handed in by a navigation stack with the independent feasibility checker
-/// ([`crate::check::check_path`]), against the planner's robot and world: `n` poses, with
-/// `t_s` NULL (geometry only) or `n` time stamps (adds the timing and limit checks), and an
-/// optional `request` (NULL: no start/goal comparison). An infeasible path is a successful
-/// check (`KP_OK`) whose report lists the violations; a failing status means the check could
-/// not run (NULL pointers, non-finite values, `n == 0`: [`KpStatus::KP_ERR_CHECK`] or
-/// [`KpStatus::KP_ERR_INVALID_ARGUMENT`]).
+/// The checker's tolerances and switches ([`crate::check::CheckOptions`], same names, units and
+/// defaults: [`kp_check_options_default`]). Its `own_plan` switch is not exposed: a path handed
+/// in through the C ABI is checked as a path from elsewhere.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KpCheckOptions {
+    /// Lateral offset allowed on every step, metres. Default 0.002.
+    pub lateral_tolerance_m: f64,
+    /// Heading disagreement allowed between the chord and the mean heading, radians (< 1).
+    /// Default 0.005.
+    pub angle_tolerance_rad: f64,
+    /// Relative curvature excess allowed over `tan(delta_max)/L`. Default 0.01.
+    pub curvature_tolerance: f64,
+    /// Headings closer than this are equal, radians. Default 1e-5; raise it for coarse input
+    /// (float32 quaternions, few decimals).
+    pub heading_noise_rad: f64,
+    /// Positions closer than this are the same point (a rotation in place), metres.
+    /// Default 1e-6.
+    pub position_tolerance_m: f64,
+    /// An inconsistent step longer than this is a `pose_jump` (shorter: `lateral_motion`),
+    /// metres (> 0). Default 0.5.
+    pub max_step_m: f64,
+    /// Relative tolerance on every actuator limit checked from time stamps. Default 1e-6.
+    pub limit_tolerance: f64,
+    /// Relative tolerance of the agreement between commands and motion. Default 0.01.
+    pub command_tolerance: f64,
+    /// Non-zero: a timed path starts and ends at rest (its ends are rest points of the
+    /// acceleration checks). Default 1.
+    pub rest_at_ends: u32,
+}
+
+/// The checker's default options (those of `kinoplan check`).
+#[unsafe(no_mangle)]
+pub extern "C" fn kp_check_options_default() -> KpCheckOptions {
+    let o = CheckOptions::default();
+    KpCheckOptions {
+        lateral_tolerance_m: o.lateral_tolerance_m,
+        angle_tolerance_rad: o.angle_tolerance_rad,
+        curvature_tolerance: o.curvature_tolerance,
+        heading_noise_rad: o.heading_noise_rad,
+        position_tolerance_m: o.position_tolerance_m,
+        max_step_m: o.max_step_m,
+        limit_tolerance: o.limit_tolerance,
+        command_tolerance: o.command_tolerance,
+        rest_at_ends: u32::from(o.rest_at_ends),
+    }
+}
+
+fn check_options(o: Option<&KpCheckOptions>) -> CheckOptions {
+    match o {
+        None => CheckOptions::default(),
+        Some(o) => CheckOptions {
+            lateral_tolerance_m: o.lateral_tolerance_m,
+            angle_tolerance_rad: o.angle_tolerance_rad,
+            curvature_tolerance: o.curvature_tolerance,
+            heading_noise_rad: o.heading_noise_rad,
+            position_tolerance_m: o.position_tolerance_m,
+            max_step_m: o.max_step_m,
+            limit_tolerance: o.limit_tolerance,
+            command_tolerance: o.command_tolerance,
+            rest_at_ends: o.rest_at_ends != 0,
+            own_plan: false,
+        },
+    }
+}
+
+/// One pose of a timed trajectory (for example another planner's or a controller's output).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KpTimedPose {
+    /// Time from the start, seconds (finite, increasing).
+    pub t_s: f64,
+    /// The pose.
+    pub pose: KpPose,
+}
+
+/// Runs the checker on `poses` against `planner`'s robot and world and stores the report.
 ///
 /// # Safety
-/// `planner` is a live planner; `poses` is valid for `n` reads and `t_s` is NULL or valid for
-/// `n` reads; `request` is NULL or readable; `out` is valid for one pointer write.
+/// `request` and `options` are NULL or readable.
+unsafe fn run_check(
+    planner: &Planner,
+    poses: &[TimedPose],
+    request: *const KpCheckRequest,
+    options: *const KpCheckOptions,
+    slot: &mut *mut KpReport,
+) -> Result<(), Failure> {
+    // SAFETY: the caller's contract.
+    let request = unsafe { request.as_ref() }.map(|r| PathRequest {
+        start: Pose2::new(r.start.x_m, r.start.y_m, r.start.theta_rad),
+        goal: Pose2::new(r.goal.x_m, r.goal.y_m, r.goal.theta_rad),
+        tolerance: GoalTolerance {
+            position_m: r.tolerance.position_m,
+            heading_rad: r.tolerance.heading_rad,
+        },
+    });
+    // SAFETY: the caller's contract.
+    let options = check_options(unsafe { options.as_ref() });
+    let report = check_path(
+        planner.robot(),
+        planner.checker(),
+        poses,
+        request.as_ref(),
+        &options,
+    )
+    .map_err(|e| {
+        let kind = match e {
+            CheckError::InvalidOption { .. } => "invalid_check_options",
+            _ => "invalid_check_input",
+        };
+        Failure::new(KpStatus::KP_ERR_CHECK, "invalid_input", kind, e.to_string())
+    })?;
+    let strings = report
+        .violations
+        .iter()
+        .map(|v| {
+            [
+                c_string(v.kind.name()),
+                c_string(v.label.name()),
+                c_string(v.unit),
+                c_string(&v.message),
+            ]
+        })
+        .collect();
+    let mut json = serde_json::to_string_pretty(&report)
+        .map_err(|e| {
+            Failure::new(
+                KpStatus::KP_ERR_INTERNAL,
+                "evaluation_error",
+                "internal",
+                e.to_string(),
+            )
+        })?
+        .replace('\0', "?")
+        .into_bytes();
+    json.push(0);
+    boxed(
+        slot,
+        KpReport {
+            report,
+            strings,
+            json,
+        },
+    );
+    Ok(())
+}
+
+/// Checks a path handed in by a navigation stack with the independent feasibility checker
+/// ([`crate::check::check_path`]), against the planner's robot and world, with the default
+/// options: [`kp_check_path_with_options`] with `options = NULL`.
+///
+/// # Safety
+/// As [`kp_check_path_with_options`].
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kp_check_path(
     planner: *const KpPlanner,
@@ -1668,6 +2072,34 @@ pub unsafe extern "C" fn kp_check_path(
     t_s: *const f64,
     n: usize,
     request: *const KpCheckRequest,
+    out: *mut *mut KpReport,
+) -> KpStatus {
+    // SAFETY: the caller's contract.
+    unsafe { kp_check_path_with_options(planner, poses, t_s, n, request, ptr::null(), out) }
+}
+
+/// Checks a path handed in by a navigation stack with the independent feasibility checker
+/// ([`crate::check::check_path`]), against the planner's robot and world (not its
+/// [`KpValidator`] callbacks): `n` poses, with `t_s` NULL (geometry only) or `n` time stamps
+/// (adds the timing and actuator-limit checks), an optional `request` (NULL: no start/goal
+/// comparison) and `options` (NULL: [`kp_check_options_default`]). An infeasible path is a
+/// successful check (`KP_OK`) whose report lists the violations; a failing status means the
+/// check could not run: NULL pointers ([`KpStatus::KP_ERR_NULL_POINTER`]), non-finite values
+/// or `n == 0` ([`KpStatus::KP_ERR_CHECK`], kind `invalid_check_input`), an out-of-range option
+/// ([`KpStatus::KP_ERR_CHECK`], kind `invalid_check_options`, the message names it).
+///
+/// # Safety
+/// `planner` is a live planner; `poses` is valid for `n` reads and `t_s` is NULL or valid for
+/// `n` reads; `request` and `options` are NULL or readable; `out` is valid for one pointer
+/// write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_check_path_with_options(
+    planner: *const KpPlanner,
+    poses: *const KpPose,
+    t_s: *const f64,
+    n: usize,
+    request: *const KpCheckRequest,
+    options: *const KpCheckOptions,
     out: *mut *mut KpReport,
 ) -> KpStatus {
     boundary(|| {
@@ -1688,62 +2120,46 @@ pub unsafe extern "C" fn kp_check_path(
                 t_s: times.map(|t| t[i]),
             })
             .collect();
-        let request = unsafe { request.as_ref() }.map(|r| PathRequest {
-            start: Pose2::new(r.start.x_m, r.start.y_m, r.start.theta_rad),
-            goal: Pose2::new(r.goal.x_m, r.goal.y_m, r.goal.theta_rad),
-            tolerance: GoalTolerance {
-                position_m: r.tolerance.position_m,
-                heading_rad: r.tolerance.heading_rad,
-            },
-        });
-        let report = check_path(
-            planner.robot(),
-            planner.checker(),
-            &timed,
-            request.as_ref(),
-            &CheckOptions::default(),
-        )
-        .map_err(|e| {
-            Failure::new(
-                KpStatus::KP_ERR_CHECK,
-                "invalid_input",
-                "invalid_check_input",
-                e.to_string(),
-            )
-        })?;
-        let strings = report
-            .violations
+        // SAFETY: the caller's contract.
+        unsafe { run_check(planner, &timed, request, options, slot) }
+    })
+}
+
+/// Checks a timed trajectory (`n` samples of time and pose, for example another planner's or a
+/// controller's output) against the planner's robot and world: everything
+/// [`kp_check_path_with_options`] checks with time stamps, that is the geometry (collisions,
+/// curvature, gear, the nonholonomic constraint) and, from poses and times alone, times
+/// increasing and the actuator limits: speed, acceleration, wheel speeds and accelerations,
+/// yaw rate, steering rate, lateral acceleration (violations labelled `control_error`; see
+/// [`crate::check`] for the bounds, which never reject a feasible motion). Errors as
+/// [`kp_check_path_with_options`].
+///
+/// # Safety
+/// `planner` is a live planner; `samples` is valid for `n` reads; `request` and `options` are
+/// NULL or readable; `out` is valid for one pointer write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_check_trajectory(
+    planner: *const KpPlanner,
+    samples: *const KpTimedPose,
+    n: usize,
+    request: *const KpCheckRequest,
+    options: *const KpCheckOptions,
+    out: *mut *mut KpReport,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let slot = unsafe { out_slot(out, "out") }?;
+        let planner = &unsafe { handle(planner, "planner") }?.planner;
+        let samples = unsafe { slice_arg(samples, n, "samples") }?;
+        let timed: Vec<TimedPose> = samples
             .iter()
-            .map(|v| {
-                [
-                    c_string(v.kind.name()),
-                    c_string(v.label.name()),
-                    c_string(v.unit),
-                    c_string(&v.message),
-                ]
+            .map(|s| TimedPose {
+                pose: Pose2::new(s.pose.x_m, s.pose.y_m, s.pose.theta_rad),
+                t_s: Some(s.t_s),
             })
             .collect();
-        let mut json = serde_json::to_string_pretty(&report)
-            .map_err(|e| {
-                Failure::new(
-                    KpStatus::KP_ERR_INTERNAL,
-                    "evaluation_error",
-                    "internal",
-                    e.to_string(),
-                )
-            })?
-            .replace('\0', "?")
-            .into_bytes();
-        json.push(0);
-        boxed(
-            slot,
-            KpReport {
-                report,
-                strings,
-                json,
-            },
-        );
-        Ok(())
+        // SAFETY: the caller's contract.
+        unsafe { run_check(planner, &timed, request, options, slot) }
     })
 }
 
@@ -2005,6 +2421,634 @@ reverse = true
         unsafe {
             kp_plan_free(plan);
             kp_robot_free(r);
+        }
+    }
+
+    const DISK: &str = r#"name = "disk"
+model = "diff-drive"
+footprint_radius_m = 0.1
+[diff_drive]
+wheel_radius_m = 0.05
+track_width_m = 0.2
+max_wheel_speed_radps = 10.0
+max_wheel_accel_radps2 = 20.0
+reverse = true
+max_speed_mps = 0.3
+"#;
+
+    fn last_label() -> String {
+        // SAFETY: never NULL, NUL-terminated.
+        unsafe { CStr::from_ptr(kp_last_error_label()) }
+            .to_string_lossy()
+            .into_owned()
+    }
+
+    fn pose(x_m: f64, y_m: f64, theta_rad: f64) -> KpPose {
+        KpPose {
+            x_m,
+            y_m,
+            theta_rad,
+        }
+    }
+
+    /// A planner for the disk robot in a free 4 m x 4 m world.
+    fn disk_planner() -> *mut KpPlanner {
+        let text = CString::new(DISK).expect("no NUL");
+        let mut robot: *mut KpRobot = ptr::null_mut();
+        // SAFETY: valid arguments.
+        assert_eq!(
+            unsafe { kp_robot_from_toml(text.as_ptr(), &mut robot) },
+            KpStatus::KP_OK
+        );
+        let data = vec![0u8; 40 * 40];
+        let spec = kp_grid_spec_default(40, 40, 0.1, 0.0, 0.0);
+        let mut world: *mut KpWorld = ptr::null_mut();
+        // SAFETY: valid buffers.
+        let s = unsafe { kp_world_from_occupancy(data.as_ptr(), data.len(), &spec, &mut world) };
+        assert_eq!(s, KpStatus::KP_OK);
+        let mut planner: *mut KpPlanner = ptr::null_mut();
+        // SAFETY: live handles, freed once.
+        unsafe {
+            let s = kp_planner_new(
+                robot,
+                world,
+                c"time_budget_ms = 20000".as_ptr(),
+                &mut planner,
+            );
+            assert_eq!(s, KpStatus::KP_OK, "{}", last_kind());
+            kp_robot_free(robot);
+            kp_world_free(world);
+        }
+        planner
+    }
+
+    fn plan_path(
+        planner: *const KpPlanner,
+        start: KpPose,
+        goal: KpPose,
+    ) -> Result<Vec<KpPathSample>, KpStatus> {
+        let mut plan: *mut KpPlan = ptr::null_mut();
+        // SAFETY: a live planner.
+        let s = unsafe {
+            kp_plan(
+                planner,
+                start,
+                goal,
+                ptr::null(),
+                0.0,
+                ptr::null(),
+                &mut plan,
+            )
+        };
+        if s != KpStatus::KP_OK {
+            assert!(plan.is_null());
+            return Err(s);
+        }
+        let mut n = 0usize;
+        // SAFETY: a live plan; length query, then a buffer of n samples.
+        unsafe {
+            assert_eq!(
+                kp_plan_path(plan, ptr::null_mut(), 0, &mut n),
+                KpStatus::KP_OK
+            );
+            let mut buf = vec![
+                KpPathSample {
+                    pose: start,
+                    s_m: 0.0,
+                    kappa_per_m: 0.0,
+                    motion: KpMotionKind::KP_MOTION_FORWARD,
+                };
+                n
+            ];
+            assert_eq!(
+                kp_plan_path(plan, buf.as_mut_ptr(), n, &mut n),
+                KpStatus::KP_OK
+            );
+            kp_plan_free(plan);
+            Ok(buf)
+        }
+    }
+
+    /// What the test callbacks see: a call counter and a forbidden box for reference points.
+    struct Probe {
+        calls: std::sync::atomic::AtomicUsize,
+        /// [x_min, y_min, x_max, y_max], metres.
+        forbidden: [f64; 4],
+        /// Set when a motion's `start` argument differs from `motion.start`.
+        mismatch: AtomicBool,
+    }
+
+    impl Probe {
+        fn new(forbidden: [f64; 4]) -> Self {
+            Self {
+                calls: std::sync::atomic::AtomicUsize::new(0),
+                forbidden,
+                mismatch: AtomicBool::new(false),
+            }
+        }
+        fn calls(&self) -> usize {
+            self.calls.load(Ordering::Relaxed)
+        }
+        fn inside(&self, p: &KpPose) -> bool {
+            let [x0, y0, x1, y1] = self.forbidden;
+            p.x_m >= x0 && p.x_m <= x1 && p.y_m >= y0 && p.y_m <= y1
+        }
+    }
+
+    unsafe extern "C" fn pose_outside_box(user_data: *mut c_void, pose: *const KpPose) -> bool {
+        // SAFETY: the tests pass a live Probe and a valid pose.
+        let (probe, pose) = unsafe { (&*(user_data as *const Probe), &*pose) };
+        probe.calls.fetch_add(1, Ordering::Relaxed);
+        !probe.inside(pose)
+    }
+
+    unsafe extern "C" fn motion_counted(
+        user_data: *mut c_void,
+        start: *const KpPose,
+        motion: *const KpMotion,
+    ) -> bool {
+        // SAFETY: the tests pass a live Probe and valid pointers.
+        let (probe, start, motion) = unsafe { (&*(user_data as *const Probe), &*start, &*motion) };
+        probe.calls.fetch_add(1, Ordering::Relaxed);
+        if *start != motion.start {
+            probe.mismatch.store(true, Ordering::Relaxed);
+        }
+        // The plugin's own sweep: reference points every 1 cm along the motion.
+        let prim = match motion.kind {
+            KpPrimitiveKind::KP_PRIMITIVE_STRAIGHT => Primitive::Straight {
+                length_m: motion.length_m,
+            },
+            KpPrimitiveKind::KP_PRIMITIVE_ARC => Primitive::Arc {
+                curvature_per_m: motion.curvature_per_m,
+                length_m: motion.length_m,
+            },
+            KpPrimitiveKind::KP_PRIMITIVE_ROTATE => Primitive::Rotate {
+                angle_rad: motion.angle_rad,
+            },
+        };
+        let from = Pose2::new(start.x_m, start.y_m, start.theta_rad);
+        let n = (motion.length_m.abs() / 0.01).ceil().max(1.0) as usize;
+        (0..=n).all(|i| {
+            let at = prim.pose_at(&from, prim.signed_extent() * i as f64 / n as f64);
+            !probe.inside(&kp_pose(&at))
+        })
+    }
+
+    unsafe extern "C" fn motion_never(
+        user_data: *mut c_void,
+        _: *const KpPose,
+        _: *const KpMotion,
+    ) -> bool {
+        // SAFETY: the tests pass a live Probe.
+        let probe = unsafe { &*(user_data as *const Probe) };
+        probe.calls.fetch_add(1, Ordering::Relaxed);
+        false
+    }
+
+    fn with_validator(
+        planner: *const KpPlanner,
+        v: &KpValidator,
+    ) -> Result<*mut KpPlanner, KpStatus> {
+        let mut out: *mut KpPlanner = ptr::null_mut();
+        // SAFETY: valid pointers; the probes outlive the planners in every test.
+        let s = unsafe { kp_planner_with_validator(planner, v, &mut out) };
+        if s == KpStatus::KP_OK {
+            assert!(!out.is_null());
+            Ok(out)
+        } else {
+            assert!(out.is_null());
+            Err(s)
+        }
+    }
+
+    #[test]
+    fn validator_arguments_are_checked() {
+        let planner = disk_planner();
+        let probe = Probe::new([0.0; 4]);
+        let mut v = kp_validator_default();
+        assert!(v.motion_valid.is_none() && v.pose_valid.is_none());
+        assert_eq!(
+            with_validator(planner, &v),
+            Err(KpStatus::KP_ERR_INVALID_ARGUMENT)
+        );
+        assert_eq!(last_kind(), "no_callback");
+        v.user_data = &probe as *const Probe as *mut c_void;
+        v.pose_valid = Some(pose_outside_box);
+        for bad in [f64::NAN, 0.0, -0.1, f64::INFINITY, 1e-5] {
+            v.pose_step_m = bad;
+            assert_eq!(
+                with_validator(planner, &v),
+                Err(KpStatus::KP_ERR_INVALID_ARGUMENT),
+                "{bad}"
+            );
+            assert_eq!(last_kind(), "bad_step");
+        }
+        v.pose_step_m = 0.05;
+        v.pose_step_rad = f64::NAN;
+        assert_eq!(
+            with_validator(planner, &v),
+            Err(KpStatus::KP_ERR_INVALID_ARGUMENT)
+        );
+        // A motion callback alone ignores the pose steps.
+        v.pose_valid = None;
+        v.motion_valid = Some(motion_counted);
+        let ok = with_validator(planner, &v).expect("a valid validator");
+        let mut out: *mut KpPlanner = ptr::null_mut();
+        // SAFETY: NULL arguments one at a time; live handles freed once.
+        unsafe {
+            assert_eq!(
+                kp_planner_with_validator(ptr::null(), &v, &mut out),
+                KpStatus::KP_ERR_NULL_POINTER
+            );
+            assert_eq!(
+                kp_planner_with_validator(planner, ptr::null(), &mut out),
+                KpStatus::KP_ERR_NULL_POINTER
+            );
+            assert!(out.is_null());
+            assert_eq!(
+                kp_planner_with_validator(planner, &v, ptr::null_mut()),
+                KpStatus::KP_ERR_NULL_POINTER
+            );
+            kp_planner_free(ok);
+            kp_planner_free(planner);
+        }
+        assert_eq!(probe.calls(), 0, "no callback runs before kp_plan");
+    }
+
+    #[test]
+    fn the_motion_callback_is_called_and_steers_the_plan() {
+        let planner = disk_planner();
+        let (start, goal) = (pose(0.5, 2.0, 0.0), pose(3.5, 2.0, 0.0));
+        let free = plan_path(planner, start, goal).expect("an unconstrained plan");
+        let forbidden = [1.7, 1.7, 2.3, 2.3];
+        let probe = Probe::new(forbidden);
+        assert!(
+            free.iter().any(|s| probe.inside(&s.pose)),
+            "the straight plan crosses the box"
+        );
+        let v = KpValidator {
+            motion_valid: Some(motion_counted),
+            user_data: &probe as *const Probe as *mut c_void,
+            ..kp_validator_default()
+        };
+        let constrained = with_validator(planner, &v).expect("validator planner");
+        let path = plan_path(constrained, start, goal).expect("a plan around the box");
+        assert!(probe.calls() > 0);
+        assert!(
+            !probe.mismatch.load(Ordering::Relaxed),
+            "start != motion.start"
+        );
+        let last = path.last().expect("samples").pose;
+        assert!(
+            (last.x_m - goal.x_m).hypot(last.y_m - goal.y_m) <= 0.05 + 1e-9,
+            "{last:?}"
+        );
+        // The path samples lie on the accepted motions.
+        assert!(
+            path.iter().all(|s| !probe.inside(&s.pose)),
+            "a pose in the box"
+        );
+        // The original planner is unchanged: still the straight plan.
+        let again = plan_path(planner, start, goal).expect("unconstrained again");
+        assert_eq!(again.len(), free.len());
+        // SAFETY: live planners, freed once.
+        unsafe {
+            kp_planner_free(constrained);
+            kp_planner_free(planner);
+        }
+    }
+
+    #[test]
+    fn the_pose_callback_keeps_every_sample_out_of_the_box() {
+        let planner = disk_planner();
+        let (start, goal) = (pose(0.5, 2.0, 0.0), pose(3.5, 2.0, 0.0));
+        let probe = Probe::new([1.7, 1.5, 2.3, 2.5]);
+        let v = KpValidator {
+            pose_valid: Some(pose_outside_box),
+            pose_step_m: 0.02,
+            pose_step_rad: 0.05,
+            user_data: &probe as *const Probe as *mut c_void,
+            ..kp_validator_default()
+        };
+        let constrained = with_validator(planner, &v).expect("validator planner");
+        let path = plan_path(constrained, start, goal).expect("a plan around the box");
+        assert!(probe.calls() > 0);
+        assert!(
+            path.iter().all(|s| !probe.inside(&s.pose)),
+            "a sample in the box"
+        );
+        assert!(
+            path.iter().any(|s| (s.pose.y_m - 2.0).abs() > 0.4),
+            "the plan goes around"
+        );
+        // A start inside the box is refused before the search, as a state error.
+        let calls = probe.calls();
+        assert_eq!(
+            plan_path(constrained, pose(2.0, 2.0, 0.0), goal),
+            Err(KpStatus::KP_ERR_START_INVALID)
+        );
+        assert_eq!(last_kind(), "start_rejected_by_validator");
+        assert_eq!(last_label(), "state_error");
+        assert_eq!(probe.calls(), calls + 1, "one call for the start");
+        assert_eq!(
+            plan_path(constrained, start, pose(2.0, 2.2, 0.0)),
+            Err(KpStatus::KP_ERR_GOAL_INVALID)
+        );
+        assert_eq!(last_kind(), "goal_rejected_by_validator");
+        // The world's verdict comes first: a start outside the map is not the callback's.
+        assert_eq!(
+            plan_path(constrained, pose(-1.0, 2.0, 0.0), goal),
+            Err(KpStatus::KP_ERR_START_INVALID)
+        );
+        assert_eq!(last_kind(), "start_out_of_map");
+        // SAFETY: live planners, freed once.
+        unsafe {
+            kp_planner_free(constrained);
+            kp_planner_free(planner);
+        }
+    }
+
+    #[test]
+    fn a_callback_refusing_everything_is_no_path() {
+        let planner = disk_planner();
+        let probe = Probe::new([0.0; 4]);
+        let v = KpValidator {
+            motion_valid: Some(motion_never),
+            user_data: &probe as *const Probe as *mut c_void,
+            ..kp_validator_default()
+        };
+        let constrained = with_validator(planner, &v).expect("validator planner");
+        assert_eq!(
+            plan_path(constrained, pose(0.5, 2.0, 0.0), pose(3.5, 2.0, 0.0)),
+            Err(KpStatus::KP_ERR_NO_PATH)
+        );
+        assert_eq!(last_label(), "planning_error");
+        assert_eq!(last_kind(), "no_path");
+        assert!(probe.calls() > 0);
+        // SAFETY: live planners, freed once.
+        unsafe {
+            kp_planner_free(constrained);
+            kp_planner_free(planner);
+        }
+    }
+
+    #[test]
+    fn motions_are_sampled_within_both_steps() {
+        let start = Pose2::new(1.0, 2.0, 3.0);
+        for p in [
+            Primitive::Straight { length_m: -1.03 },
+            Primitive::Arc {
+                curvature_per_m: 0.8,
+                length_m: 2.5,
+            },
+            Primitive::Arc {
+                curvature_per_m: -4.0,
+                length_m: -0.3,
+            },
+            Primitive::Rotate { angle_rad: -2.0 },
+            Primitive::Straight { length_m: 0.0 },
+        ] {
+            let (step_m, step_rad) = (0.05, 0.1);
+            let poses = sample_motion(&start, &p, step_m, step_rad);
+            assert!(poses.len() >= 2, "{p:?}");
+            assert_eq!(poses[0], start);
+            let end = p.end_pose(&start);
+            let last = poses.last().expect("two poses");
+            assert!((last.x - end.x).hypot(last.y - end.y) < 1e-9, "{p:?}");
+            assert!(
+                crate::geom::angle_diff(last.theta, end.theta).abs() < 1e-9,
+                "{p:?}"
+            );
+            for w in poses.windows(2) {
+                // Chords are no longer than the travel between samples.
+                assert!(
+                    (w[1].x - w[0].x).hypot(w[1].y - w[0].y) <= step_m + 1e-12,
+                    "{p:?}"
+                );
+                assert!((w[1].theta - w[0].theta).abs() <= step_rad + 1e-12, "{p:?}");
+            }
+        }
+    }
+
+    fn report_kinds(report: *const KpReport) -> Vec<(KpViolationKind, String)> {
+        let mut sum = KpReportSummary {
+            feasible: 0,
+            violation_count: 0,
+            poses: 0,
+            timed: 0,
+            length_m: 0.0,
+            duration_s: 0.0,
+            cusps: 0,
+            min_clearance_m: 0.0,
+        };
+        // SAFETY: a live report; writable outputs.
+        unsafe {
+            assert_eq!(kp_report_summary(report, &mut sum), KpStatus::KP_OK);
+            (0..sum.violation_count)
+                .map(|i| {
+                    let mut v = std::mem::MaybeUninit::<KpViolation>::uninit();
+                    assert_eq!(
+                        kp_report_violation(report, i, v.as_mut_ptr()),
+                        KpStatus::KP_OK
+                    );
+                    let v = v.assume_init();
+                    (
+                        v.kind,
+                        CStr::from_ptr(v.label).to_string_lossy().into_owned(),
+                    )
+                })
+                .collect()
+        }
+    }
+
+    #[test]
+    fn check_options_mirror_the_checker_and_are_used() {
+        let d = CheckOptions::default();
+        let o = kp_check_options_default();
+        assert_eq!(check_options(Some(&o)), d);
+        assert_eq!(o.max_step_m, d.max_step_m);
+        assert_eq!(o.rest_at_ends, 1);
+        let planner = disk_planner();
+        // A 1 cm sideways jog in the middle of a straight: lateral motion by default.
+        let jog = [
+            pose(1.0, 2.0, 0.0),
+            pose(1.2, 2.0, 0.0),
+            pose(1.4, 2.01, 0.0),
+            pose(1.6, 2.01, 0.0),
+        ];
+        let mut report: *mut KpReport = ptr::null_mut();
+        // SAFETY: valid arrays; live handles freed once.
+        unsafe {
+            let s = kp_check_path_with_options(
+                planner,
+                jog.as_ptr(),
+                ptr::null(),
+                4,
+                ptr::null(),
+                &o,
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_OK);
+            let kinds = report_kinds(report);
+            assert!(
+                kinds
+                    .iter()
+                    .any(|(k, l)| *k == KpViolationKind::KP_VIOLATION_LATERAL_MOTION
+                        && l == "planning_error"),
+                "{kinds:?}"
+            );
+            kp_report_free(report);
+            let loose = KpCheckOptions {
+                lateral_tolerance_m: 0.05,
+                ..o
+            };
+            let s = kp_check_path_with_options(
+                planner,
+                jog.as_ptr(),
+                ptr::null(),
+                4,
+                ptr::null(),
+                &loose,
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_OK);
+            assert_eq!(report_kinds(report), vec![]);
+            kp_report_free(report);
+            let bad = KpCheckOptions {
+                max_step_m: 0.0,
+                ..o
+            };
+            let s = kp_check_path_with_options(
+                planner,
+                jog.as_ptr(),
+                ptr::null(),
+                4,
+                ptr::null(),
+                &bad,
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_ERR_CHECK);
+            assert_eq!(last_kind(), "invalid_check_options");
+            assert!(report.is_null());
+            kp_planner_free(planner);
+        }
+    }
+
+    #[test]
+    fn trajectories_are_checked_against_actuator_limits() {
+        let planner = disk_planner();
+        // The kinoplan profile of a 2 m straight: feasible; four times as fast: too fast.
+        let poses: Vec<KpPose> = (0..=8)
+            .map(|i| pose(1.0 + 0.25 * f64::from(i), 2.0, 0.0))
+            .collect();
+        let mut plan: *mut KpPlan = ptr::null_mut();
+        // SAFETY: valid arrays; live handles freed once.
+        unsafe {
+            // SAFETY: a live planner.
+            let robot = KpRobot {
+                robot: (*planner).planner.robot().clone(),
+            };
+            assert_eq!(
+                kp_profile_poses(&robot, poses.as_ptr(), poses.len(), &mut plan),
+                KpStatus::KP_OK
+            );
+            let mut m = 0usize;
+            assert_eq!(
+                kp_plan_trajectory(plan, ptr::null_mut(), 0, &mut m),
+                KpStatus::KP_OK
+            );
+            let mut traj = vec![std::mem::zeroed::<KpTrajectorySample>(); m];
+            assert_eq!(
+                kp_plan_trajectory(plan, traj.as_mut_ptr(), m, &mut m),
+                KpStatus::KP_OK
+            );
+            kp_plan_free(plan);
+            let timed: Vec<KpTimedPose> = traj
+                .iter()
+                .map(|s| KpTimedPose {
+                    t_s: s.t_s,
+                    pose: s.pose,
+                })
+                .collect();
+            let mut report: *mut KpReport = ptr::null_mut();
+            let s = kp_check_trajectory(
+                planner,
+                timed.as_ptr(),
+                m,
+                ptr::null(),
+                ptr::null(),
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_OK);
+            assert_eq!(report_kinds(report), vec![]);
+            kp_report_free(report);
+            let fast: Vec<KpTimedPose> = timed
+                .iter()
+                .map(|s| KpTimedPose {
+                    t_s: s.t_s / 4.0,
+                    ..*s
+                })
+                .collect();
+            let s = kp_check_trajectory(
+                planner,
+                fast.as_ptr(),
+                m,
+                ptr::null(),
+                ptr::null(),
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_OK);
+            let kinds = report_kinds(report);
+            assert!(
+                kinds
+                    .iter()
+                    .any(|(k, l)| *k == KpViolationKind::KP_VIOLATION_SPEED_EXCEEDED
+                        && l == "control_error"),
+                "{kinds:?}"
+            );
+            kp_report_free(report);
+            // NaN time, NULL samples, no samples: the check cannot run.
+            let mut nan = timed.clone();
+            nan[2].t_s = f64::NAN;
+            let s = kp_check_trajectory(
+                planner,
+                nan.as_ptr(),
+                m,
+                ptr::null(),
+                ptr::null(),
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_ERR_CHECK);
+            assert_eq!(last_kind(), "invalid_check_input");
+            assert!(report.is_null());
+            let s = kp_check_trajectory(
+                planner,
+                ptr::null(),
+                m,
+                ptr::null(),
+                ptr::null(),
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_ERR_NULL_POINTER);
+            let s = kp_check_trajectory(
+                planner,
+                timed.as_ptr(),
+                0,
+                ptr::null(),
+                ptr::null(),
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_ERR_CHECK);
+            let s = kp_check_trajectory(
+                ptr::null(),
+                timed.as_ptr(),
+                m,
+                ptr::null(),
+                ptr::null(),
+                &mut report,
+            );
+            assert_eq!(s, KpStatus::KP_ERR_NULL_POINTER);
+            kp_planner_free(planner);
         }
     }
 }
