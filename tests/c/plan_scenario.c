@@ -1,5 +1,7 @@
 /* C test of the kinoplan C API (include/kinoplan.h): plans shipped scenarios, checks planned
- * and bad paths with the feasibility checker, and exercises the error paths. Run by tests/c/run.sh; argument 1 is the repository root. Exit 0 = all passed. */
+ * and bad paths with the feasibility checker, plans around a keep-out box given by a validity
+ * callback, checks timed trajectories against actuator limits, and exercises the error paths.
+ * Run by tests/c/run.sh; argument 1 is the repository root. Exit 0 = all passed. */
 #include "kinoplan.h"
 
 #include <math.h>
@@ -213,6 +215,139 @@ static void test_check(const KpPlanner *planner, const KpPlan *plan, KpPose star
     free(times);
 }
 
+/* A keep-out box for the reference point, as a navigation stack's own map would hold it. */
+typedef struct {
+    double x0, y0, x1, y1;
+    size_t calls; /* kp_plan is called from this thread only: a plain counter is enough */
+} KeepOut;
+
+static int in_box(const KeepOut *box, KpPose p) {
+    return p.x_m >= box->x0 && p.x_m <= box->x1 && p.y_m >= box->y0 && p.y_m <= box->y1;
+}
+
+static bool pose_outside_box(void *user_data, const KpPose *pose) {
+    KeepOut *box = user_data;
+    box->calls++;
+    return !in_box(box, *pose);
+}
+
+static bool refuse_everything(void *user_data, const KpPose *start, const KpMotion *motion) {
+    (void)start;
+    (void)motion;
+    ((KeepOut *)user_data)->calls++;
+    return false;
+}
+
+/* The caller's validity callback steers the plan around a keep-out box that the unconstrained
+ * plan drives through; a timed trajectory that drives too fast is a control_error. */
+static void test_validator_and_trajectory(const KpPlanner *planner, const KpPlan *plan, KpPose start,
+                                          KpPose goal, KpGoalTolerance tol) {
+    size_t n = 0;
+    kp_plan_path(plan, NULL, 0, &n);
+    KpPathSample *free_path = calloc(n, sizeof *free_path);
+    kp_plan_path(plan, free_path, n, &n);
+    /* A 0.6 m box on the unconstrained path, a quarter of the way along. */
+    size_t mid = 0;
+    while (mid + 1 < n && free_path[mid].s_m < 0.25 * free_path[n - 1].s_m) mid++;
+    KpPose c = free_path[mid].pose;
+    KeepOut box = {c.x_m - 0.3, c.y_m - 0.3, c.x_m + 0.3, c.y_m + 0.3, 0};
+    EXPECT(in_box(&box, free_path[mid].pose), "the unconstrained plan passes through the box");
+
+    KpValidator v = kp_validator_default();
+    v.pose_valid = pose_outside_box;
+    v.pose_step_m = 0.05;
+    v.pose_step_rad = 0.02;
+    v.user_data = &box;
+    KpPlanner *keepout = NULL;
+    EXPECT(kp_planner_with_validator(planner, &v, &keepout) == KP_OK && keepout != NULL, "validator planner");
+    KpPlan *around = NULL;
+    KpStatus st = kp_plan(keepout, start, goal, &tol, 0.0, NULL, &around);
+    EXPECT(st == KP_OK && around != NULL, "plan around the box: status %d", (int)st);
+    EXPECT(box.calls > 0, "the callback was called");
+    if (around) {
+        check_plan(around, start, goal, tol, 1);
+        size_t m = 0;
+        kp_plan_path(around, NULL, 0, &m);
+        KpPathSample *path = calloc(m, sizeof *path);
+        kp_plan_path(around, path, m, &m);
+        size_t inside = 0;
+        for (size_t i = 0; i < m; i++) inside += (size_t)in_box(&box, path[i].pose);
+        EXPECT(inside == 0, "%zu samples in the box", inside);
+        int differs = m != n;
+        for (size_t i = 0; !differs && i < m; i++)
+            differs = fabs(path[i].pose.x_m - free_path[i].pose.x_m) > 1e-9 ||
+                      fabs(path[i].pose.y_m - free_path[i].pose.y_m) > 1e-9;
+        EXPECT(differs, "the plan changed");
+        printf("  keep-out box around (%.2f, %.2f): %zu callback calls\n", c.x_m, c.y_m, box.calls);
+        free(path);
+    }
+    kp_plan_free(around);
+
+    /* A start in the box is refused by the pose callback, as a state error. */
+    KpPlan *none = NULL;
+    st = kp_plan(keepout, c, goal, &tol, 0.0, NULL, &none);
+    EXPECT(st == KP_ERR_START_INVALID && none == NULL, "start in the box: status %d", (int)st);
+    EXPECT(strcmp(kp_last_error_kind(), "start_rejected_by_validator") == 0, "%s", kp_last_error_kind());
+    EXPECT(strcmp(kp_last_error_label(), "state_error") == 0, "%s", kp_last_error_label());
+    kp_planner_free(keepout);
+
+    /* A motion callback that refuses everything: no path, a planning_error. */
+    KeepOut count = {0, 0, 0, 0, 0};
+    KpValidator never = kp_validator_default();
+    never.motion_valid = refuse_everything;
+    never.user_data = &count;
+    KpPlanner *stuck = NULL;
+    EXPECT(kp_planner_with_validator(planner, &never, &stuck) == KP_OK, "refusing planner");
+    st = kp_plan(stuck, start, goal, &tol, 0.0, NULL, &none);
+    EXPECT(st == KP_ERR_NO_PATH && none == NULL, "refused everywhere: status %d", (int)st);
+    EXPECT(strcmp(kp_last_error_label(), "planning_error") == 0, "%s", kp_last_error_label());
+    EXPECT(count.calls > 0, "the motion callback was called");
+    kp_planner_free(stuck);
+    KpValidator empty = kp_validator_default();
+    EXPECT(kp_planner_with_validator(planner, &empty, &stuck) == KP_ERR_INVALID_ARGUMENT && stuck == NULL,
+           "a validator without callbacks");
+    EXPECT(kp_planner_with_validator(planner, NULL, &stuck) == KP_ERR_NULL_POINTER, "NULL validator");
+
+    /* The planned trajectory as another planner would hand it over: (t, x, y, theta). */
+    size_t k = 0;
+    kp_plan_trajectory(plan, NULL, 0, &k);
+    KpTrajectorySample *traj = calloc(k, sizeof *traj);
+    kp_plan_trajectory(plan, traj, k, &k);
+    KpTimedPose *timed = calloc(k, sizeof *timed);
+    for (size_t i = 0; i < k; i++) timed[i] = (KpTimedPose){traj[i].t_s, traj[i].pose};
+    KpCheckRequest req = {start, goal, tol};
+    KpCheckOptions opt = kp_check_options_default();
+    EXPECT(opt.rest_at_ends == 1 && opt.max_step_m == 0.5, "default options");
+    KpReport *report = NULL;
+    KpReportSummary sum;
+    EXPECT(kp_check_trajectory(planner, timed, k, &req, &opt, &report) == KP_OK, "check trajectory");
+    kp_report_summary(report, &sum);
+    EXPECT(sum.feasible == 1 && sum.timed == 1, "the planned trajectory: %zu violations", sum.violation_count);
+    kp_report_free(report);
+    /* Three times as fast: beyond the car's speed limit (3 m/s) somewhere. */
+    for (size_t i = 0; i < k; i++) timed[i].t_s /= 3.0;
+    EXPECT(kp_check_trajectory(planner, timed, k, &req, NULL, &report) == KP_OK, "check fast trajectory");
+    KpViolation viol;
+    kp_report_summary(report, &sum);
+    EXPECT(sum.feasible == 0 && has_violation(report, KP_VIOLATION_SPEED_EXCEEDED, &viol), "too fast");
+    if (has_violation(report, KP_VIOLATION_SPEED_EXCEEDED, &viol)) {
+        EXPECT(strcmp(viol.label, "control_error") == 0 && viol.value > viol.limit, "%s %f <= %f", viol.label,
+               viol.value, viol.limit);
+        EXPECT(fabs(viol.limit - 3.0) < 1e-9 || fabs(viol.limit - 1.5) < 1e-9, "limit %f", viol.limit);
+    }
+    kp_report_free(report);
+    timed[1].t_s = NAN;
+    EXPECT(kp_check_trajectory(planner, timed, k, NULL, NULL, &report) == KP_ERR_CHECK && report == NULL, "NaN time");
+    EXPECT(kp_check_trajectory(planner, NULL, k, NULL, NULL, &report) == KP_ERR_NULL_POINTER, "NULL samples");
+    /* Options reach the checker: an out-of-range one is named. */
+    opt.max_step_m = -1.0;
+    EXPECT(kp_check_path_with_options(planner, &start, NULL, 1, NULL, &opt, &report) == KP_ERR_CHECK, "bad option");
+    EXPECT(strstr(kp_last_error_message(), "max_step_m") != NULL, "%s", kp_last_error_message());
+    free(timed);
+    free(traj);
+    free(free_path);
+}
+
 static void test_car_scenario(const char *root) {
     char file[4096];
     path_of(root, "maps/scenarios/parking-lot-perpendicular.toml", file, sizeof file);
@@ -247,6 +382,7 @@ static void test_car_scenario(const char *root) {
         }
         free(traj);
         test_check(planner, plan, start, goal, tol);
+        test_validator_and_trajectory(planner, plan, start, goal, tol);
     }
     kp_plan_free(plan);
 
