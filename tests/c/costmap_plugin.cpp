@@ -1,12 +1,15 @@
 // C++ test of the kinoplan C API as a navigation-stack planner plugin would use it: RAII
 // handles, a robot from a TOML string, and a world from an in-memory nav_msgs/OccupancyGrid-
-// shaped buffer (int8, 0 free, 100 occupied, -1 unknown; row 0 at the bottom).
+// shaped buffer (int8, 0 free, 100 occupied, -1 unknown; row 0 at the bottom), the plugin's own
+// keep-out check bridged from a lambda to the validity callback, and a trajectory check.
 // Run by tests/c/run.sh. Exit 0 = all passed.
 #include "kinoplan.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -51,6 +54,43 @@ reverse = true
 max_speed_mps = 0.22
 max_yaw_rate_radps = 2.84
 )";
+
+// The pose `at` metres (radians for a rotation) into `m`, in closed form: what a plugin's own
+// collision checker needs to sweep a motion over its costmap.
+KpPose pose_along(const KpMotion& m, double at) {
+    const KpPose& s = m.start;
+    switch (m.kind) {
+        case KP_PRIMITIVE_ROTATE:
+            return KpPose{s.x_m, s.y_m, s.theta_rad + at};
+        case KP_PRIMITIVE_ARC: {
+            const double half = 0.5 * m.curvature_per_m * at;
+            const double sinc = std::fabs(half) < 1e-8 ? 1.0 : std::sin(half) / half;
+            return KpPose{s.x_m + at * sinc * std::cos(s.theta_rad + half),
+                          s.y_m + at * sinc * std::sin(s.theta_rad + half), s.theta_rad + 2.0 * half};
+        }
+        case KP_PRIMITIVE_STRAIGHT:
+        default:
+            return KpPose{s.x_m + at * std::cos(s.theta_rad), s.y_m + at * std::sin(s.theta_rad), s.theta_rad};
+    }
+}
+
+// Bridges any callable `bool(const KpPose&, const KpMotion&)` to the C callback, as a planner
+// plugin would bridge its costmap checker: `f` must outlive the planner made with the result.
+// The trampoline is noexcept and turns every exception into "not valid": nothing may unwind
+// through the library.
+template <class F>
+KpValidator motion_validator(F& f) {
+    KpValidator v = kp_validator_default();
+    v.user_data = &f;
+    v.motion_valid = [](void* user_data, const KpPose* start, const KpMotion* motion) noexcept -> bool {
+        try {
+            return (*static_cast<F*>(user_data))(*start, *motion);
+        } catch (...) {
+            return false;
+        }
+    };
+    return v;
+}
 
 }  // namespace
 
@@ -120,6 +160,75 @@ int main() {
         }
         std::printf("  %zu path samples, %zu trajectory samples, %.2f s\n", path.size(),
                     traj.size(), traj.back().t_s);
+
+        // A keep-out zone (a Nav2 keepout filter mask) the plugin checks itself, through a
+        // lambda: 0.4 m around the unconstrained path, a quarter of the way along it.
+        size_t q = 0;
+        while (q + 1 < path.size() && path[q].s_m < 0.25 * path.back().s_m) q++;
+        const KpPose c = path[q].pose;
+        auto in_zone = [c](const KpPose& p) {
+            return std::fabs(p.x_m - c.x_m) <= 0.2 && std::fabs(p.y_m - c.y_m) <= 0.2;
+        };
+        std::atomic<size_t> calls{0};
+        auto keepout = [&](const KpPose& start_pose, const KpMotion& m) {
+            calls++;
+            if (start_pose.x_m != m.start.x_m || start_pose.y_m != m.start.y_m) return false;
+            const double extent = m.kind == KP_PRIMITIVE_ROTATE ? 0.0 : m.length_m;
+            const int n = std::max(1, static_cast<int>(std::ceil(std::fabs(extent) / 0.01)));
+            for (int i = 0; i <= n; i++) {
+                if (in_zone(pose_along(m, extent * i / n))) return false;
+            }
+            return true;
+        };
+        const KpValidator kv = motion_validator(keepout);
+        KpPlanner* kp = nullptr;
+        ok(kp_planner_with_validator(planner.get(), &kv, &kp), "keep-out planner");
+        Handle<KpPlanner> keepout_planner(kp);
+        KpPlan* kplan = nullptr;
+        ok(kp_plan(keepout_planner.get(), start, goal, nullptr, 0.0, nullptr, &kplan), "plan around the zone");
+        Handle<KpPlan> around(kplan);
+        auto around_path = copy_array<KpPathSample>(kp_plan_path, around.get());
+        expect(calls.load() > 0, "the lambda was called");
+        size_t inside = 0;
+        for (const auto& smp : around_path) inside += in_zone(smp.pose) ? 1 : 0;
+        expect(inside == 0, std::to_string(inside) + " samples in the keep-out zone");
+        expect(in_zone(path[q].pose), "the unconstrained plan crosses the zone");
+        const KpPose aend = around_path.back().pose;
+        expect(std::hypot(aend.x_m - goal.x_m, aend.y_m - goal.y_m) <= 0.05 + 1e-9, "around: ends at the goal");
+        std::printf("  keep-out zone around (%.2f, %.2f): %zu lambda calls, %zu path samples\n", c.x_m, c.y_m,
+                    calls.load(), around_path.size());
+
+        // A checker that throws is caught in the trampoline: every motion is invalid, no path.
+        auto throwing = [](const KpPose&, const KpMotion&) -> bool { throw std::runtime_error("costmap gone"); };
+        const KpValidator tv = motion_validator(throwing);
+        KpPlanner* tp = nullptr;
+        ok(kp_planner_with_validator(planner.get(), &tv, &tp), "throwing planner");
+        Handle<KpPlanner> throwing_planner(tp);
+        KpPlan* tplan = nullptr;
+        const KpStatus tst = kp_plan(throwing_planner.get(), start, goal, nullptr, 0.0, nullptr, &tplan);
+        expect(tst == KP_ERR_NO_PATH && tplan == nullptr, "a throwing checker gives no path, got " + std::to_string(tst));
+        expect(std::string(kp_last_error_kind()) == "no_path", std::string("kind ") + kp_last_error_kind());
+
+        // The plugin checks a trajectory from another planner against the robot's limits: the
+        // planned one, but twice as fast, breaks the 0.22 m/s speed limit.
+        std::vector<KpTimedPose> timed;
+        for (const auto& smp : traj) timed.push_back(KpTimedPose{smp.t_s / 2.0, smp.pose});
+        KpReport* rp2 = nullptr;
+        ok(kp_check_trajectory(planner.get(), timed.data(), timed.size(), nullptr, nullptr, &rp2), "check");
+        std::unique_ptr<KpReport, void (*)(KpReport*)> fast_report(rp2, kp_report_free);
+        KpReportSummary fsum{};
+        ok(kp_report_summary(fast_report.get(), &fsum), "summary");
+        bool speeding = false;
+        for (size_t i = 0; i < fsum.violation_count; i++) {
+            KpViolation viol{};
+            ok(kp_report_violation(fast_report.get(), i, &viol), "violation");
+            if (viol.kind == KP_VIOLATION_SPEED_EXCEEDED) {
+                speeding = true;
+                expect(std::string(viol.label) == "control_error" && std::fabs(viol.limit - 0.22) < 1e-9,
+                       std::string("speed violation ") + viol.label + " limit " + std::to_string(viol.limit));
+            }
+        }
+        expect(fsum.feasible == 0 && speeding, "twice as fast exceeds the speed limit");
 
         // A goal in the unknown corner is refused as a state error.
         KpPlan* none = nullptr;
