@@ -3051,4 +3051,64 @@ max_speed_mps = 0.3
             kp_planner_free(planner);
         }
     }
+
+    /// Which threads ran the callback.
+    struct ThreadProbe {
+        threads: std::sync::Mutex<Vec<std::thread::ThreadId>>,
+    }
+
+    unsafe extern "C" fn record_thread(user_data: *mut c_void, _: *const KpPose) -> bool {
+        // SAFETY: the test passes a live ThreadProbe.
+        let probe = unsafe { &*(user_data as *const ThreadProbe) };
+        if let Ok(mut t) = probe.threads.lock() {
+            let id = std::thread::current().id();
+            if !t.contains(&id) {
+                t.push(id);
+            }
+        }
+        true
+    }
+
+    #[test]
+    fn callbacks_run_on_the_planning_threads_only() {
+        struct Shared(*mut KpPlanner);
+        // SAFETY: KpPlanner is Sync; the probe below is Sync.
+        unsafe impl Sync for Shared {}
+        let base = disk_planner();
+        let probe = ThreadProbe {
+            threads: std::sync::Mutex::new(Vec::new()),
+        };
+        let v = KpValidator {
+            pose_valid: Some(record_thread),
+            user_data: &probe as *const ThreadProbe as *mut c_void,
+            ..kp_validator_default()
+        };
+        let shared = Shared(with_validator(base, &v).expect("validator planner"));
+        let (start, goal) = (pose(0.5, 1.0, 0.0), pose(3.5, 3.0, 1.0));
+        let shared = &shared;
+        let (lengths, ids): (Vec<usize>, Vec<std::thread::ThreadId>) =
+            std::thread::scope(|scope| {
+                let workers: Vec<_> = (0..2)
+                    .map(|_| {
+                        scope.spawn(move || {
+                            let path = plan_path(shared.0, start, goal).expect("a plan");
+                            (path.len(), std::thread::current().id())
+                        })
+                    })
+                    .collect();
+                workers
+                    .into_iter()
+                    .map(|w| w.join().expect("no panic"))
+                    .unzip()
+            });
+        assert_eq!(lengths[0], lengths[1], "same plan on both threads");
+        let seen = probe.threads.lock().expect("not poisoned").clone();
+        assert_eq!(seen.len(), 2, "{seen:?}");
+        assert!(seen.iter().all(|t| ids.contains(t)), "{seen:?} vs {ids:?}");
+        // SAFETY: live planners, freed once.
+        unsafe {
+            kp_planner_free(shared.0);
+            kp_planner_free(base);
+        }
+    }
 }
