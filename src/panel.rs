@@ -37,6 +37,10 @@ use crate::scenario::GoalTolerance;
 /// The schema name of panel files.
 pub const PANEL_SCHEMA: &str = "kinoplan/panel/v1";
 
+/// The most start/goal pairs [`generate_pairs`] makes in one panel (one million): a larger
+/// count is refused before anything is allocated.
+pub const MAX_GENERATED_PAIRS: usize = 1_000_000;
+
 /// Why a panel could not be read or generated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PanelError {
@@ -299,6 +303,13 @@ pub fn generate_pairs(
             field: "pairs",
             value: "0".into(),
             reason: "must be at least 1",
+        });
+    }
+    if options.pairs > MAX_GENERATED_PAIRS {
+        return Err(PanelError::Setting {
+            field: "pairs",
+            value: options.pairs.to_string(),
+            reason: "exceeds MAX_GENERATED_PAIRS (1000000)",
         });
     }
     if !(options.min_distance_m.is_finite() && options.min_distance_m >= 0.0) {

@@ -27,7 +27,10 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::geom::Pose2;
-use crate::map::{MapError, PolygonObstacle, World, load_movingai, load_ros_map, load_tpcap_case};
+use crate::map::{
+    MapError, MapLimits, PolygonObstacle, World, load_movingai_with, load_ros_map_with,
+    load_tpcap_case,
+};
 use crate::robot::{Robot, RobotError, load_robot};
 
 /// Default goal position tolerance, metres.
@@ -173,13 +176,18 @@ fn pose(file: &str, field: &str, v: [f64; 3]) -> Result<Pose2, ScenarioError> {
 impl Scenario {
     /// Loads a scenario TOML file, its robot and its map.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        Self::load_with(path, &MapLimits::default())
+    }
+
+    /// [`Scenario::load`] with other map size limits.
+    pub fn load_with(path: &Path, limits: &MapLimits) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
             file: file.clone(),
             message: e.to_string(),
         })?;
         let base = path.parent().unwrap_or_else(|| Path::new("."));
-        Self::from_toml_str(&text, path, base)
+        Self::from_toml_str_with(&text, path, base, limits)
     }
 
     /// Parses scenario text; `source` names it in errors and `base_dir` resolves its paths.
@@ -187,6 +195,16 @@ impl Scenario {
         text: &str,
         source: &Path,
         base_dir: &Path,
+    ) -> Result<Scenario, ScenarioError> {
+        Self::from_toml_str_with(text, source, base_dir, &MapLimits::default())
+    }
+
+    /// [`Scenario::from_toml_str`] with other map size limits.
+    pub fn from_toml_str_with(
+        text: &str,
+        source: &Path,
+        base_dir: &Path,
+        limits: &MapLimits,
     ) -> Result<Scenario, ScenarioError> {
         let file = source.display().to_string();
         let raw: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Parse {
@@ -240,7 +258,15 @@ impl Scenario {
                         "only meaningful with a MovingAI `map`",
                     ));
                 }
-                (None, World::from_polygons(b, Vec::new())?)
+                let world = World::from_polygons(b, Vec::new()).map_err(|_| {
+                    invalid(
+                        &file,
+                        "bounds_m",
+                        format!("{b:?}"),
+                        "bounds must be finite with min < max",
+                    )
+                })?;
+                (None, world)
             }
             (Some(m), None) => {
                 let p = base_dir.join(m);
@@ -259,7 +285,7 @@ impl Scenario {
                                 "a ROS map carries its own resolution; remove this key",
                             ));
                         }
-                        load_ros_map(&p)?.0
+                        load_ros_map_with(&p, limits)?.0
                     }
                     "map" => {
                         let r = raw.map_resolution_m.ok_or_else(|| {
@@ -270,7 +296,15 @@ impl Scenario {
                                 "a MovingAI map needs its resolution in metres per cell",
                             )
                         })?;
-                        load_movingai(&p, r)?
+                        if !(r.is_finite() && r > 0.0) {
+                            return Err(invalid(
+                                &file,
+                                "map_resolution_m",
+                                r,
+                                "must be a finite positive number of metres per cell",
+                            ));
+                        }
+                        load_movingai_with(&p, r, limits)?
                     }
                     _ => {
                         return Err(invalid(

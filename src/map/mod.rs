@@ -16,9 +16,13 @@
 //! *local origin* ([`OccupancyGrid::origin_m`]) and all cell arithmetic is done on coordinates
 //! relative to it, so that cell lookups do not lose precision far from zero.
 //!
-//! Size limit: a grid may have at most [`MAX_MAP_CELLS`] cells and at most
-//! [`MAX_MAP_SIDE_CELLS`] cells per side; larger maps are rejected with
-//! [`MapError::TooLarge`].
+//! Size limit: a grid may have at most [`MapLimits::max_cells`] cells (default
+//! [`MAX_MAP_CELLS`]) and at most [`MAX_MAP_SIDE_CELLS`] cells per side; larger maps are
+//! rejected with [`MapError::TooLarge`] from the image or grid header, before any cell is
+//! allocated. The error gives the memory the map would need, estimated at
+//! [`MAP_BYTES_PER_CELL`] bytes per cell (see there for what it counts). The `_with` loaders
+//! ([`load_ros_map_with`], [`load_movingai_with`]) take another limit; the CLI flag is
+//! `--max-map-cells`.
 
 use std::path::{Path, PathBuf};
 
@@ -28,15 +32,111 @@ mod ros;
 pub mod synthetic;
 mod tpcap;
 
-pub use movingai::{load_movingai, parse_movingai};
+pub use movingai::{load_movingai, load_movingai_with, parse_movingai, parse_movingai_with};
 pub use polygon::PolygonObstacle;
-pub use ros::{RosMapMeta, RosMapMode, load_ros_map, parse_pgm, write_ros_map};
+pub use ros::{
+    RosMapMeta, RosMapMode, load_ros_map, load_ros_map_with, parse_pgm, write_ros_map,
+};
 pub use tpcap::{TPCAP_BOUNDS_MARGIN_M, TpcapCase, load_tpcap_case, parse_tpcap_case};
 
-/// The largest number of cells a grid may have (50 million; a 7,000 x 7,000 map).
+/// The default largest number of cells a grid may have (50 million; a 7,000 x 7,000 map,
+/// about 1.2 GB at [`MAP_BYTES_PER_CELL`]). [`MapLimits`] sets another.
 pub const MAX_MAP_CELLS: usize = 50_000_000;
 /// The largest number of cells along one side of a grid.
 pub const MAX_MAP_SIDE_CELLS: usize = 65_536;
+/// The smallest map cell accepted, metres (0.1 mm): below it a map of a robot's world is a
+/// mistake (a resolution in the wrong unit, a typo), not a map.
+pub const MIN_RESOLUTION_M: f64 = 1e-4;
+/// The largest map cell accepted, metres (10 km).
+pub const MAX_RESOLUTION_M: f64 = 1e4;
+
+/// Estimated peak memory per map cell while a map is loaded and a planner is built on it,
+/// bytes: the decoded image (16-bit samples and their `f32` grey values, 6), the grid (1),
+/// the collision checker's blocked masks (2) and its distance field (the `f64` squared
+/// distances while it is computed and the `f32` distances kept, 12), and the planner's copy
+/// of the grid (1); 22, rounded up to 24. Distance-field subdivision is capped at 16
+/// million field cells and the search grid is at most one entry per map cell, so neither
+/// grows this per-cell figure on large maps.
+pub const MAP_BYTES_PER_CELL: u64 = 24;
+
+/// Limits on the maps a loader accepts (memory refused up front).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MapLimits {
+    /// The largest number of cells (width x height) a grid may have. Default
+    /// [`MAX_MAP_CELLS`].
+    pub max_cells: usize,
+}
+
+impl Default for MapLimits {
+    fn default() -> Self {
+        MapLimits {
+            max_cells: MAX_MAP_CELLS,
+        }
+    }
+}
+
+impl MapLimits {
+    /// Limits with `max_cells` cells at most.
+    pub fn with_max_cells(max_cells: usize) -> Self {
+        MapLimits { max_cells }
+    }
+
+    /// Checks a `width x height` grid against the limits, before it is allocated; `file`
+    /// names it in the error.
+    pub fn check(&self, file: &str, width: usize, height: usize) -> Result<(), MapError> {
+        if width == 0 || height == 0 {
+            return Err(MapError::invalid(
+                file,
+                "size",
+                format!("{width} x {height}"),
+                "a map needs at least one cell",
+            ));
+        }
+        if width > MAX_MAP_SIDE_CELLS
+            || height > MAX_MAP_SIDE_CELLS
+            || width.saturating_mul(height) > self.max_cells
+        {
+            return Err(MapError::TooLarge {
+                file: file.to_string(),
+                width,
+                height,
+                max_cells: self.max_cells,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A byte count in human units: `12 GB`, `3.5 TB` (powers of 1000).
+pub fn human_bytes(bytes: f64) -> String {
+    let units = ["bytes", "kB", "MB", "GB", "TB", "PB", "EB"];
+    let mut v = bytes;
+    let mut k = 0;
+    while v >= 1000.0 && k + 1 < units.len() {
+        v /= 1000.0;
+        k += 1;
+    }
+    if k == 0 || v >= 100.0 {
+        format!("{v:.0} {}", units[k])
+    } else {
+        format!("{v:.1} {}", units[k])
+    }
+}
+
+fn too_large_message(width: &usize, height: &usize, max_cells: &usize) -> String {
+    let (width, height, max_cells) = (*width, *height, *max_cells);
+    let cells = width as f64 * height as f64;
+    let side = if width > MAX_MAP_SIDE_CELLS || height > MAX_MAP_SIDE_CELLS {
+        format!(" and at most {MAX_MAP_SIDE_CELLS} cells per side")
+    } else {
+        String::new()
+    };
+    format!(
+        "map of {width} x {height} = {cells:e} cells exceeds the limit: it needs about {} for \
+         the grid and its distance field; the limit is {max_cells} cells{side} (--max-map-cells)",
+        human_bytes(cells * MAP_BYTES_PER_CELL as f64)
+    )
+}
 
 /// Errors of map loading and map construction. Each names the file (or `<input>`), the field
 /// and the offending value.
@@ -70,11 +170,8 @@ pub enum MapError {
         /// What is wrong.
         reason: String,
     },
-    /// The map exceeds the documented size limit.
-    #[error(
-        "{file}: map of {width} x {height} cells exceeds the limit of {MAX_MAP_CELLS} cells \
-         and {MAX_MAP_SIDE_CELLS} cells per side"
-    )]
+    /// The map exceeds the size limit ([`MapLimits`]); refused before allocation.
+    #[error("{file}: {}", too_large_message(.width, .height, .max_cells))]
     TooLarge {
         /// The file.
         file: String,
@@ -82,6 +179,8 @@ pub enum MapError {
         width: usize,
         /// Height in cells.
         height: usize,
+        /// The limit in force, cells.
+        max_cells: usize,
     },
 }
 
@@ -113,6 +212,37 @@ impl MapError {
             message: err.to_string(),
         }
     }
+}
+
+/// Reads a map file of at most `max_bytes` bytes (refused from its size before reading).
+pub(crate) fn read_map_bytes(path: &Path, max_bytes: u64) -> Result<Vec<u8>, MapError> {
+    let io = |message: String| MapError::Io {
+        path: path.to_path_buf(),
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| MapError::io(path, &e))?;
+    if meta.is_dir() {
+        return Err(io("it is a directory, not a file".into()));
+    }
+    if meta.len() > max_bytes {
+        return Err(io(format!(
+            "the file has {} bytes, more than any map within the size limit needs ({max_bytes} \
+             bytes; --max-map-cells)",
+            meta.len()
+        )));
+    }
+    std::fs::read(path).map_err(|e| MapError::io(path, &e))
+}
+
+/// [`read_map_bytes`] for a text file; non-UTF-8 text is an error naming the byte.
+pub(crate) fn read_map_text(path: &Path, max_bytes: u64) -> Result<String, MapError> {
+    String::from_utf8(read_map_bytes(path, max_bytes)?).map_err(|e| MapError::Io {
+        path: path.to_path_buf(),
+        message: format!(
+            "not valid UTF-8 text (byte {})",
+            e.utf8_error().valid_up_to()
+        ),
+    })
 }
 
 /// The state of one grid cell.
@@ -192,25 +322,42 @@ impl OccupancyGrid {
     }
 
     pub(crate) fn check_dims(file: &str, width: usize, height: usize) -> Result<(), MapError> {
-        if width == 0 || height == 0 {
+        MapLimits::default().check(file, width, height)
+    }
+
+    /// [`OccupancyGrid::from_cells`] for a loader that already checked the size against its
+    /// own [`MapLimits`].
+    pub(crate) fn from_checked_cells(
+        width: usize,
+        height: usize,
+        resolution_m: f64,
+        origin_m: [f64; 2],
+        cells: Vec<Cell>,
+    ) -> Result<Self, MapError> {
+        Self::check_resolution("<input>", "resolution_m", resolution_m)?;
+        if !(origin_m[0].is_finite() && origin_m[1].is_finite()) {
             return Err(MapError::invalid(
-                file,
-                "size",
-                format!("{width} x {height}"),
-                "a map needs at least one cell",
+                "<input>",
+                "origin_m",
+                format!("[{}, {}]", origin_m[0], origin_m[1]),
+                "the origin must be finite",
             ));
         }
-        if width > MAX_MAP_SIDE_CELLS
-            || height > MAX_MAP_SIDE_CELLS
-            || width.saturating_mul(height) > MAX_MAP_CELLS
-        {
-            return Err(MapError::TooLarge {
-                file: file.to_string(),
-                width,
-                height,
-            });
+        if width == 0 || height == 0 || cells.len() != width.saturating_mul(height) {
+            return Err(MapError::invalid(
+                "<input>",
+                "cells",
+                cells.len(),
+                &format!("expected width x height = {width} x {height} cells"),
+            ));
         }
-        Ok(())
+        Ok(OccupancyGrid {
+            width,
+            height,
+            resolution_m,
+            origin_m,
+            cells,
+        })
     }
 
     pub(crate) fn check_resolution(file: &str, field: &str, value: f64) -> Result<(), MapError> {
@@ -220,6 +367,16 @@ impl OccupancyGrid {
                 field,
                 value,
                 "the resolution must be a finite positive number of metres per cell",
+            ));
+        }
+        if !(MIN_RESOLUTION_M..=MAX_RESOLUTION_M).contains(&value) {
+            return Err(MapError::invalid(
+                file,
+                field,
+                value,
+                &format!(
+                    "a map cell must measure between {MIN_RESOLUTION_M} m and {MAX_RESOLUTION_M} m"
+                ),
             ));
         }
         Ok(())

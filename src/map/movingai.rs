@@ -6,12 +6,28 @@
 
 use std::path::Path;
 
-use super::{Cell, MapError, OccupancyGrid};
+use super::{Cell, MapError, MapLimits, OccupancyGrid};
 
 /// Loads a MovingAI `.map` file with `resolution_m` metres per cell.
 pub fn load_movingai(path: &Path, resolution_m: f64) -> Result<OccupancyGrid, MapError> {
-    let text = std::fs::read_to_string(path).map_err(|e| MapError::io(path, &e))?;
-    parse_movingai(&text, resolution_m, &path.display().to_string())
+    load_movingai_with(path, resolution_m, &MapLimits::default())
+}
+
+/// [`load_movingai`] with other size limits: a header giving more cells than `limits` allow
+/// is refused before the grid is allocated (and a file too long for any allowed grid before
+/// it is read).
+pub fn load_movingai_with(
+    path: &Path,
+    resolution_m: f64,
+    limits: &MapLimits,
+) -> Result<OccupancyGrid, MapError> {
+    // One byte per cell, CR LF line ends on the longest allowed rows, a header.
+    let max_bytes = (limits.max_cells as u64)
+        .saturating_mul(2)
+        .saturating_add(2 * super::MAX_MAP_SIDE_CELLS as u64)
+        .saturating_add(1 << 16);
+    let text = super::read_map_text(path, max_bytes)?;
+    parse_movingai_with(&text, resolution_m, &path.display().to_string(), limits)
 }
 
 /// Parses the text of a MovingAI `.map`; `file` names it in errors.
@@ -19,6 +35,16 @@ pub fn parse_movingai(
     text: &str,
     resolution_m: f64,
     file: &str,
+) -> Result<OccupancyGrid, MapError> {
+    parse_movingai_with(text, resolution_m, file, &MapLimits::default())
+}
+
+/// [`parse_movingai`] with other size limits.
+pub fn parse_movingai_with(
+    text: &str,
+    resolution_m: f64,
+    file: &str,
+    limits: &MapLimits,
 ) -> Result<OccupancyGrid, MapError> {
     OccupancyGrid::check_resolution(file, "map_resolution_m", resolution_m)?;
     let mut lines = text.lines().enumerate();
@@ -67,7 +93,7 @@ pub fn parse_movingai(
         .ok_or_else(|| MapError::invalid(file, "height", "(missing)", "required header line"))?;
     let width = width
         .ok_or_else(|| MapError::invalid(file, "width", "(missing)", "required header line"))?;
-    OccupancyGrid::check_dims(file, width, height)?;
+    limits.check(file, width, height)?;
     let mut cells = vec![Cell::Occupied; width * height];
     let mut img_row = 0;
     for (no, line) in lines {
@@ -116,5 +142,5 @@ pub fn parse_movingai(
             &format!("truncated: the header's height is {height}"),
         ));
     }
-    OccupancyGrid::from_cells(width, height, resolution_m, [0.0, 0.0], cells)
+    OccupancyGrid::from_checked_cells(width, height, resolution_m, [0.0, 0.0], cells)
 }

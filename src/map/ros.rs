@@ -19,7 +19,7 @@ use std::path::Path;
 
 use serde_yaml_ng::Value;
 
-use super::{Cell, MapError, OccupancyGrid};
+use super::{Cell, MapError, MapLimits, OccupancyGrid};
 
 /// The `mode` of a ROS map YAML.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,10 +75,12 @@ fn number(file: &str, field: &str, v: &Value) -> Result<f64, MapError> {
     }
 }
 
+/// A YAML value as one line of text (flow style, as JSON) for error messages.
 fn yaml_text(v: &Value) -> String {
-    serde_yaml_ng::to_string(v)
-        .map(|s| s.trim().to_string())
-        .unwrap_or_else(|_| format!("{v:?}"))
+    match v {
+        Value::String(s) => s.clone(),
+        other => serde_json::to_string(other).unwrap_or_else(|_| format!("{other:?}")),
+    }
 }
 
 impl RosMapMeta {
@@ -263,15 +265,27 @@ struct GrayImage {
 /// Errors: unreadable files, invalid fields (see [`RosMapMeta::parse`]), an unsupported,
 /// truncated or malformed image, a map beyond the size limit.
 pub fn load_ros_map(yaml_path: &Path) -> Result<(OccupancyGrid, RosMapMeta), MapError> {
+    load_ros_map_with(yaml_path, &MapLimits::default())
+}
+
+/// [`load_ros_map`] with other size limits: an image whose header gives more cells than
+/// `limits` allow is refused before its pixels are decoded.
+pub fn load_ros_map_with(
+    yaml_path: &Path,
+    limits: &MapLimits,
+) -> Result<(OccupancyGrid, RosMapMeta), MapError> {
     let file = yaml_path.display().to_string();
-    let text = std::fs::read_to_string(yaml_path).map_err(|e| MapError::io(yaml_path, &e))?;
+    let text = super::read_map_text(yaml_path, 1 << 20)?;
     let meta = RosMapMeta::parse(&text, &file)?;
     let image_path = yaml_path
         .parent()
         .unwrap_or_else(|| Path::new("."))
         .join(&meta.image);
-    let bytes = std::fs::read(&image_path).map_err(|e| MapError::io(&image_path, &e))?;
-    let grid = grid_from_image_bytes(&bytes, &image_path.display().to_string(), &meta)?;
+    // 8 bytes per cell covers every supported encoding (16-bit RGBA PNG, ASCII PGM samples);
+    // the slack covers headers, comments and compression overhead.
+    let max_bytes = (limits.max_cells as u64).saturating_mul(8).saturating_add(1 << 20);
+    let bytes = super::read_map_bytes(&image_path, max_bytes)?;
+    let grid = grid_from_image_bytes(&bytes, &image_path.display().to_string(), &meta, limits)?;
     Ok((grid, meta))
 }
 
@@ -281,11 +295,12 @@ pub(crate) fn grid_from_image_bytes(
     bytes: &[u8],
     file: &str,
     meta: &RosMapMeta,
+    limits: &MapLimits,
 ) -> Result<OccupancyGrid, MapError> {
     let img = if bytes.starts_with(b"\x89PNG") {
-        decode_png(bytes, file)?
+        decode_png(bytes, file, limits)?
     } else if bytes.starts_with(b"P5") || bytes.starts_with(b"P2") {
-        decode_pgm(bytes, file)?
+        decode_pgm(bytes, file, limits)?
     } else {
         return Err(MapError::image(
             file,
@@ -301,7 +316,7 @@ pub(crate) fn grid_from_image_bytes(
             cells[grid_row * img.width + col] = meta.classify(img.gray[i] as f64, img.max, opaque);
         }
     }
-    OccupancyGrid::from_cells(
+    OccupancyGrid::from_checked_cells(
         img.width,
         img.height,
         meta.resolution_m,
@@ -313,6 +328,12 @@ pub(crate) fn grid_from_image_bytes(
 /// Parses a PGM image (P5 binary or P2 ASCII; maxval up to 65535) into its width, height,
 /// maxval and samples (row 0 at the top). `file` names it in errors.
 pub fn parse_pgm(bytes: &[u8], file: &str) -> Result<(usize, usize, u16, Vec<u16>), MapError> {
+    parse_pgm_limited(bytes, file, &MapLimits::default())
+}
+
+type PgmSamples = (usize, usize, u16, Vec<u16>);
+
+fn parse_pgm_limited(bytes: &[u8], file: &str, limits: &MapLimits) -> Result<PgmSamples, MapError> {
     let binary = match bytes.get(0..2) {
         Some(b"P5") => true,
         Some(b"P2") => false,
@@ -359,7 +380,7 @@ pub fn parse_pgm(bytes: &[u8], file: &str) -> Result<(usize, usize, u16, Vec<u16
             format!("PGM maxval {maxval} outside 1..=65535"),
         ));
     }
-    OccupancyGrid::check_dims(file, width, height)?;
+    limits.check(file, width, height)?;
     if !bytes.get(pos).is_some_and(|b| b.is_ascii_whitespace()) {
         return Err(MapError::image(
             file,
@@ -433,8 +454,8 @@ pub fn parse_pgm(bytes: &[u8], file: &str) -> Result<(usize, usize, u16, Vec<u16
     Ok((width, height, maxval as u16, samples))
 }
 
-fn decode_pgm(bytes: &[u8], file: &str) -> Result<GrayImage, MapError> {
-    let (width, height, maxval, samples) = parse_pgm(bytes, file)?;
+fn decode_pgm(bytes: &[u8], file: &str, limits: &MapLimits) -> Result<GrayImage, MapError> {
+    let (width, height, maxval, samples) = parse_pgm_limited(bytes, file, limits)?;
     Ok(GrayImage {
         width,
         height,
@@ -444,14 +465,14 @@ fn decode_pgm(bytes: &[u8], file: &str) -> Result<GrayImage, MapError> {
     })
 }
 
-fn decode_png(bytes: &[u8], file: &str) -> Result<GrayImage, MapError> {
+fn decode_png(bytes: &[u8], file: &str, limits: &MapLimits) -> Result<GrayImage, MapError> {
     let err = |e: png::DecodingError| MapError::image(file, format!("PNG: {e}"));
     let mut decoder = png::Decoder::new(Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::EXPAND);
     let mut reader = decoder.read_info().map_err(err)?;
     {
         let info = reader.info();
-        OccupancyGrid::check_dims(file, info.width as usize, info.height as usize)?;
+        limits.check(file, info.width as usize, info.height as usize)?;
     }
     let size = reader
         .output_buffer_size()

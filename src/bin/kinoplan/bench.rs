@@ -29,9 +29,9 @@ use serde::Serialize;
 
 use kinoplan::Pose2;
 use kinoplan::evidence::{self, PlanStatus, Sources};
-use kinoplan::map::World;
+use kinoplan::map::{MapLimits, World};
 use kinoplan::panel::{
-    GenerateOptions, GeneratorRecord, PANEL_SCHEMA, Panel, PanelHeader, PanelProblem,
+    GenerateOptions, MAX_GENERATED_PAIRS, GeneratorRecord, PANEL_SCHEMA, Panel, PanelHeader, PanelProblem,
     generate_pairs,
 };
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
@@ -39,7 +39,7 @@ use kinoplan::robot::load_robot;
 use kinoplan::scenario::{GoalTolerance, Scenario};
 
 use crate::cli_err;
-use crate::common::{CliError, Output, read_text};
+use crate::common::{CliError, Output, check_search_cells, read_text, stdout_error};
 use crate::render::load_grid;
 
 /// The schema name of the JSON results.
@@ -63,10 +63,10 @@ pub struct Args {
     #[arg(long)]
     json: Option<PathBuf>,
     /// Expansion budget of every problem (overrides the planner settings).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     max_expansions: Option<usize>,
     /// Wall-time budget of every search, milliseconds (overrides the planner settings).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     time_budget_ms: Option<f64>,
     /// Write a seeded random panel for --map and --robot instead of running problems.
     #[arg(long)]
@@ -75,20 +75,24 @@ pub struct Args {
     #[arg(long)]
     map: Option<PathBuf>,
     /// Cell size of a MovingAI map, metres.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     map_resolution_m: Option<f64>,
     /// Robot of the generated panel.
     #[arg(long)]
     robot: Option<PathBuf>,
     /// Start/goal pairs to generate.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, allow_hyphen_values = true)]
     pairs: usize,
     /// Seed of the generator.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
     seed: u64,
     /// Minimum start-goal distance of generated pairs, metres.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     min_distance_m: f64,
+    /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map, or a
+    /// bigger search grid, is refused before it is allocated.
+    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS)]
+    max_map_cells: usize,
     /// Generated panel output (atomically; stdout when absent).
     #[arg(short = 'o', long)]
     out: Option<PathBuf>,
@@ -326,6 +330,7 @@ fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result
     };
     let planner = Planner::new(s.robot, s.world, config)
         .map_err(|e| cli_err!("{}: {e}", s.source.display()))?;
+    check_search_cells(&planner, args.max_map_cells, &s.source)?;
     Ok(Job {
         index,
         id,
@@ -337,7 +342,11 @@ fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result
     })
 }
 
-fn load_scenario(path: &Path, robot: Option<&Path>) -> Result<Scenario, CliError> {
+fn load_scenario(
+    path: &Path,
+    robot: Option<&Path>,
+    limits: &MapLimits,
+) -> Result<Scenario, CliError> {
     let is_csv = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
@@ -346,7 +355,7 @@ fn load_scenario(path: &Path, robot: Option<&Path>) -> Result<Scenario, CliError
             robot.ok_or_else(|| cli_err!("{}: a TPCAP case needs a robot", path.display()))?;
         Ok(Scenario::from_tpcap(path, robot)?)
     } else {
-        Ok(Scenario::load(path)?)
+        Ok(Scenario::load_with(path, limits)?)
     }
 }
 
@@ -373,7 +382,8 @@ fn panel_jobs(
         let pose = |v: [f64; 3]| Pose2::new(v[0], v[1], v[2]).normalized();
         if let Some(s) = &p.scenario {
             let robot = p.robot.as_ref().map(|r| base.join(r));
-            let mut sc = load_scenario(&base.join(s), robot.as_deref()).map_err(at)?;
+            let limits = MapLimits::with_max_cells(args.max_map_cells);
+            let mut sc = load_scenario(&base.join(s), robot.as_deref(), &limits).map_err(at)?;
             if let Some(v) = p.start {
                 sc.start = pose(v);
             }
@@ -403,11 +413,13 @@ fn panel_jobs(
         let planner = match planners.get(&key) {
             Some(pl) => pl.clone(),
             None => {
-                let grid = load_grid(&map_path, p.map_resolution_m).map_err(at)?;
+                let limits = MapLimits::with_max_cells(args.max_map_cells);
+                let grid = load_grid(&map_path, p.map_resolution_m, &limits).map_err(at)?;
                 let robot = load_robot(&robot_path).map_err(|e| at(e.into()))?;
                 let config = config_for(args, &toml::Table::new(), panel_path)?;
                 let world = World::from_grid(grid).with_allow_unknown(allow);
                 let pl = Arc::new(Planner::new(robot, world, config).map_err(|e| at(e.into()))?);
+                check_search_cells(&pl, args.max_map_cells, &map_path).map_err(at)?;
                 planners.insert(key, pl.clone());
                 pl
             }
@@ -476,10 +488,25 @@ fn generate(args: &Args) -> Result<ExitCode, CliError> {
             "--generate writes a panel; it takes no scenario files and no --panel"
         ));
     }
+    if args.pairs > MAX_GENERATED_PAIRS {
+        return Err(cli_err!(
+            "--pairs {}: at most {MAX_GENERATED_PAIRS} pairs per generated panel",
+            args.pairs
+        ));
+    }
+    if let Some(r) = args.map_resolution_m
+        && !(r.is_finite() && r > 0.0)
+    {
+        return Err(cli_err!(
+            "--map-resolution-m {r}: must be a positive number of metres per cell"
+        ));
+    }
     let out = Output::new(args.out.clone(), &[map, robot_path])?;
-    let grid = load_grid(map, args.map_resolution_m)?;
+    let limits = MapLimits::with_max_cells(args.max_map_cells);
+    let grid = load_grid(map, args.map_resolution_m, &limits)?;
     let robot = load_robot(robot_path)?;
     let planner = Planner::new(robot, World::from_grid(grid), PlannerConfig::default())?;
+    check_search_cells(&planner, args.max_map_cells, map)?;
     let options = GenerateOptions::new(args.pairs, args.seed, args.min_distance_m);
     let (pairs, attempts) = generate_pairs(&planner, &options)?;
     // paths in the panel are relative to the panel file when it is written to a file
@@ -541,20 +568,15 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let (n_shards, this) = shard.map_or((1, 0), |(i, n)| (n, i - 1));
     let select =
         |total: usize| -> Vec<usize> { (0..total).filter(|k| k % n_shards == this).collect() };
-    let mut inputs: Vec<&Path> = args.scenarios.iter().map(PathBuf::as_path).collect();
-    if let Some(p) = &args.panel {
-        inputs.push(p);
+    if let (Some(c), Some(j)) = (&args.csv, &args.json)
+        && std::path::absolute(c).ok() == std::path::absolute(j).ok()
+    {
+        return Err(cli_err!(
+            "--csv and --json both name {}; give two files",
+            c.display()
+        ));
     }
-    let csv_out = args
-        .csv
-        .as_ref()
-        .map(|p| Output::new(Some(p.clone()), &inputs))
-        .transpose()?;
-    let json_out = args
-        .json
-        .as_ref()
-        .map(|p| Output::new(Some(p.clone()), &inputs))
-        .transpose()?;
+    let limits = MapLimits::with_max_cells(args.max_map_cells);
     let jobs = match (&args.panel, args.scenarios.is_empty()) {
         (Some(_), false) => {
             return Err(cli_err!("give scenario files or --panel, not both"));
@@ -583,12 +605,35 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
                 let id = p
                     .file_stem()
                     .map_or_else(|| k.to_string(), |s| s.to_string_lossy().into_owned());
-                let sc = load_scenario(p, args.robot.as_deref())?;
+                let sc = load_scenario(p, args.robot.as_deref(), &limits)?;
                 jobs.push(job_of_scenario(&args, k, id, sc)?);
             }
             jobs
         }
     };
+    // Outputs may name none of the files read: scenarios, panel, and the maps and robots
+    // the problems use (checked once the problems are loaded, before any is run).
+    let used: Vec<PathBuf> = jobs
+        .iter()
+        .flat_map(|j| [&j.sources.scenario, &j.sources.map, &j.sources.robot])
+        .flatten()
+        .map(PathBuf::from)
+        .collect();
+    let mut inputs: Vec<&Path> = args.scenarios.iter().map(PathBuf::as_path).collect();
+    if let Some(p) = &args.panel {
+        inputs.push(p);
+    }
+    inputs.extend(used.iter().map(PathBuf::as_path));
+    let csv_out = args
+        .csv
+        .as_ref()
+        .map(|p| Output::new(Some(p.clone()), &inputs))
+        .transpose()?;
+    let json_out = args
+        .json
+        .as_ref()
+        .map(|p| Output::new(Some(p.clone()), &inputs))
+        .transpose()?;
     let bar = ProgressBar::with_draw_target(
         Some(jobs.len() as u64),
         if std::io::stderr().is_terminal() {
@@ -613,7 +658,13 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     bar.finish_and_clear();
     rows.sort_by_key(|r| r.index);
     let summary = summarize(&rows);
-    print!("{}", table(&summary, shard));
+    {
+        use std::io::Write as _;
+        let mut out = std::io::stdout().lock();
+        out.write_all(table(&summary, shard).as_bytes())
+            .and_then(|_| out.flush())
+            .map_err(stdout_error)?;
+    }
     if let Some(o) = csv_out {
         o.write(to_csv(&rows).as_bytes())?;
     }

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use kinoplan::check::{CheckOptions, PathRequest, check_path, load_path_any};
 use kinoplan::collision::{CollisionChecker, CollisionOptions};
-use kinoplan::map::{World, load_movingai, load_ros_map};
+use kinoplan::map::{MapLimits, World, load_movingai_with, load_ros_map_with};
 use kinoplan::robot::load_robot;
 use kinoplan::scenario::{GoalTolerance, Scenario};
 
@@ -66,12 +66,20 @@ pub struct Args {
     /// `text` adds a human-readable summary on stderr.
     #[arg(long, value_enum, default_value = "json")]
     format: Format,
+    /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map is
+    /// refused before it is allocated.
+    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS)]
+    max_map_cells: usize,
     /// Write the report here (atomically) instead of stdout.
     #[arg(long)]
     out: Option<PathBuf>,
 }
 
-fn load_map(path: &Path, resolution_m: Option<f64>) -> Result<World, CliError> {
+fn load_map(
+    path: &Path,
+    resolution_m: Option<f64>,
+    limits: &MapLimits,
+) -> Result<World, CliError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -85,7 +93,7 @@ fn load_map(path: &Path, resolution_m: Option<f64>) -> Result<World, CliError> {
                     path.display()
                 ));
             }
-            load_ros_map(path)?.0
+            load_ros_map_with(path, limits)?.0
         }
         "map" => {
             let r = resolution_m.ok_or_else(|| {
@@ -99,7 +107,7 @@ fn load_map(path: &Path, resolution_m: Option<f64>) -> Result<World, CliError> {
                     "--map-resolution-m {r}: must be a positive number of metres"
                 ));
             }
-            load_movingai(path, r)?
+            load_movingai_with(path, r, limits)?
         }
         _ => {
             return Err(cli_err!(
@@ -113,6 +121,7 @@ fn load_map(path: &Path, resolution_m: Option<f64>) -> Result<World, CliError> {
 
 /// Runs the subcommand: exit 0 feasible, 1 infeasible, 2 bad input.
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
+    let limits = MapLimits::with_max_cells(args.max_map_cells);
     let scenario = match &args.scenario {
         Some(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) => {
             let robot = args.robot.as_ref().ok_or_else(|| {
@@ -129,7 +138,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             }
             Some(Scenario::from_tpcap(p, robot)?)
         }
-        Some(p) => Some(Scenario::load(p)?),
+        Some(p) => Some(Scenario::load_with(p, &limits)?),
         None => None,
     };
     let robot = match (&args.robot, &scenario) {
@@ -141,7 +150,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     };
     let world = match (&args.map, &scenario) {
         (Some(m), s) => {
-            let mut w = load_map(m, args.map_resolution_m)?;
+            let mut w = load_map(m, args.map_resolution_m, &limits)?;
             if let Some(s) = s {
                 w = w.with_allow_unknown(s.world.allow_unknown);
                 for o in &s.obstacles {
@@ -212,6 +221,12 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         .flatten()
     {
         inputs.push(p);
+    }
+    if let Some(s) = &scenario {
+        inputs.push(&s.robot_path);
+        if let Some(m) = &s.map_path {
+            inputs.push(m);
+        }
     }
     let output = Output::new(args.out.clone(), &inputs)?;
     let checker = CollisionChecker::new(&world, &robot.footprint, CollisionOptions::default())?;

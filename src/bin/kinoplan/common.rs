@@ -5,6 +5,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use kinoplan::Pose2;
+use kinoplan::map::{MAP_BYTES_PER_CELL, RosMapMeta, human_bytes};
+use kinoplan::planner::Planner;
 
 /// A bad input or usage (exit code 2), as one sentence.
 #[derive(Debug)]
@@ -66,6 +68,70 @@ pub fn parse_pose(flag: &str, text: &str) -> Result<Pose2, CliError> {
     Ok(Pose2::new(v[0], v[1], v[2]))
 }
 
+/// The value parser of `--max-map-cells`: a positive whole number of cells, written as an
+/// integer or in exponent form (`200000000`, `2e8`).
+pub fn parse_max_cells(text: &str) -> Result<usize, String> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number of cells"))?;
+    if !(v.is_finite() && v >= 1.0 && v.fract() == 0.0 && v <= usize::MAX as f64) {
+        return Err(format!("`{text}` must be a whole number of cells >= 1"));
+    }
+    Ok(v as usize)
+}
+
+/// Estimated memory of one search-grid cell (the obstacle-aware heuristic table: two `f64`
+/// bounds, two `f32` distances, masks and the Dijkstra queue), bytes.
+pub const SEARCH_BYTES_PER_CELL: u64 = 32;
+
+/// Refuses a planner whose search grid (the heuristic table over the world's bounds at the
+/// lattice cell) would have more than `max_cells` cells, before any query builds it. For a
+/// grid map the lattice cell is at least a map cell, so only polygon-only worlds (scenario
+/// `bounds_m`, TPCAP cases) and tiny `lattice_cell_m` settings can trip this.
+pub fn check_search_cells(
+    planner: &Planner,
+    max_cells: usize,
+    source: &Path,
+) -> Result<(), CliError> {
+    let b = planner.world().bounds_m();
+    let cell = planner.lattice_cell_m();
+    let (w, h) = ((b[2] - b[0]) / cell, (b[3] - b[1]) / cell);
+    let cells = w.ceil().max(1.0) * h.ceil().max(1.0);
+    if !cells.is_finite() || cells > max_cells as f64 {
+        return Err(cli_err!(
+            "{}: the search grid over the world's {} m x {} m at lattice cell {cell} m has {cells:e} cells and needs about {}; the limit is {max_cells} cells (--max-map-cells)",
+            source.display(),
+            b[2] - b[0],
+            b[3] - b[1],
+            human_bytes(cells * SEARCH_BYTES_PER_CELL as f64)
+        ));
+    }
+    let _ = MAP_BYTES_PER_CELL;
+    Ok(())
+}
+
+/// `inputs` plus the image file each ROS map YAML among them names (so that an output can
+/// never replace a map's picture either).
+pub fn with_map_images(inputs: &[&Path]) -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = inputs.iter().map(|p| p.to_path_buf()).collect();
+    for p in inputs {
+        let is_yaml = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"));
+        if !is_yaml {
+            continue;
+        }
+        if let Ok(text) = std::fs::read_to_string(p)
+            && let Ok(meta) = RosMapMeta::parse(&text, "")
+        {
+            out.push(p.parent().unwrap_or(Path::new(".")).join(meta.image));
+        }
+    }
+    out
+}
+
 /// Where machine output goes: stdout, or a file written atomically.
 pub struct Output {
     path: Option<PathBuf>,
@@ -75,16 +141,27 @@ impl Output {
     /// Output to `path` (or stdout when `None`). Refuses a path that names one of `inputs`.
     pub fn new(path: Option<PathBuf>, inputs: &[&Path]) -> Result<Self, CliError> {
         if let Some(p) = &path {
-            for input in inputs {
-                if same_file(p, input) {
+            for input in with_map_images(inputs) {
+                if same_file(p, &input) {
                     return Err(cli_err!(
-                        "--out {} names an input file; refusing to overwrite it",
+                        "output {} names an input file; refusing to overwrite it",
                         p.display()
                     ));
                 }
             }
             if p.is_dir() {
-                return Err(cli_err!("--out {} is a directory", p.display()));
+                return Err(cli_err!("output {} is a directory", p.display()));
+            }
+            let dir = p
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            if !dir.is_dir() {
+                return Err(cli_err!(
+                    "output {}: directory {} does not exist",
+                    p.display(),
+                    dir.display()
+                ));
             }
         }
         Ok(Self { path })
@@ -98,10 +175,19 @@ impl Output {
                 let mut out = std::io::stdout().lock();
                 out.write_all(bytes)
                     .and_then(|_| out.flush())
-                    .map_err(|e| cli_err!("cannot write to stdout: {e}"))
+                    .map_err(stdout_error)
             }
             Some(p) => write_atomic(p, bytes),
         }
+    }
+}
+
+/// The error of a failed write to stdout (a closed pipe is said so, in one line).
+pub fn stdout_error(e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        cli_err!("stdout was closed before all output was written (broken pipe)")
+    } else {
+        cli_err!("cannot write to stdout: {e}")
     }
 }
 
@@ -131,9 +217,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     })
 }
 
+/// True when `a` and `b` name the same file; a path that does not exist yet is compared
+/// through its canonical directory and its file name.
 fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
+    fn canonical(p: &Path) -> Option<PathBuf> {
+        if let Ok(c) = std::fs::canonicalize(p) {
+            return Some(c);
+        }
+        let dir = p.parent().filter(|d| !d.as_os_str().is_empty());
+        let dir = std::fs::canonicalize(dir.unwrap_or(Path::new("."))).ok()?;
+        Some(dir.join(p.file_name()?))
+    }
+    match (canonical(a), canonical(b)) {
+        (Some(x), Some(y)) => x == y,
         _ => false,
     }
 }

@@ -15,7 +15,8 @@ mod steer;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser, Subcommand};
 
 use common::CliError;
 
@@ -57,13 +58,47 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
     }
 }
 
+/// A usage error as one line: clap's message without its usage block and tips, and where
+/// to read the help.
+fn usage_line(e: &clap::Error) -> String {
+    let sub = std::env::args().nth(1).filter(|a| {
+        Cli::command()
+            .get_subcommands()
+            .any(|c| c.get_name() == a.as_str())
+    });
+    let help = match &sub {
+        Some(s) => format!("kinoplan {s} --help"),
+        None => "kinoplan --help".to_string(),
+    };
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        return format!("kinoplan: error: a subcommand is required (see `{help}`)");
+    }
+    let text = e.render().to_string();
+    let mut parts = Vec::new();
+    for line in text.lines() {
+        let t = line.trim();
+        if t.starts_with("Usage:") || t.starts_with("For more information") {
+            break;
+        }
+        if t.is_empty() || t.starts_with("tip:") {
+            continue;
+        }
+        parts.push(t.trim_start_matches("error:").trim().to_string());
+    }
+    format!("kinoplan: error: {} (see `{help}`)", parts.join(" "))
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
+        Err(e) if !e.use_stderr() => {
+            // --help and --version: their text on stdout, exit 0.
             let _ = e.print();
-            return ExitCode::from(code);
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("{}", usage_line(&e));
+            return ExitCode::from(2);
         }
     };
     match run(cli) {

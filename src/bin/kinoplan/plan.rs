@@ -5,11 +5,12 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use kinoplan::evidence::{self, EvidenceRecord, PlanStatus, Sources};
+use kinoplan::map::MapLimits;
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
 use kinoplan::scenario::Scenario;
 
 use crate::cli_err;
-use crate::common::{CliError, Output, parse_pose, read_text};
+use crate::common::{CliError, Output, check_search_cells, parse_pose, read_text};
 
 /// Arguments of `kinoplan plan`.
 #[derive(clap::Args)]
@@ -20,7 +21,7 @@ pub struct Args {
     #[arg(long)]
     map: Option<PathBuf>,
     /// Cell size of a MovingAI map, metres.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     map_resolution_m: Option<f64>,
     /// Robot file (overrides the scenario's).
     #[arg(long)]
@@ -32,11 +33,15 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true)]
     goal: Option<String>,
     /// Expansion budget (overrides the planner settings).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     max_expansions: Option<usize>,
     /// Wall-time budget of the search, milliseconds (overrides the planner settings).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     time_budget_ms: Option<f64>,
+    /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map, or a
+    /// bigger search grid, is refused before it is allocated.
+    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS)]
+    max_map_cells: usize,
     /// Write the record here (atomically) instead of stdout.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -62,6 +67,7 @@ fn pose_value(flag: &str, text: &str) -> Result<toml::Value, CliError> {
 
 /// Loads the problem: a scenario file with flag overrides, a TPCAP case, or flags alone.
 fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
+    let limits = MapLimits::with_max_cells(args.max_map_cells);
     let is_csv = args
         .scenario
         .as_ref()
@@ -112,7 +118,7 @@ fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
                 Ok(t) => t,
                 // Not TOML: the scenario loader's own error names the line.
                 Err(_) => {
-                    return Err(Scenario::from_toml_str(&text, path, &base)
+                    return Err(Scenario::from_toml_str_with(&text, path, &base, &limits)
                         .err()
                         .map_or_else(
                             || cli_err!("{}: not a valid TOML table", path.display()),
@@ -169,7 +175,7 @@ fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
         Some(text) if !overridden => text,
         _ => toml::to_string(&table).map_err(|e| cli_err!("internal: {e}"))?,
     };
-    let scenario = Scenario::from_toml_str(&text, &source, &base)?;
+    let scenario = Scenario::from_toml_str_with(&text, &source, &base, &limits)?;
     let sources = Sources {
         scenario: args.scenario.as_ref().map(|p| p.display().to_string()),
         map: scenario.map_path.as_ref().map(|p| p.display().to_string()),
@@ -210,6 +216,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     }
     config.validate()?;
     let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?;
+    check_search_cells(&planner, args.max_map_cells, &scenario.source)?;
     let tolerance = scenario.goal_tolerance;
     let mut record: EvidenceRecord = evidence::plan_and_record(
         &planner,

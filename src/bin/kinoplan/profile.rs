@@ -41,13 +41,13 @@ pub struct Args {
     #[arg(long)]
     path: PathBuf,
     /// Weight of the jerk penalty (0 = exactly time-optimal).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     jerk_weight: Option<f64>,
     /// Objective: `max-speed` (LP/QP surrogate, exactly time-optimal) or `min-time` (SOCP).
     #[arg(long, value_enum, default_value = "max-speed")]
     objective: ObjectiveArg,
     /// Longest interval between samples along a translation, metres.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     max_spacing_m: Option<f64>,
     /// Write to this file (atomically) instead of stdout.
     #[arg(long)]
@@ -80,6 +80,14 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         Err(e @ ProfileError::InvalidOption { .. }) => return Err(cli_err!("{e}")),
         Err(ProfileError::InvalidPath(e)) => {
             return Err(cli_err!("{}: {e}", args.path.display()));
+        }
+        // Too long a path for the spacing: an input to fix (or --max-spacing-m), not a
+        // limit of the robot.
+        Err(e @ ProfileError::TooManySamples { .. }) => {
+            return Err(cli_err!(
+                "{}: {e} (raise --max-spacing-m)",
+                args.path.display()
+            ));
         }
         Err(e) => {
             eprintln!(

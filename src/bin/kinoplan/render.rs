@@ -9,7 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use kinoplan::map::{OccupancyGrid, load_movingai, load_ros_map};
+use kinoplan::map::{MapLimits, OccupancyGrid, load_movingai_with, load_ros_map_with};
 use kinoplan::path::{Path as KPath, load_path};
 use kinoplan::render::{self, CheckReport, Raster, RenderOptions, Scene};
 use kinoplan::robot::load_robot;
@@ -26,7 +26,7 @@ pub struct Args {
     #[arg(long)]
     map: Option<PathBuf>,
     /// Cell size of a MovingAI map, metres.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     map_resolution_m: Option<f64>,
     /// Robot file: footprint outlines and the limits in the plots.
     #[arg(long)]
@@ -38,28 +38,36 @@ pub struct Args {
     #[arg(long)]
     check: Option<PathBuf>,
     /// Footprint outlines along the path besides start, goal and cusps.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_hyphen_values = true)]
     footprints: usize,
     /// Largest side of the map panel, pixels.
-    #[arg(long, default_value_t = 900.0)]
+    #[arg(long, default_value_t = 900.0, allow_hyphen_values = true)]
     size_px: f64,
     /// Show only the box around the path, start and goal, grown by this margin (metres).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     crop_m: Option<f64>,
+    /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map is
+    /// refused before it is allocated.
+    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS)]
+    max_map_cells: usize,
     /// Write the SVG here (atomically) instead of stdout.
     #[arg(short = 'o', long)]
     out: Option<PathBuf>,
 }
 
-/// Loads a grid map by extension.
-pub fn load_grid(path: &Path, resolution_m: Option<f64>) -> Result<OccupancyGrid, CliError> {
+/// Loads a grid map by extension, refusing maps beyond `limits`.
+pub fn load_grid(
+    path: &Path,
+    resolution_m: Option<f64>,
+    limits: &MapLimits,
+) -> Result<OccupancyGrid, CliError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
     match ext.as_str() {
-        "yaml" | "yml" => Ok(load_ros_map(path)?.0),
+        "yaml" | "yml" => Ok(load_ros_map_with(path, limits)?.0),
         "map" => {
             let r = resolution_m.ok_or_else(|| {
                 cli_err!(
@@ -67,7 +75,7 @@ pub fn load_grid(path: &Path, resolution_m: Option<f64>) -> Result<OccupancyGrid
                     path.display()
                 )
             })?;
-            Ok(load_movingai(path, r)?)
+            Ok(load_movingai_with(path, r, limits)?)
         }
         _ => Err(cli_err!(
             "map {}: expected a ROS map YAML (.yaml/.yml) or a MovingAI grid (.map)",
@@ -119,12 +127,14 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             "nothing to draw: give a plan record, --map, or --path (see kinoplan render --help)"
         ));
     }
-    let inputs: Vec<&Path> = [&args.plan, &args.map, &args.robot, &args.path, &args.check]
-        .into_iter()
-        .flatten()
-        .map(|p| p.as_path())
-        .collect();
-    let output = Output::new(args.out.clone(), &inputs)?;
+    if let Some(r) = args.map_resolution_m
+        && !(r.is_finite() && r > 0.0)
+    {
+        return Err(cli_err!(
+            "--map-resolution-m {r}: must be a positive number of metres per cell"
+        ));
+    }
+    let limits = MapLimits::with_max_cells(args.max_map_cells);
     let mut scene = Scene::default();
     let mut record_map: Option<PathBuf> = None;
     let mut record_res = None;
@@ -153,8 +163,21 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         }
     }
     let map_file = args.map.clone().or(record_map);
+    let inputs: Vec<&Path> = [
+        &args.plan,
+        &args.map,
+        &args.robot,
+        &args.path,
+        &args.check,
+        &map_file,
+    ]
+    .into_iter()
+    .flatten()
+    .map(|p| p.as_path())
+    .collect();
+    let output = Output::new(args.out.clone(), &inputs)?;
     if let Some(m) = &map_file {
-        let grid = load_grid(m, args.map_resolution_m.or(record_res))?;
+        let grid = load_grid(m, args.map_resolution_m.or(record_res), &limits)?;
         if args.plan.is_none() {
             scene.bounds_m = grid.bounds_m();
             scene.title = format!("map {}", m.display());

@@ -11,6 +11,10 @@ use kinoplan::robot::load_robot;
 use crate::cli_err;
 use crate::common::{CliError, Output, parse_pose, read_text};
 
+/// Most samples one rollout may write (guards memory against a long command file or a tiny
+/// `--dt-s`).
+const MAX_SAMPLES: usize = 10_000_000;
+
 /// Output format.
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum Format {
@@ -42,7 +46,7 @@ pub struct Args {
     #[arg(long, default_value = "0,0,0", allow_hyphen_values = true)]
     start: String,
     /// Output step in seconds (and the Euler step).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     dt_s: f64,
     /// Integration method.
     #[arg(long, value_enum, default_value = "exact")]
@@ -66,6 +70,25 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     if !(args.dt_s.is_finite() && args.dt_s > 0.0) {
         return Err(cli_err!(
             "--dt-s {}: must be a positive number of seconds",
+            args.dt_s
+        ));
+    }
+    // The samples are held in memory and written at once: bound their number up front.
+    let samples: f64 = commands
+        .windows(2)
+        .map(|w| {
+            // bad times are the library's to report, row by row
+            let n = (w[1].t_s - w[0].t_s) / args.dt_s;
+            if n.is_finite() && n > 0.0 { n.ceil() } else { 1.0 }
+        })
+        .sum::<f64>()
+        + 1.0;
+    if !(samples <= MAX_SAMPLES as f64) {
+        return Err(cli_err!(
+            "{}: the rollout from t_s = {} s to {} s at --dt-s {} gives {samples:e} samples, more than {MAX_SAMPLES}; raise --dt-s",
+            args.commands.display(),
+            commands.first().map_or(0.0, |c| c.t_s),
+            commands.last().map_or(0.0, |c| c.t_s),
             args.dt_s
         ));
     }
