@@ -842,6 +842,9 @@ fn every_bad_input_exits_2_with_one_line_naming_the_file_and_the_problem() {
         let (code, err) = run(&dir, &r.args);
         let line = err.trim_end_matches('\n');
         let cmd = format!("row {i}: kinoplan {}", r.args.join(" "));
+        if std::env::var_os("KINOPLAN_SHOW_ROWS").is_some() {
+            eprintln!("{cmd}\n    -> {line}");
+        }
         let mut problems = Vec::new();
         if code != Some(2) {
             problems.push(format!("exit code {code:?}, expected 2"));

@@ -91,7 +91,7 @@ pub struct Args {
     min_distance_m: f64,
     /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map, or a
     /// bigger search grid, is refused before it is allocated.
-    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS)]
+    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS, allow_hyphen_values = true)]
     max_map_cells: usize,
     /// Generated panel output (atomically; stdout when absent).
     #[arg(short = 'o', long)]

@@ -68,7 +68,7 @@ pub struct Args {
     format: Format,
     /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map is
     /// refused before it is allocated.
-    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS)]
+    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS, allow_hyphen_values = true)]
     max_map_cells: usize,
     /// Write the report here (atomically) instead of stdout.
     #[arg(long)]

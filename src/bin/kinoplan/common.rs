@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use kinoplan::Pose2;
-use kinoplan::map::{MAP_BYTES_PER_CELL, RosMapMeta, human_bytes};
+use kinoplan::map::{RosMapMeta, human_bytes};
 use kinoplan::planner::Planner;
 
 /// A bad input or usage (exit code 2), as one sentence.
@@ -95,7 +95,9 @@ pub fn check_search_cells(
     source: &Path,
 ) -> Result<(), CliError> {
     let b = planner.world().bounds_m();
-    let cell = planner.lattice_cell_m();
+    // The planner builds its heuristic table at the lattice cell clamped to [0.1, 0.5] m
+    // (Planner::search).
+    let cell = planner.lattice_cell_m().clamp(0.1, 0.5);
     let (w, h) = ((b[2] - b[0]) / cell, (b[3] - b[1]) / cell);
     let cells = w.ceil().max(1.0) * h.ceil().max(1.0);
     if !cells.is_finite() || cells > max_cells as f64 {
@@ -107,7 +109,6 @@ pub fn check_search_cells(
             human_bytes(cells * SEARCH_BYTES_PER_CELL as f64)
         ));
     }
-    let _ = MAP_BYTES_PER_CELL;
     Ok(())
 }
 

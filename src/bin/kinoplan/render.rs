@@ -48,7 +48,7 @@ pub struct Args {
     crop_m: Option<f64>,
     /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map is
     /// refused before it is allocated.
-    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS)]
+    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS, allow_hyphen_values = true)]
     max_map_cells: usize,
     /// Write the SVG here (atomically) instead of stdout.
     #[arg(short = 'o', long)]
