@@ -123,6 +123,15 @@ pub fn human_bytes(bytes: f64) -> String {
     }
 }
 
+/// A count for messages: exact below a billion, else in exponent form (`3.60e12`).
+pub fn human_count(n: f64) -> String {
+    if n.is_finite() && n.abs() < 1e9 {
+        format!("{n:.0}")
+    } else {
+        format!("{n:.2e}")
+    }
+}
+
 fn too_large_message(width: &usize, height: &usize, max_cells: &usize) -> String {
     let (width, height, max_cells) = (*width, *height, *max_cells);
     let cells = width as f64 * height as f64;
@@ -132,8 +141,9 @@ fn too_large_message(width: &usize, height: &usize, max_cells: &usize) -> String
         String::new()
     };
     format!(
-        "map of {width} x {height} = {cells:e} cells exceeds the limit: it needs about {} for \
-         the grid and its distance field; the limit is {max_cells} cells{side} (--max-map-cells)",
+        "map of {width} x {height} = {} cells exceeds the limit: it needs about {} for the \
+         grid and its distance field; the limit is {max_cells} cells{side} (--max-map-cells)",
+        human_count(cells),
         human_bytes(cells * MAP_BYTES_PER_CELL as f64)
     )
 }

@@ -54,7 +54,8 @@ impl TpcapCase {
 
 /// Reads a TPCAP case file.
 pub fn load_tpcap_case(path: &Path) -> Result<TpcapCase, MapError> {
-    let text = std::fs::read_to_string(path).map_err(|e| MapError::io(path, &e))?;
+    // A case is a few kilobytes; 64 MB is far beyond any real one.
+    let text = super::read_map_text(path, 64 << 20)?;
     parse_tpcap_case_in(&text, &path.display().to_string())
 }
 

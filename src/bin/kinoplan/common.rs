@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use kinoplan::Pose2;
-use kinoplan::map::{RosMapMeta, human_bytes};
+use kinoplan::map::{RosMapMeta, human_bytes, human_count};
 use kinoplan::planner::Planner;
 
 /// A bad input or usage (exit code 2), as one sentence.
@@ -102,10 +102,11 @@ pub fn check_search_cells(
     let cells = w.ceil().max(1.0) * h.ceil().max(1.0);
     if !cells.is_finite() || cells > max_cells as f64 {
         return Err(cli_err!(
-            "{}: the search grid over the world's {} m x {} m at lattice cell {cell} m has {cells:e} cells and needs about {}; the limit is {max_cells} cells (--max-map-cells)",
+            "{}: the search grid over the world's {} m x {} m at lattice cell {cell} m has {} cells and needs about {}; the limit is {max_cells} cells (--max-map-cells)",
             source.display(),
             b[2] - b[0],
             b[3] - b[1],
+            human_count(cells),
             human_bytes(cells * SEARCH_BYTES_PER_CELL as f64)
         ));
     }

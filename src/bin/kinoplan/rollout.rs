@@ -85,11 +85,12 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         + 1.0;
     if !(samples <= MAX_SAMPLES as f64) {
         return Err(cli_err!(
-            "{}: the rollout from t_s = {} s to {} s at --dt-s {} gives {samples:e} samples, more than {MAX_SAMPLES}; raise --dt-s",
+            "{}: the rollout from t_s = {} s to {} s at --dt-s {} gives {} samples, more than {MAX_SAMPLES}; raise --dt-s",
             args.commands.display(),
             commands.first().map_or(0.0, |c| c.t_s),
             commands.last().map_or(0.0, |c| c.t_s),
-            args.dt_s
+            args.dt_s,
+            kinoplan::map::human_count(samples)
         ));
     }
     let output = Output::new(args.out.clone(), &[&args.robot, &args.commands])?;

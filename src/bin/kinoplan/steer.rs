@@ -103,7 +103,8 @@ fn answer(
         Some(step) => {
             if length_m / step > MAX_SAMPLES {
                 return Err(format!(
-                    "sample_step_m {step} would give more than {MAX_SAMPLES} samples for a curve of length {length_m} m"
+                    "sample_step_m {step} would give more than {MAX_SAMPLES} samples for a curve of length {} m",
+                    kinoplan::map::human_count(length_m)
                 ));
             }
             Some(
