@@ -47,14 +47,17 @@ fn scenario(map: &str, extra: &str) -> String {
 }
 
 fn movingai(h: usize, w: usize, rows: &[&str]) -> String {
-    format!("type octile\nheight {h}\nwidth {w}\nmap\n{}\n", rows.join("\n"))
+    format!(
+        "type octile\nheight {h}\nwidth {w}\nmap\n{}\n",
+        rows.join("\n")
+    )
 }
 
-const PATH_JSON: &str = r#"[{"x_m":2.0,"y_m":2.0,"theta_rad":0.0},{"x_m":3.0,"y_m":2.0,"theta_rad":0.0}]"#;
+const PATH_JSON: &str =
+    r#"[{"x_m":2.0,"y_m":2.0,"theta_rad":0.0},{"x_m":3.0,"y_m":2.0,"theta_rad":0.0}]"#;
 const PATH_CSV: &str = "x_m,y_m,theta_rad\n2,2,0\n3,2,0\n";
 const CMDS: &str = "t_s,wheel_left_radps,wheel_right_radps\n0,1,1\n1,1,1\n";
-const BATCH: &str =
-    "{\"model\":\"dubins\",\"radius_m\":1.0,\"from\":[0,0,0],\"to\":[4,0,0]}\n";
+const BATCH: &str = "{\"model\":\"dubins\",\"radius_m\":1.0,\"from\":[0,0,0],\"to\":[4,0,0]}\n";
 const PANEL: &str = "{\"schema\":\"kinoplan/panel/v1\"}\n\
     {\"id\":\"a\",\"map\":\"map.yaml\",\"robot\":\"robot.toml\",\"start\":[2,2,0],\"goal\":[3,2,0]}\n";
 /// A TPCAP case: start, goal, one square obstacle.
@@ -182,7 +185,11 @@ const NOT_UTF8: &[u8] = b"name = \"\xff\xfe\"\n";
 fn rows() -> Vec<Row> {
     let robot_rows: Vec<(&str, String, &[&str])> = vec![
         ("empty", String::new(), &["missing"]),
-        ("truncated", "name = \"x\"\nmodel = \"diff-dr".into(), &["line 2"]),
+        (
+            "truncated",
+            "name = \"x\"\nmodel = \"diff-dr".into(),
+            &["line 2"],
+        ),
         (
             "wrong type",
             AMR.replace("wheel_radius_m = 0.033", "wheel_radius_m = \"big\""),
@@ -211,12 +218,18 @@ fn rows() -> Vec<Row> {
         ("unknown key", format!("colour = 1\n{AMR}"), &["colour"]),
         (
             "footprint too few",
-            AMR.replace("footprint_radius_m = 0.105", "footprint_m = [[0, 0], [1, 0]]"),
+            AMR.replace(
+                "footprint_radius_m = 0.105",
+                "footprint_m = [[0, 0], [1, 0]]",
+            ),
             &["footprint_m"],
         ),
         (
             "footprint nan",
-            AMR.replace("footprint_radius_m = 0.105", "footprint_m = [[0, 0], [1, nan], [0, 1]]"),
+            AMR.replace(
+                "footprint_radius_m = 0.105",
+                "footprint_m = [[0, 0], [1, nan], [0, 1]]",
+            ),
             &["footprint_m"],
         ),
         (
@@ -233,19 +246,31 @@ fn rows() -> Vec<Row> {
         rows.push(row("profile --robot robot.toml --path path.json", &e).file("robot.toml", text));
     }
     rows.extend([
-        row("profile --robot robot.toml --path path.json", &["robot.toml", "UTF-8"])
-            .file("robot.toml", NOT_UTF8),
-        row("profile --robot robot.toml --path path.json", &["robot.toml", "directory"])
-            .remove("robot.toml")
-            .dir("robot.toml"),
-        row("profile --robot nothere.toml --path path.json", &["nothere.toml"]),
+        row(
+            "profile --robot robot.toml --path path.json",
+            &["robot.toml", "UTF-8"],
+        )
+        .file("robot.toml", NOT_UTF8),
+        row(
+            "profile --robot robot.toml --path path.json",
+            &["robot.toml", "directory"],
+        )
+        .remove("robot.toml")
+        .dir("robot.toml"),
+        row(
+            "profile --robot nothere.toml --path path.json",
+            &["nothere.toml"],
+        ),
         row("plan scen.toml", &["robot.toml", "wheel_radius_m"]).file(
             "robot.toml",
             AMR.replace("wheel_radius_m = 0.033", "wheel_radius_m = -1.0"),
         ),
         row("plan scen.toml", &["robot.toml", "UTF-8"]).file("robot.toml", NOT_UTF8),
-        row("rollout --robot robot.toml --commands cmds.csv", &["robot.toml", "colour"])
-            .file("robot.toml", format!("colour = 1\n{AMR}")),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv",
+            &["robot.toml", "colour"],
+        )
+        .file("robot.toml", format!("colour = 1\n{AMR}")),
     ]);
 
     // Scenario TOML.
@@ -328,7 +353,10 @@ fn rows() -> Vec<Row> {
         map_yaml(yaml("map.pgm", ".inf"), &["resolution"]),
         map_yaml(yaml("map.pgm", "-0.05"), &["resolution"]),
         map_yaml(yaml("map.pgm", "0"), &["resolution"]),
-        map_yaml(format!("{}colour: red\n", yaml("map.pgm", "0.25")), &["colour"]),
+        map_yaml(
+            format!("{}colour: red\n", yaml("map.pgm", "0.25")),
+            &["colour"],
+        ),
         map_yaml(
             yaml("map.pgm", "0.25").replace("origin: [0.0, 0.0, 0.0]", "origin: [0.0, 0.0]"),
             &["origin"],
@@ -349,20 +377,31 @@ fn rows() -> Vec<Row> {
             yaml("map.pgm", "0.25").replace("negate: 0", "negate: maybe"),
             &["negate"],
         ),
-        map_yaml(format!("{}mode: fancy\n", yaml("map.pgm", "0.25")), &["mode"]),
-        row("plan scen.toml", &["missing.pgm", "No such file"]).file("map.yaml", yaml("missing.pgm", "0.25")),
+        map_yaml(
+            format!("{}mode: fancy\n", yaml("map.pgm", "0.25")),
+            &["mode"],
+        ),
+        row("plan scen.toml", &["missing.pgm", "No such file"])
+            .file("map.yaml", yaml("missing.pgm", "0.25")),
         row("plan scen.toml", &["img.pgm", "directory"])
             .file("map.yaml", yaml("img.pgm", "0.25"))
             .dir("img.pgm"),
         row("plan scen.toml", &["map.yaml", "UTF-8"]).file("map.yaml", NOT_UTF8),
-        row("plan scen.toml", &["map.yaml", "directory"]).remove("map.yaml").dir("map.yaml"),
+        row("plan scen.toml", &["map.yaml", "directory"])
+            .remove("map.yaml")
+            .dir("map.yaml"),
         // A nanometre resolution over a real image: a 40 nm world; the start lies outside.
         map_yaml(yaml("map.pgm", "1e-9"), &["resolution", "0.0001 m"]),
         map_yaml(yaml("map.pgm", "1e9"), &["resolution", "10000 m"]),
-        row("render --map map.yaml", &["map.yaml", "colour"])
-            .file("map.yaml", format!("{}colour: red\n", yaml("map.pgm", "0.25"))),
-        row("check --robot robot.toml --map map.yaml --path path.json", &["map.yaml", "resolution"])
-            .file("map.yaml", yaml("map.pgm", "-1")),
+        row("render --map map.yaml", &["map.yaml", "colour"]).file(
+            "map.yaml",
+            format!("{}colour: red\n", yaml("map.pgm", "0.25")),
+        ),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json",
+            &["map.yaml", "resolution"],
+        )
+        .file("map.yaml", yaml("map.pgm", "-1")),
         row(
             "check --robot robot.toml --map map.yaml --map-resolution-m 1 --path path.json",
             &["--map-resolution-m", "map.yaml"],
@@ -382,10 +421,19 @@ fn rows() -> Vec<Row> {
     long.extend([0; 7]);
     rows.extend([
         pgm(Vec::new(), &["unsupported image format"]),
-        pgm(b"P6\n2 2\n255\n\0\0\0\0".to_vec(), &["unsupported image format"]),
+        pgm(
+            b"P6\n2 2\n255\n\0\0\0\0".to_vec(),
+            &["unsupported image format"],
+        ),
         pgm(b"GIF89a".to_vec(), &["unsupported image format"]),
-        pgm(b"P5\n1000000 1000000\n255\n\0".to_vec(), &["1000000 x 1000000", "TB", "--max-map-cells"]),
-        pgm(b"P5\n60000 60000\n255\n\0".to_vec(), &["60000 x 60000", "GB", "--max-map-cells"]),
+        pgm(
+            b"P5\n1000000 1000000\n255\n\0".to_vec(),
+            &["1000000 x 1000000", "TB", "--max-map-cells"],
+        ),
+        pgm(
+            b"P5\n60000 60000\n255\n\0".to_vec(),
+            &["60000 x 60000", "GB", "--max-map-cells"],
+        ),
         pgm(b"P5\n99999999999999999999999 2\n255\n".to_vec(), &["width"]),
         pgm(b"P5\n0 10\n255\n".to_vec(), &["0 x 10"]),
         pgm(b"P5\n-3 10\n255\n".to_vec(), &["width"]),
@@ -401,16 +449,31 @@ fn rows() -> Vec<Row> {
         pgm(b"P2\n2 2\n255\n0 1 2 300\n".to_vec(), &["maxval"]),
         pgm(b"P2\n2 2\n255\n0 1 2 3 4\n".to_vec(), &["more samples"]),
         pgm(b"P2\n2 2\n255\n0 1 \xff 3\n".to_vec(), &["not text"]),
-        pgm(b"P2\n100000 100000\n255\n0\n".to_vec(), &["100000 x 100000", "--max-map-cells"]),
+        pgm(
+            b"P2\n100000 100000\n255\n0\n".to_vec(),
+            &["100000 x 100000", "--max-map-cells"],
+        ),
         // A limit set by flag refuses the real image.
-        row("plan scen.toml --max-map-cells 1000", &["map.pgm", "40 x 40", "1000"]),
-        row("render --map map.yaml --max-map-cells 100", &["map.pgm", "40 x 40", "100"]),
+        row(
+            "plan scen.toml --max-map-cells 1000",
+            &["map.pgm", "40 x 40", "1000"],
+        ),
+        row(
+            "render --map map.yaml --max-map-cells 100",
+            &["map.pgm", "40 x 40", "100"],
+        ),
         row(
             "check --robot robot.toml --map map.yaml --path path.json --max-map-cells 100",
             &["map.pgm", "40 x 40", "100"],
         ),
-        row("bench scen.toml --max-map-cells 100", &["map.pgm", "40 x 40", "100"]),
-        row("bench --panel panel.jsonl --max-map-cells 100", &["map.pgm", "40 x 40", "100"]),
+        row(
+            "bench scen.toml --max-map-cells 100",
+            &["map.pgm", "40 x 40", "100"],
+        ),
+        row(
+            "bench --panel panel.jsonl --max-map-cells 100",
+            &["map.pgm", "40 x 40", "100"],
+        ),
     ]);
 
     // PNG images.
@@ -429,7 +492,10 @@ fn rows() -> Vec<Row> {
         png_row(cut, &["PNG"]),
         png_row(bad_crc, &["PNG"]),
         png_row(b"\x89PNG\r\n\x1a\n".to_vec(), &["PNG"]),
-        png_row(png_with(1_000_000, 1_000_000, &[]), &["1000000 x 1000000", "--max-map-cells"]),
+        png_row(
+            png_with(1_000_000, 1_000_000, &[]),
+            &["1000000 x 1000000", "--max-map-cells"],
+        ),
         png_row(png_with(0, 10, &[]), &["PNG"]),
         png_row(png_with(4, 4, b"not zlib"), &["PNG"]),
     ]);
@@ -444,20 +510,35 @@ fn rows() -> Vec<Row> {
     };
     rows.extend([
         mai(String::new(), &["missing `map` line"]),
-        mai("type octile\nheight 31623\nwidth 31623\nmap\n".into(), &["31623 x 31623", "GB", "--max-map-cells"]),
-        mai("type octile\nheight 1000000000\nwidth 1\nmap\n".into(), &["1 x 1000000000", "--max-map-cells"]),
+        mai(
+            "type octile\nheight 31623\nwidth 31623\nmap\n".into(),
+            &["31623 x 31623", "GB", "--max-map-cells"],
+        ),
+        mai(
+            "type octile\nheight 1000000000\nwidth 1\nmap\n".into(),
+            &["1 x 1000000000", "--max-map-cells"],
+        ),
         mai("type octile\nheight -4\nwidth 4\nmap\n".into(), &["height"]),
         mai("type octile\nheight 0\nwidth 4\nmap\n".into(), &["4 x 0"]),
-        mai("type octile\nheight four\nwidth 4\nmap\n".into(), &["height"]),
+        mai(
+            "type octile\nheight four\nwidth 4\nmap\n".into(),
+            &["height"],
+        ),
         mai("type octile\nwidth 4\nmap\n....\n".into(), &["height"]),
-        mai("type octile\nheight 2\nwidth 4\ncolour red\nmap\n".into(), &["line 4"]),
+        mai(
+            "type octile\nheight 2\nwidth 4\ncolour red\nmap\n".into(),
+            &["line 4"],
+        ),
         mai(movingai(2, 4, &["....", "..."]), &["line 6"]),
         mai(movingai(3, 4, &["....", "...."]), &["truncated"]),
         mai(movingai(1, 4, &["....", "...."]), &["more rows"]),
         mai(movingai(2, 4, &["....", "..x."]), &["column 3"]),
         row("plan scen.toml", &["g.map", "UTF-8"])
             .file("scen.toml", scenario("g.map", "map_resolution_m = 1.0\n"))
-            .file("g.map", b"type octile\nheight 1\nwidth 1\nmap\n\xff\n".to_vec()),
+            .file(
+                "g.map",
+                b"type octile\nheight 1\nwidth 1\nmap\n\xff\n".to_vec(),
+            ),
         row("plan scen.toml", &["scen.toml", "map_resolution_m"])
             .file("scen.toml", scenario("g.map", ""))
             .file("g.map", movingai(1, 1, &["."])),
@@ -467,18 +548,28 @@ fn rows() -> Vec<Row> {
         row("plan scen.toml", &["scen.toml", "map_resolution_m"])
             .file("scen.toml", scenario("g.map", "map_resolution_m = nan\n"))
             .file("g.map", movingai(1, 1, &["."])),
-        row("render --map g.map", &["g.map", "--map-resolution-m"]).file("g.map", movingai(1, 1, &["."])),
-        row("render --map g.map --map-resolution-m 0", &["--map-resolution-m", "0"])
+        row("render --map g.map", &["g.map", "--map-resolution-m"])
             .file("g.map", movingai(1, 1, &["."])),
-        row("render --map g.map --map-resolution-m nan", &["--map-resolution-m", "NaN"])
-            .file("g.map", movingai(1, 1, &["."])),
+        row(
+            "render --map g.map --map-resolution-m 0",
+            &["--map-resolution-m", "0"],
+        )
+        .file("g.map", movingai(1, 1, &["."])),
+        row(
+            "render --map g.map --map-resolution-m nan",
+            &["--map-resolution-m", "NaN"],
+        )
+        .file("g.map", movingai(1, 1, &["."])),
         row(
             "check --robot robot.toml --map g.map --map-resolution-m -1 --path path.json",
             &["--map-resolution-m", "-1"],
         )
         .file("g.map", movingai(1, 1, &["."])),
-        row("plan --map g.map --map-resolution-m inf --robot robot.toml --start 1,1,0 --goal 2,1,0", &["map_resolution_m", "inf"])
-            .file("g.map", movingai(1, 1, &["."])),
+        row(
+            "plan --map g.map --map-resolution-m inf --robot robot.toml --start 1,1,0 --goal 2,1,0",
+            &["map_resolution_m", "inf"],
+        )
+        .file("g.map", movingai(1, 1, &["."])),
     ]);
 
     // TPCAP case files.
@@ -499,12 +590,22 @@ fn rows() -> Vec<Row> {
         case("0,0,0,10,0,0,1,2,4,4,6,4", &["obstacle 1"]),
         // Coordinates a billion metres apart: the search grid would not fit.
         case("0,0,0,1e9,1e9,0,0", &["cells", "--max-map-cells"]),
-        row("plan case.csv --robot car.toml", &["case.csv", "UTF-8"]).file("case.csv", b"0,\xff".to_vec()),
+        row("plan case.csv --robot car.toml", &["case.csv", "UTF-8"])
+            .file("case.csv", b"0,\xff".to_vec()),
         row("plan case.csv", &["case.csv", "--robot"]),
-        row("plan case.csv --robot car.toml --map map.yaml", &["--map", "case.csv"]),
-        row("check --scenario case.csv --path path.json", &["case.csv", "--robot"]),
-        row("check --scenario case.csv --robot car.toml --path path.json", &["case.csv", "value 1"])
-            .file("case.csv", "x"),
+        row(
+            "plan case.csv --robot car.toml --map map.yaml",
+            &["--map", "case.csv"],
+        ),
+        row(
+            "check --scenario case.csv --path path.json",
+            &["case.csv", "--robot"],
+        ),
+        row(
+            "check --scenario case.csv --robot car.toml --path path.json",
+            &["case.csv", "value 1"],
+        )
+        .file("case.csv", "x"),
     ]);
 
     // Path files for check, profile and render.
@@ -522,19 +623,59 @@ fn rows() -> Vec<Row> {
         rows.extend([
             with_path(cmd, "p.json", Vec::new(), &["EOF"]),
             with_path(cmd, "p.json", br#"[{"x_m":1.0,"y_m""#.to_vec(), &["EOF"]),
-            with_path(cmd, "p.json", br#"[{"x_m":"a","y_m":1,"theta_rad":0}]"#.to_vec(), &["x_m"]),
-            with_path(cmd, "p.json", br#"[{"x_m":1e999,"y_m":1,"theta_rad":0}]"#.to_vec(), &["number out of range"]),
-            with_path(cmd, "p.json", br#"[{"x_m":1,"y_m":1}]"#.to_vec(), &["theta_rad"]),
+            with_path(
+                cmd,
+                "p.json",
+                br#"[{"x_m":"a","y_m":1,"theta_rad":0}]"#.to_vec(),
+                &["x_m"],
+            ),
+            with_path(
+                cmd,
+                "p.json",
+                br#"[{"x_m":1e999,"y_m":1,"theta_rad":0}]"#.to_vec(),
+                &["number out of range"],
+            ),
+            with_path(
+                cmd,
+                "p.json",
+                br#"[{"x_m":1,"y_m":1}]"#.to_vec(),
+                &["theta_rad"],
+            ),
             with_path(cmd, "p.json", br#"[]"#.to_vec(), &["p.json"]),
             with_path(cmd, "p.json", br#"{"colour":1}"#.to_vec(), &["p.json"]),
             with_path(cmd, "p.json", b"[\xff]".to_vec(), &["UTF-8"]),
             with_path(cmd, "p.csv", Vec::new(), &["header"]),
             with_path(cmd, "p.csv", b"x,y,theta\n1,2,3\n".to_vec(), &["header"]),
-            with_path(cmd, "p.csv", b"x_m,y_m,theta_rad\n1,2\n".to_vec(), &["line 2"]),
-            with_path(cmd, "p.csv", b"x_m,y_m,theta_rad\n1,NaN,0\n2,0,0\n".to_vec(), &["line 2"]),
-            with_path(cmd, "p.csv", b"x_m,y_m,theta_rad\n1,inf,0\n2,0,0\n".to_vec(), &["line 2"]),
-            with_path(cmd, "p.csv", b"x_m,y_m,theta_rad\n1,abc,0\n".to_vec(), &["line 2"]),
-            with_path(cmd, "p.csv", b"x_m,y_m,theta_rad\n1,\xff,0\n".to_vec(), &["UTF-8"]),
+            with_path(
+                cmd,
+                "p.csv",
+                b"x_m,y_m,theta_rad\n1,2\n".to_vec(),
+                &["line 2"],
+            ),
+            with_path(
+                cmd,
+                "p.csv",
+                b"x_m,y_m,theta_rad\n1,NaN,0\n2,0,0\n".to_vec(),
+                &["line 2"],
+            ),
+            with_path(
+                cmd,
+                "p.csv",
+                b"x_m,y_m,theta_rad\n1,inf,0\n2,0,0\n".to_vec(),
+                &["line 2"],
+            ),
+            with_path(
+                cmd,
+                "p.csv",
+                b"x_m,y_m,theta_rad\n1,abc,0\n".to_vec(),
+                &["line 2"],
+            ),
+            with_path(
+                cmd,
+                "p.csv",
+                b"x_m,y_m,theta_rad\n1,\xff,0\n".to_vec(),
+                &["UTF-8"],
+            ),
             with_path(cmd, "p.txt", b"1 2 3".to_vec(), &["p.txt"]),
         ]);
         let args = match cmd {
@@ -564,26 +705,77 @@ fn rows() -> Vec<Row> {
     rows.extend([
         cmds(b"", &["empty"]),
         cmds(b"t,l,r\n0,1,1\n", &["header"]),
-        cmds(b"t_s,wheel_left_radps,wheel_right_radps\n0,1\n", &["line 2"]),
-        cmds(b"t_s,wheel_left_radps,wheel_right_radps\n0,NaN,1\n1,1,1\n", &["row 0"]),
-        cmds(b"t_s,wheel_left_radps,wheel_right_radps\n0,inf,1\n1,1,1\n", &["row 0"]),
-        cmds(b"t_s,wheel_left_radps,wheel_right_radps\n0,x,1\n1,1,1\n", &["line 2"]),
-        cmds(b"t_s,wheel_left_radps,wheel_right_radps\n1,1,1\n0,1,1\n", &["row 1"]),
-        cmds(b"t_s,wheel_left_radps,wheel_right_radps\n0,1,1\n", &["cmds.csv"]),
+        cmds(
+            b"t_s,wheel_left_radps,wheel_right_radps\n0,1\n",
+            &["line 2"],
+        ),
+        cmds(
+            b"t_s,wheel_left_radps,wheel_right_radps\n0,NaN,1\n1,1,1\n",
+            &["row 0"],
+        ),
+        cmds(
+            b"t_s,wheel_left_radps,wheel_right_radps\n0,inf,1\n1,1,1\n",
+            &["row 0"],
+        ),
+        cmds(
+            b"t_s,wheel_left_radps,wheel_right_radps\n0,x,1\n1,1,1\n",
+            &["line 2"],
+        ),
+        cmds(
+            b"t_s,wheel_left_radps,wheel_right_radps\n1,1,1\n0,1,1\n",
+            &["row 1"],
+        ),
+        cmds(
+            b"t_s,wheel_left_radps,wheel_right_radps\n0,1,1\n",
+            &["cmds.csv"],
+        ),
         cmds(b"t_s,v_mps,steer_rad\n0,1,0\n1,0,0\n", &["steer"]),
-        cmds(b"t_s,wheel_left_radps,wheel_right_radps\n0,1,1\n1e12,1,1\n", &["samples", "--dt-s"]),
-        cmds(b"t_s,wheel_left_radps,wheel_right_radps\n0,1,1\n\xff,1,1\n", &["UTF-8"]),
-        row("rollout --robot robot.toml --commands cmds.csv", &["cmds.csv", "directory"])
-            .remove("cmds.csv")
-            .dir("cmds.csv"),
-        row("rollout --robot robot.toml --commands none.csv", &["none.csv"]),
-        row("rollout --robot robot.toml --commands cmds.csv --dt-s 0", &["--dt-s", "0"]),
-        row("rollout --robot robot.toml --commands cmds.csv --dt-s nan", &["--dt-s", "NaN"]),
-        row("rollout --robot robot.toml --commands cmds.csv --dt-s -1", &["--dt-s", "-1"]),
-        row("rollout --robot robot.toml --commands cmds.csv --dt-s 1e-12", &["samples", "--dt-s"]),
-        row("rollout --robot robot.toml --commands cmds.csv --start 1,2", &["--start", "1,2"]),
-        row("rollout --robot robot.toml --commands cmds.csv --start 1,nan,0", &["--start", "nan"]),
-        row("rollout --robot robot.toml --commands cmds.csv --method magic", &["--method", "magic"]),
+        cmds(
+            b"t_s,wheel_left_radps,wheel_right_radps\n0,1,1\n1e12,1,1\n",
+            &["samples", "--dt-s"],
+        ),
+        cmds(
+            b"t_s,wheel_left_radps,wheel_right_radps\n0,1,1\n\xff,1,1\n",
+            &["UTF-8"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv",
+            &["cmds.csv", "directory"],
+        )
+        .remove("cmds.csv")
+        .dir("cmds.csv"),
+        row(
+            "rollout --robot robot.toml --commands none.csv",
+            &["none.csv"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --dt-s 0",
+            &["--dt-s", "0"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --dt-s nan",
+            &["--dt-s", "NaN"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --dt-s -1",
+            &["--dt-s", "-1"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --dt-s 1e-12",
+            &["samples", "--dt-s"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --start 1,2",
+            &["--start", "1,2"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --start 1,nan,0",
+            &["--start", "nan"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --method magic",
+            &["--method", "magic"],
+        ),
     ]);
 
     // Steer: batch JSON Lines and flags.
@@ -595,12 +787,30 @@ fn rows() -> Vec<Row> {
     rows.extend([
         batch(b"{\"model\":\"dubins\"", &["1 of 1"]),
         batch(b"not json\n", &["1 of 1"]),
-        batch(b"{\"model\":\"dubins\",\"radius_m\":1,\"from\":[0,0,0],\"to\":[1,0,0],\"colour\":1}\n", &["1 of 1"]),
-        batch(b"{\"model\":\"dubins\",\"radius_m\":-1,\"from\":[0,0,0],\"to\":[1,0,0]}\n", &["1 of 1"]),
-        batch(b"{\"model\":\"dubins\",\"radius_m\":0,\"from\":[0,0,0],\"to\":[1,0,0]}\n", &["1 of 1"]),
-        batch(b"{\"model\":\"dubins\",\"radius_m\":1e999,\"from\":[0,0,0],\"to\":[1,0,0]}\n", &["1 of 1"]),
-        batch(b"{\"model\":\"boat\",\"radius_m\":1,\"from\":[0,0,0],\"to\":[1,0,0]}\n", &["1 of 1"]),
-        batch(b"{\"model\":\"dubins\",\"radius_m\":1,\"from\":[0,0],\"to\":[1,0,0]}\n", &["1 of 1"]),
+        batch(
+            b"{\"model\":\"dubins\",\"radius_m\":1,\"from\":[0,0,0],\"to\":[1,0,0],\"colour\":1}\n",
+            &["1 of 1"],
+        ),
+        batch(
+            b"{\"model\":\"dubins\",\"radius_m\":-1,\"from\":[0,0,0],\"to\":[1,0,0]}\n",
+            &["1 of 1"],
+        ),
+        batch(
+            b"{\"model\":\"dubins\",\"radius_m\":0,\"from\":[0,0,0],\"to\":[1,0,0]}\n",
+            &["1 of 1"],
+        ),
+        batch(
+            b"{\"model\":\"dubins\",\"radius_m\":1e999,\"from\":[0,0,0],\"to\":[1,0,0]}\n",
+            &["1 of 1"],
+        ),
+        batch(
+            b"{\"model\":\"boat\",\"radius_m\":1,\"from\":[0,0,0],\"to\":[1,0,0]}\n",
+            &["1 of 1"],
+        ),
+        batch(
+            b"{\"model\":\"dubins\",\"radius_m\":1,\"from\":[0,0],\"to\":[1,0,0]}\n",
+            &["1 of 1"],
+        ),
         batch(
             b"{\"model\":\"dubins\",\"radius_m\":1,\"from\":[0,0,0],\"to\":[1,0,0]}\n\n",
             &["1 of 2"],
@@ -608,19 +818,55 @@ fn rows() -> Vec<Row> {
         batch(b"\xff\n", &["UTF-8"]),
         row("steer --batch bdir.jsonl", &["bdir.jsonl", "directory"]).dir("bdir.jsonl"),
         row("steer --batch none.jsonl", &["none.jsonl"]),
-        row("steer --batch batch.jsonl --sample-step-m 1e-12", &["batch.jsonl", "1 of 1"]),
-        row("steer --model dubins --radius-m nan --from 0,0,0 --to 1,0,0", &["--radius-m", "NaN"]),
-        row("steer --model dubins --radius-m inf --from 0,0,0 --to 1,0,0", &["--radius-m", "inf"]),
-        row("steer --model dubins --radius-m -1 --from 0,0,0 --to 1,0,0", &["--radius-m", "-1"]),
-        row("steer --model dubins --radius-m 0 --from 0,0,0 --to 1,0,0", &["--radius-m", "0"]),
-        row("steer --model dubins --radius-m abc --from 0,0,0 --to 1,0,0", &["--radius-m", "abc"]),
-        row("steer --model dubins --radius-m 1 --from 0,0 --to 1,0,0", &["--from", "0,0"]),
-        row("steer --model dubins --radius-m 1 --from 0,0,0 --to a,b,c", &["--to", "a,b,c"]),
-        row("steer --model boat --radius-m 1 --from 0,0,0 --to 1,0,0", &["--model", "boat"]),
+        row(
+            "steer --batch batch.jsonl --sample-step-m 1e-12",
+            &["batch.jsonl", "1 of 1"],
+        ),
+        row(
+            "steer --model dubins --radius-m nan --from 0,0,0 --to 1,0,0",
+            &["--radius-m", "NaN"],
+        ),
+        row(
+            "steer --model dubins --radius-m inf --from 0,0,0 --to 1,0,0",
+            &["--radius-m", "inf"],
+        ),
+        row(
+            "steer --model dubins --radius-m -1 --from 0,0,0 --to 1,0,0",
+            &["--radius-m", "-1"],
+        ),
+        row(
+            "steer --model dubins --radius-m 0 --from 0,0,0 --to 1,0,0",
+            &["--radius-m", "0"],
+        ),
+        row(
+            "steer --model dubins --radius-m abc --from 0,0,0 --to 1,0,0",
+            &["--radius-m", "abc"],
+        ),
+        row(
+            "steer --model dubins --radius-m 1 --from 0,0 --to 1,0,0",
+            &["--from", "0,0"],
+        ),
+        row(
+            "steer --model dubins --radius-m 1 --from 0,0,0 --to a,b,c",
+            &["--to", "a,b,c"],
+        ),
+        row(
+            "steer --model boat --radius-m 1 --from 0,0,0 --to 1,0,0",
+            &["--model", "boat"],
+        ),
         row("steer --radius-m 1 --from 0,0,0 --to 1,0,0", &["--model"]),
-        row("steer --batch batch.jsonl --model dubins", &["--batch", "--model"]),
-        row("steer --model dubins --radius-m 1 --from 0,0,0 --to 1,0,0 --sample-step-m 0", &["--sample-step-m", "0"]),
-        row("steer --model dubins --radius-m 1 --from 0,0,0 --to 1e300,0,0 --sample-step-m 1e-6", &["sample_step_m"]),
+        row(
+            "steer --batch batch.jsonl --model dubins",
+            &["--batch", "--model"],
+        ),
+        row(
+            "steer --model dubins --radius-m 1 --from 0,0,0 --to 1,0,0 --sample-step-m 0",
+            &["--sample-step-m", "0"],
+        ),
+        row(
+            "steer --model dubins --radius-m 1 --from 0,0,0 --to 1e300,0,0 --sample-step-m 1e-6",
+            &["sample_step_m"],
+        ),
         row("steer --model dubins --radius-m", &["--radius-m"]),
     ]);
 
@@ -662,41 +908,113 @@ fn rows() -> Vec<Row> {
     // Flags of every command: bad numbers, conflicts, unknown flags, missing values.
     rows.extend([
         row("frobnicate", &["frobnicate", "--help"]),
-        row("plan scen.toml --bogus", &["--bogus", "kinoplan plan --help"]),
+        row(
+            "plan scen.toml --bogus",
+            &["--bogus", "kinoplan plan --help"],
+        ),
         row("check --bogus", &["--bogus", "kinoplan check --help"]),
         row("render --map", &["--map", "kinoplan render --help"]),
-        row("profile --robot robot.toml", &["--path", "kinoplan profile --help"]),
-        row("rollout --robot robot.toml --commands cmds.csv --dt-s", &["--dt-s"]),
-        row("plan scen.toml --max-map-cells 0", &["--max-map-cells", "0"]),
-        row("plan scen.toml --max-map-cells -5", &["--max-map-cells", "-5"]),
-        row("plan scen.toml --max-map-cells lots", &["--max-map-cells", "lots"]),
-        row("plan scen.toml --max-map-cells nan", &["--max-map-cells", "nan"]),
-        row("plan scen.toml --max-map-cells 1.5", &["--max-map-cells", "1.5"]),
+        row(
+            "profile --robot robot.toml",
+            &["--path", "kinoplan profile --help"],
+        ),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --dt-s",
+            &["--dt-s"],
+        ),
+        row(
+            "plan scen.toml --max-map-cells 0",
+            &["--max-map-cells", "0"],
+        ),
+        row(
+            "plan scen.toml --max-map-cells -5",
+            &["--max-map-cells", "-5"],
+        ),
+        row(
+            "plan scen.toml --max-map-cells lots",
+            &["--max-map-cells", "lots"],
+        ),
+        row(
+            "plan scen.toml --max-map-cells nan",
+            &["--max-map-cells", "nan"],
+        ),
+        row(
+            "plan scen.toml --max-map-cells 1.5",
+            &["--max-map-cells", "1.5"],
+        ),
         row("plan scen.toml --start nan,0,0", &["--start", "nan"]),
         row("plan scen.toml --goal 1,2", &["--goal", "1,2"]),
-        row("plan scen.toml --time-budget-ms nan", &["time_budget_ms", "NaN"]),
-        row("plan scen.toml --time-budget-ms -5", &["time_budget_ms", "-5"]),
-        row("plan scen.toml --max-expansions -1", &["--max-expansions", "-1"]),
-        row("plan scen.toml --max-expansions 0", &["max_expansions", "0"]),
-        row("plan --robot robot.toml --start 1,1,0 --goal 2,1,0", &["--map"]),
+        row(
+            "plan scen.toml --time-budget-ms nan",
+            &["time_budget_ms", "NaN"],
+        ),
+        row(
+            "plan scen.toml --time-budget-ms -5",
+            &["time_budget_ms", "-5"],
+        ),
+        row(
+            "plan scen.toml --max-expansions -1",
+            &["--max-expansions", "-1"],
+        ),
+        row(
+            "plan scen.toml --max-expansions 0",
+            &["max_expansions", "0"],
+        ),
+        row(
+            "plan --robot robot.toml --start 1,1,0 --goal 2,1,0",
+            &["--map"],
+        ),
         row("plan scen.toml --map-resolution-m 1", &["map_resolution_m"]),
         row("render", &["nothing to draw"]),
         row("render --map map.yaml --size-px 10", &["--size-px", "10"]),
         row("render --map map.yaml --size-px nan", &["--size-px", "NaN"]),
         row("render --map map.yaml --crop-m -1", &["--crop-m", "-1"]),
-        row("render --map map.yaml --footprints -1", &["--footprints", "-1"]),
-        row("profile --robot robot.toml --path path.json --jerk-weight nan", &["jerk_weight", "NaN"]),
-        row("profile --robot robot.toml --path path.json --jerk-weight -1", &["jerk_weight", "-1"]),
-        row("profile --robot robot.toml --path path.json --max-spacing-m 0", &["max_spacing_m", "0"]),
-        row("profile --robot robot.toml --path path.json --max-spacing-m 1e-12", &["samples"]),
-        row("profile --robot robot.toml --path path.json --objective fastest", &["--objective", "fastest"]),
-        row("check --robot robot.toml --map map.yaml --path path.json --max-step-m -1", &["max_step_m", "-1"]),
-        row("check --robot robot.toml --map map.yaml --path path.json --lateral-tolerance-m nan", &["lateral_tolerance_m", "NaN"]),
-        row("check --robot robot.toml --map map.yaml --path path.json --heading-noise-rad inf", &["heading_noise_rad", "inf"]),
-        row("check --robot robot.toml --map map.yaml --path path.json --start 2,2,0", &["--start", "--goal"]),
+        row(
+            "render --map map.yaml --footprints -1",
+            &["--footprints", "-1"],
+        ),
+        row(
+            "profile --robot robot.toml --path path.json --jerk-weight nan",
+            &["jerk_weight", "NaN"],
+        ),
+        row(
+            "profile --robot robot.toml --path path.json --jerk-weight -1",
+            &["jerk_weight", "-1"],
+        ),
+        row(
+            "profile --robot robot.toml --path path.json --max-spacing-m 0",
+            &["max_spacing_m", "0"],
+        ),
+        row(
+            "profile --robot robot.toml --path path.json --max-spacing-m 1e-12",
+            &["samples"],
+        ),
+        row(
+            "profile --robot robot.toml --path path.json --objective fastest",
+            &["--objective", "fastest"],
+        ),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json --max-step-m -1",
+            &["max_step_m", "-1"],
+        ),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json --lateral-tolerance-m nan",
+            &["lateral_tolerance_m", "NaN"],
+        ),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json --heading-noise-rad inf",
+            &["heading_noise_rad", "inf"],
+        ),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json --start 2,2,0",
+            &["--start", "--goal"],
+        ),
         row("check --map map.yaml --path path.json", &["--robot"]),
         row("check --robot robot.toml --path path.json", &["--map"]),
-        row("check --robot robot.toml --map map.yaml --path path.json --format yaml", &["--format", "yaml"]),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json --format yaml",
+            &["--format", "yaml"],
+        ),
     ]);
 
     // Outputs: atomic, never over an input, nothing left on failure.
@@ -707,47 +1025,117 @@ fn rows() -> Vec<Row> {
         row("plan scen.toml --out map.yaml", &["map.yaml", "input"]).unchanged(&["map.yaml"]),
         row("plan scen.toml --out map.pgm", &["map.pgm", "input"]).unchanged(&["map.pgm"]),
         row("plan scen.toml --out ./map.pgm", &["map.pgm", "input"]).unchanged(&["map.pgm"]),
-        row("plan scen.toml --out plan.json --svg plan.json", &["plan.json", "input"]).absent(&["plan.json"]),
-        row("plan scen.toml --out plan.json --svg nodir/plan.svg", &["nodir/plan.svg"]).absent(&["nodir", "plan.json"]),
-        row("plan case.csv --robot car.toml --out case.csv", &["case.csv", "input"]).unchanged(&["case.csv"]),
+        row(
+            "plan scen.toml --out plan.json --svg plan.json",
+            &["plan.json", "input"],
+        )
+        .absent(&["plan.json"]),
+        row(
+            "plan scen.toml --out plan.json --svg nodir/plan.svg",
+            &["nodir/plan.svg"],
+        )
+        .absent(&["nodir", "plan.json"]),
+        row(
+            "plan case.csv --robot car.toml --out case.csv",
+            &["case.csv", "input"],
+        )
+        .unchanged(&["case.csv"]),
         row("plan scen.toml --out odir", &["odir", "directory"]).dir("odir"),
         // A failing plan (start outside the map) after the output was opened: no file.
-        row("plan scen.toml --out plan.json --max-map-cells 100", &["map.pgm"]).absent(&["plan.json"]),
-        row("check --robot robot.toml --map map.yaml --path path.json --out map.pgm", &["map.pgm", "input"])
-            .unchanged(&["map.pgm"]),
-        row("check --robot robot.toml --map map.yaml --path path.json --out path.json", &["path.json", "input"])
-            .unchanged(&["path.json"]),
-        row("check --scenario scen.toml --path path.json --out map.yaml", &["map.yaml", "input"])
-            .unchanged(&["map.yaml"]),
-        row("check --robot robot.toml --map map.yaml --path path.json --out nodir/r.json", &["nodir/r.json"])
-            .absent(&["nodir"]),
-        row("profile --robot robot.toml --path path.json --out path.json", &["path.json", "input"])
-            .unchanged(&["path.json"]),
-        row("profile --robot robot.toml --path path.json --out nodir/t.json", &["nodir/t.json"])
-            .absent(&["nodir"]),
+        row(
+            "plan scen.toml --out plan.json --max-map-cells 100",
+            &["map.pgm"],
+        )
+        .absent(&["plan.json"]),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json --out map.pgm",
+            &["map.pgm", "input"],
+        )
+        .unchanged(&["map.pgm"]),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json --out path.json",
+            &["path.json", "input"],
+        )
+        .unchanged(&["path.json"]),
+        row(
+            "check --scenario scen.toml --path path.json --out map.yaml",
+            &["map.yaml", "input"],
+        )
+        .unchanged(&["map.yaml"]),
+        row(
+            "check --robot robot.toml --map map.yaml --path path.json --out nodir/r.json",
+            &["nodir/r.json"],
+        )
+        .absent(&["nodir"]),
+        row(
+            "profile --robot robot.toml --path path.json --out path.json",
+            &["path.json", "input"],
+        )
+        .unchanged(&["path.json"]),
+        row(
+            "profile --robot robot.toml --path path.json --out nodir/t.json",
+            &["nodir/t.json"],
+        )
+        .absent(&["nodir"]),
         row("render --map map.yaml -o map.yaml", &["map.yaml", "input"]).unchanged(&["map.yaml"]),
         row("render --map map.yaml -o map.pgm", &["map.pgm", "input"]).unchanged(&["map.pgm"]),
         row("render --map map.yaml -o nodir/m.svg", &["nodir/m.svg"]).absent(&["nodir"]),
-        row("rollout --robot robot.toml --commands cmds.csv --out cmds.csv", &["cmds.csv", "input"])
-            .unchanged(&["cmds.csv"]),
-        row("rollout --robot robot.toml --commands cmds.csv --out nodir/p.csv", &["nodir/p.csv"])
-            .absent(&["nodir"]),
-        row("steer --batch batch.jsonl --out batch.jsonl", &["batch.jsonl", "input"])
-            .unchanged(&["batch.jsonl"]),
-        row("steer --model dubins --radius-m 1 --from 0,0,0 --to 1,0,0 --out nodir/s.json", &["nodir/s.json"])
-            .absent(&["nodir"]),
-        row("bench --panel panel.jsonl --csv panel.jsonl", &["panel.jsonl", "input"])
-            .unchanged(&["panel.jsonl"]),
-        row("bench --panel panel.jsonl --csv map.yaml", &["map.yaml", "input"]).unchanged(&["map.yaml"]),
-        row("bench --panel panel.jsonl --json robot.toml", &["robot.toml", "input"])
-            .unchanged(&["robot.toml"]),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --out cmds.csv",
+            &["cmds.csv", "input"],
+        )
+        .unchanged(&["cmds.csv"]),
+        row(
+            "rollout --robot robot.toml --commands cmds.csv --out nodir/p.csv",
+            &["nodir/p.csv"],
+        )
+        .absent(&["nodir"]),
+        row(
+            "steer --batch batch.jsonl --out batch.jsonl",
+            &["batch.jsonl", "input"],
+        )
+        .unchanged(&["batch.jsonl"]),
+        row(
+            "steer --model dubins --radius-m 1 --from 0,0,0 --to 1,0,0 --out nodir/s.json",
+            &["nodir/s.json"],
+        )
+        .absent(&["nodir"]),
+        row(
+            "bench --panel panel.jsonl --csv panel.jsonl",
+            &["panel.jsonl", "input"],
+        )
+        .unchanged(&["panel.jsonl"]),
+        row(
+            "bench --panel panel.jsonl --csv map.yaml",
+            &["map.yaml", "input"],
+        )
+        .unchanged(&["map.yaml"]),
+        row(
+            "bench --panel panel.jsonl --json robot.toml",
+            &["robot.toml", "input"],
+        )
+        .unchanged(&["robot.toml"]),
         row("bench scen.toml --csv map.pgm", &["map.pgm", "input"]).unchanged(&["map.pgm"]),
-        row("bench --panel panel.jsonl --json nodir/b.json", &["nodir/b.json"]).absent(&["nodir"]),
-        row("bench --panel panel.jsonl --csv same.txt --json same.txt", &["same.txt"]).absent(&["same.txt"]),
-        row("bench --generate --map map.yaml --robot robot.toml -o map.pgm", &["map.pgm", "input"])
-            .unchanged(&["map.pgm"]),
-        row("bench --generate --map map.yaml --robot robot.toml -o nodir/p.jsonl", &["nodir/p.jsonl"])
-            .absent(&["nodir"]),
+        row(
+            "bench --panel panel.jsonl --json nodir/b.json",
+            &["nodir/b.json"],
+        )
+        .absent(&["nodir"]),
+        row(
+            "bench --panel panel.jsonl --csv same.txt --json same.txt",
+            &["same.txt"],
+        )
+        .absent(&["same.txt"]),
+        row(
+            "bench --generate --map map.yaml --robot robot.toml -o map.pgm",
+            &["map.pgm", "input"],
+        )
+        .unchanged(&["map.pgm"]),
+        row(
+            "bench --generate --map map.yaml --robot robot.toml -o nodir/p.jsonl",
+            &["nodir/p.jsonl"],
+        )
+        .absent(&["nodir"]),
     ]);
     // An empty argument where a file is expected.
     rows.push(row("profile --robot robot.toml --path", &["--path"]).arg(""));
@@ -785,7 +1173,10 @@ fn run(dir: &Path, args: &[String]) -> (Option<i32>, String) {
     let err = String::from_utf8_lossy(&reader.join().unwrap_or_default()).into_owned();
     match status {
         Some(s) => (s.code(), err),
-        None => (None, format!("TIMEOUT after {TIMEOUT:?}; stderr so far: {err}")),
+        None => (
+            None,
+            format!("TIMEOUT after {TIMEOUT:?}; stderr so far: {err}"),
+        ),
     }
 }
 
@@ -872,7 +1263,10 @@ fn every_bad_input_exits_2_with_one_line_naming_the_file_and_the_problem() {
         if problems.is_empty() {
             let _ = std::fs::remove_dir_all(&dir);
         } else {
-            failures.push(format!("{cmd}\n    {}\n    stderr: {err}", problems.join("; ")));
+            failures.push(format!(
+                "{cmd}\n    {}\n    stderr: {err}",
+                problems.join("; ")
+            ));
         }
     }
     let _ = std::fs::remove_dir_all(&root);
@@ -927,7 +1321,15 @@ fn a_closed_stdout_is_not_a_panic() {
     }
     for args in [
         vec!["steer", "--batch", "batch.jsonl"],
-        vec!["rollout", "--robot", "robot.toml", "--commands", "cmds.csv", "--dt-s", "1e-5"],
+        vec![
+            "rollout",
+            "--robot",
+            "robot.toml",
+            "--commands",
+            "cmds.csv",
+            "--dt-s",
+            "1e-5",
+        ],
         vec!["render", "--map", "map.yaml"],
         vec!["bench", "scen.toml"],
     ] {
@@ -945,11 +1347,7 @@ fn a_closed_stdout_is_not_a_panic() {
             // dropped here: the pipe's read end closes
         }
         let mut err = String::new();
-        let _ = child
-            .stderr
-            .take()
-            .expect("piped")
-            .read_to_string(&mut err);
+        let _ = child.stderr.take().expect("piped").read_to_string(&mut err);
         let status = child.wait().expect("waits");
         let code = status.code();
         assert!(

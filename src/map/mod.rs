@@ -34,9 +34,7 @@ mod tpcap;
 
 pub use movingai::{load_movingai, load_movingai_with, parse_movingai, parse_movingai_with};
 pub use polygon::PolygonObstacle;
-pub use ros::{
-    RosMapMeta, RosMapMode, load_ros_map, load_ros_map_with, parse_pgm, write_ros_map,
-};
+pub use ros::{RosMapMeta, RosMapMode, load_ros_map, load_ros_map_with, parse_pgm, write_ros_map};
 pub use tpcap::{TPCAP_BOUNDS_MARGIN_M, TpcapCase, load_tpcap_case, parse_tpcap_case};
 
 /// The default largest number of cells a grid may have (50 million; a 7,000 x 7,000 map,

@@ -283,7 +283,9 @@ pub fn load_ros_map_with(
         .join(&meta.image);
     // 8 bytes per cell covers every supported encoding (16-bit RGBA PNG, ASCII PGM samples);
     // the slack covers headers, comments and compression overhead.
-    let max_bytes = (limits.max_cells as u64).saturating_mul(8).saturating_add(1 << 20);
+    let max_bytes = (limits.max_cells as u64)
+        .saturating_mul(8)
+        .saturating_add(1 << 20);
     let bytes = super::read_map_bytes(&image_path, max_bytes)?;
     let grid = grid_from_image_bytes(&bytes, &image_path.display().to_string(), &meta, limits)?;
     Ok((grid, meta))

@@ -31,8 +31,8 @@ use kinoplan::Pose2;
 use kinoplan::evidence::{self, PlanStatus, Sources};
 use kinoplan::map::{MapLimits, World};
 use kinoplan::panel::{
-    GenerateOptions, MAX_GENERATED_PAIRS, GeneratorRecord, PANEL_SCHEMA, Panel, PanelHeader, PanelProblem,
-    generate_pairs,
+    GenerateOptions, GeneratorRecord, MAX_GENERATED_PAIRS, PANEL_SCHEMA, Panel, PanelHeader,
+    PanelProblem, generate_pairs,
 };
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
 use kinoplan::robot::load_robot;

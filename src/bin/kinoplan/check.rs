@@ -75,11 +75,7 @@ pub struct Args {
     out: Option<PathBuf>,
 }
 
-fn load_map(
-    path: &Path,
-    resolution_m: Option<f64>,
-    limits: &MapLimits,
-) -> Result<World, CliError> {
+fn load_map(path: &Path, resolution_m: Option<f64>, limits: &MapLimits) -> Result<World, CliError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())

@@ -79,11 +79,15 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         .map(|w| {
             // bad times are the library's to report, row by row
             let n = (w[1].t_s - w[0].t_s) / args.dt_s;
-            if n.is_finite() && n > 0.0 { n.ceil() } else { 1.0 }
+            if n.is_finite() && n > 0.0 {
+                n.ceil()
+            } else {
+                1.0
+            }
         })
         .sum::<f64>()
         + 1.0;
-    if !(samples <= MAX_SAMPLES as f64) {
+    if samples > MAX_SAMPLES as f64 {
         return Err(cli_err!(
             "{}: the rollout from t_s = {} s to {} s at --dt-s {} gives {} samples, more than {MAX_SAMPLES}; raise --dt-s",
             args.commands.display(),
