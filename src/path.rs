@@ -183,7 +183,7 @@ impl Path {
             let bad = |message: String| PathError::InvalidSample { index: i, message };
             if !p.pose.is_finite() || !p.s_m.is_finite() {
                 return Err(bad(format!(
-                    "non-finite value in pose ({}, {}, {}) or s_m {}",
+                    "non-finite value in pose ({:?}, {:?}, {:?}) or s_m {:?}",
                     p.pose.x, p.pose.y, p.pose.theta, p.s_m
                 )));
             }

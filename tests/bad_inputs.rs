@@ -3,8 +3,8 @@
 //! Each row runs the real binary in a fresh directory holding a set of good inputs (robot,
 //! map, scenario, paths, commands, batch, panel, TPCAP case) with the row's files written
 //! over them, and asserts: exit code exactly 2 (never a panic, never a hang: each child is
-//! killed after 20 s), stderr is one non-empty line that names the file (or flag) at fault
-//! and the problem, no temporary output file is left behind, the files the row lists are
+//! killed after 20 s), stderr is one non-empty line of at most 400 bytes that names the file
+//! (or flag) at fault and the problem, no temporary output file is left behind, the files the row lists are
 //! unchanged (byte for byte) and the outputs it lists are absent.
 //!
 //! The narrower suites (cli_robot_files.rs, cli_rollout.rs, check_cli.rs, cli_plan.rs,
@@ -696,6 +696,69 @@ fn rows() -> Vec<Row> {
         ),
     ]);
 
+    // Plan records (render's positional input, a path source for check) and check reports.
+    let rec = |args: &str, name: &str, text: &str, expect: &[&str]| {
+        let mut e = vec![name];
+        e.extend(expect.iter().copied());
+        row(args, &e).file(name, text)
+    };
+    rows.extend([
+        rec("render rec.json", "rec.json", "", &["EOF"]),
+        rec("render rec.json", "rec.json", "{\"status\":", &["EOF"]),
+        rec("render rec.json", "rec.json", "[1, 2]", &["rec.json"]),
+        rec(
+            "render rec.json",
+            "rec.json",
+            "{\"path\": \"x\"}",
+            &["expected a sequence"],
+        ),
+        rec(
+            "render rec.json",
+            "rec.json",
+            "{\"inputs\": {\"map\": {\"path\": \"none.yaml\"}}}",
+            &["missing field `bounds_m`"],
+        ),
+        rec(
+            "render --path path.json --check chk.json",
+            "chk.json",
+            "{}",
+            &["violations"],
+        ),
+        rec(
+            "render --path path.json --check chk.json",
+            "chk.json",
+            "{\"violations\": 7}",
+            &["chk.json"],
+        ),
+        rec(
+            "render --path path.json --check chk.json",
+            "chk.json",
+            "\u{0}",
+            &["chk.json"],
+        ),
+        rec(
+            "check --robot robot.toml --map map.yaml --path rec.json",
+            "rec.json",
+            "{\"path\": 5}",
+            &["path"],
+        ),
+        rec(
+            "profile --robot robot.toml --path rec.json",
+            "rec.json",
+            "{\"path\": [{\"x_m\": 1}]}",
+            &["y_m"],
+        ),
+        row("", &["subcommand", "kinoplan --help"]),
+    ]);
+
+    // Coordinates at the edge of f64: the arc length overflows; one short line.
+    rows.push(with_path(
+        "profile",
+        "p.csv",
+        b"x_m,y_m,theta_rad\n-1e308,0,0\n1e308,0,0\n".to_vec(),
+        &["non-finite", "1e308", "inf"],
+    ));
+
     // Commands CSV for rollout.
     let cmds = |text: &[u8], expect: &[&str]| {
         let mut e = vec!["cmds.csv"];
@@ -1242,6 +1305,9 @@ fn every_bad_input_exits_2_with_one_line_naming_the_file_and_the_problem() {
         }
         if line.trim().is_empty() || line.contains('\n') {
             problems.push("stderr is not exactly one non-empty line".to_string());
+        }
+        if line.len() > 400 {
+            problems.push(format!("the message is {} bytes long (at most 400)", line.len()));
         }
         for e in &r.expect {
             if !line.contains(e.as_str()) {

@@ -229,11 +229,22 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     record.stats.total_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut text = serde_json::to_string_pretty(&record)?;
     text.push('\n');
+    // Both outputs are made before either is written, so that a failure leaves neither.
+    let svg = match &svg_output {
+        Some(_) => {
+            let value = serde_json::to_value(&record)?;
+            let options = kinoplan::render::RenderOptions::default();
+            Some(crate::render::svg_of_record(
+                &value,
+                scenario.world.grid(),
+                &options,
+            )?)
+        }
+        None => None,
+    };
     output.write(text.as_bytes())?;
-    if let Some(o) = svg_output {
-        let value = serde_json::to_value(&record)?;
-        let options = kinoplan::render::RenderOptions::default();
-        o.write(crate::render::svg_of_record(&value, scenario.world.grid(), &options)?.as_bytes())?;
+    if let (Some(o), Some(svg)) = (svg_output, svg) {
+        o.write(svg.as_bytes())?;
     }
     if let Some(f) = &record.failure {
         eprintln!(
