@@ -1307,7 +1307,10 @@ fn every_bad_input_exits_2_with_one_line_naming_the_file_and_the_problem() {
             problems.push("stderr is not exactly one non-empty line".to_string());
         }
         if line.len() > 400 {
-            problems.push(format!("the message is {} bytes long (at most 400)", line.len()));
+            problems.push(format!(
+                "the message is {} bytes long (at most 400)",
+                line.len()
+            ));
         }
         for e in &r.expect {
             if !line.contains(e.as_str()) {
@@ -1426,5 +1429,48 @@ fn a_closed_stdout_is_not_a_panic() {
         );
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The library side of the limit: the `_with` loaders refuse a map above their limit from its
+/// header, naming the cells, the bytes and the limit, and accept it at the limit.
+#[test]
+fn map_limits_refuse_from_the_header_and_accept_at_the_limit() {
+    use kinoplan::map::{
+        MAP_BYTES_PER_CELL, MapError, MapLimits, load_ros_map_with, parse_movingai_with,
+    };
+    let dir = std::env::temp_dir().join(format!("kinoplan-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    std::fs::write(dir.join("map.pgm"), room_pgm()).expect("write");
+    std::fs::write(dir.join("map.yaml"), yaml("map.pgm", "0.25")).expect("write");
+    let yaml_path = dir.join("map.yaml");
+    match load_ros_map_with(&yaml_path, &MapLimits::with_max_cells(1599)) {
+        Err(e @ MapError::TooLarge { .. }) => {
+            let m = e.to_string();
+            assert!(
+                m.contains("40 x 40 = 1600 cells") && m.contains("1599 cells"),
+                "{m}"
+            );
+            let bytes = 1600 * MAP_BYTES_PER_CELL;
+            assert!(m.contains(&format!("{:.1} kB", bytes as f64 / 1e3)), "{m}");
+        }
+        other => panic!("expected TooLarge, got {other:?}"),
+    }
+    let (grid, _) =
+        load_ros_map_with(&yaml_path, &MapLimits::with_max_cells(1600)).expect("at the limit");
+    assert_eq!((grid.width(), grid.height()), (40, 40));
+    // A MovingAI header claiming 10^9 cells over an empty body: refused before allocation.
+    let e = parse_movingai_with(
+        "type octile\nheight 31623\nwidth 31623\nmap\n",
+        1.0,
+        "big.map",
+        &MapLimits::default(),
+    )
+    .expect_err("too large");
+    assert!(
+        matches!(e, MapError::TooLarge { width: 31623, height: 31623, max_cells, .. } if max_cells == kinoplan::map::MAX_MAP_CELLS),
+        "{e}"
+    );
+    assert!(e.to_string().contains("24.0 GB"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
