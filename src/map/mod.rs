@@ -22,7 +22,7 @@
 //! allocated. The error gives the memory the map would need, estimated at
 //! [`MAP_BYTES_PER_CELL`] bytes per cell (see there for what it counts). The `_with` loaders
 //! ([`load_ros_map_with`], [`load_movingai_with`]) take another limit; the CLI flag is
-//! `--max-map-cells`.
+//! `--max-map-cells`. Cell sizes must lie in [`MIN_RESOLUTION_M`]..=[`MAX_RESOLUTION_M`].
 
 use std::path::{Path, PathBuf};
 
