@@ -546,3 +546,41 @@ fn the_heuristic_table_build_honours_cancellation_and_the_time_budget() {
     // Around the wall's end at y = 24: at least 2 x hypot(11, 21) + 2 m.
     assert!(plan.path.length_m() > 2.0 * 11.0f64.hypot(21.0) + 2.0);
 }
+
+/// A world whose heuristic table would not fit is refused by the library itself, before any
+/// allocation, with the size it would need (it used to overflow `width * height`).
+#[test]
+fn a_heuristic_table_too_large_is_refused_with_its_size() {
+    let huge = world([0.0, 0.0, 1e9, 1e9], vec![]);
+    let planner = Planner::new(robot("compact-car"), huge, PlannerConfig::default()).unwrap();
+    assert!(planner.heuristic_table_cells() > 1e18);
+    let err = planner
+        .plan(
+            Pose2::new(10.0, 10.0, 0.0),
+            Pose2::new(30.0, 10.0, 0.0),
+            tol(),
+            &Budget::default(),
+        )
+        .unwrap_err();
+    assert_eq!(err.label(), "invalid_input");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("lattice_cell_m") && msg.contains("cells"),
+        "{msg}"
+    );
+    // At the limit it plans: a 100 m x 100 m world at 0.5 m cells has 40,000 table cells.
+    let w = world([0.0, 0.0, 100.0, 100.0], vec![]);
+    let planner = Planner::new(robot("compact-car"), w.clone(), PlannerConfig::default()).unwrap();
+    let cells = planner.heuristic_table_cells();
+    assert_eq!(cells, 40_000.0);
+    let q = (Pose2::new(10.0, 10.0, 0.0), Pose2::new(30.0, 10.0, 0.0));
+    let at_limit = Planner::new(robot("compact-car"), w.clone(), PlannerConfig::default())
+        .unwrap()
+        .with_max_table_cells(40_000);
+    at_limit.plan(q.0, q.1, tol(), &Budget::default()).unwrap();
+    let below = Planner::new(robot("compact-car"), w, PlannerConfig::default())
+        .unwrap()
+        .with_max_table_cells(39_999);
+    let err = below.plan(q.0, q.1, tol(), &Budget::default()).unwrap_err();
+    assert!(err.to_string().contains("has 40000 cells"), "{err}");
+}

@@ -356,6 +356,10 @@ impl PlanError {
     }
 }
 
+/// Estimated memory of one heuristic-table cell while it is built (two `f64` clearance
+/// bounds, two `f32` distances, masks and the Dijkstra queue), bytes.
+pub const TABLE_BYTES_PER_CELL: u64 = 32;
+
 /// How often the search looks at the clock and the cancellation flag, in expansions. One
 /// expansion generates and checks a few dozen swept motions and at most one analytic shot
 /// (tens of microseconds on a 2 GHz core), so a time budget is overshot by well under a
@@ -441,6 +445,7 @@ pub struct Planner {
     checker: CollisionChecker,
     heuristics: Mutex<HashMap<(i64, i64, u64), Arc<ObstacleHeuristic>>>,
     validator: Option<Arc<dyn MotionValidator + Send + Sync>>,
+    max_table_cells: usize,
 }
 
 impl Planner {
@@ -456,6 +461,7 @@ impl Planner {
             checker,
             heuristics: Mutex::new(HashMap::new()),
             validator: None,
+            max_table_cells: crate::map::MAX_MAP_CELLS,
         })
     }
 
@@ -467,6 +473,29 @@ impl Planner {
     pub fn with_validator(mut self, validator: Arc<dyn MotionValidator + Send + Sync>) -> Self {
         self.validator = Some(validator);
         self
+    }
+
+    /// Sets the largest heuristic table a query may build (default
+    /// [`crate::map::MAX_MAP_CELLS`] cells, about [`TABLE_BYTES_PER_CELL`] bytes each). The
+    /// table covers the world's bounds at [`Planner::heuristic_cell_m`]; a query that would
+    /// need more fails with `invalid_input` before allocating, naming the size it would need.
+    pub fn with_max_table_cells(mut self, max_cells: usize) -> Self {
+        self.max_table_cells = max_cells;
+        self
+    }
+
+    /// The cell of the obstacle-aware heuristic table, metres: the lattice cell clamped to
+    /// [0.1, 0.5] m.
+    pub fn heuristic_cell_m(&self) -> f64 {
+        self.lattice_cell_m().clamp(0.1, 0.5)
+    }
+
+    /// The number of cells of the heuristic table over the world's bounds (a float: a world
+    /// with huge bounds may exceed any integer type).
+    pub fn heuristic_table_cells(&self) -> f64 {
+        let b = self.world.bounds_m();
+        let cell = self.heuristic_cell_m();
+        ((b[2] - b[0]) / cell).ceil().max(1.0) * ((b[3] - b[1]) / cell).ceil().max(1.0)
     }
 
     /// The robot.
@@ -679,6 +708,22 @@ impl Planner {
         reverse: bool,
     ) -> Result<Plan, PlanError> {
         let cell_m = self.lattice_cell_m();
+        let table_cells = self.heuristic_table_cells();
+        if !(table_cells <= self.max_table_cells as f64) {
+            let b = self.world.bounds_m();
+            return Err(PlanError::InvalidConfig {
+                field: "lattice_cell_m",
+                value: format!(
+                    "{} (the heuristic table over the world's {} m x {} m has {} cells and needs about {})",
+                    self.heuristic_cell_m(),
+                    b[2] - b[0],
+                    b[3] - b[1],
+                    crate::map::human_count(table_cells),
+                    crate::map::human_bytes(table_cells * TABLE_BYTES_PER_CELL as f64)
+                ),
+                reason: "the table exceeds the planner's max_table_cells limit; use a coarser lattice_cell_m, smaller bounds or Planner::with_max_table_cells",
+            });
+        }
         let cancelled = AtomicBool::new(false);
         let stop = || {
             if budget
@@ -692,7 +737,7 @@ impl Planner {
             Instant::now() >= deadline
         };
         let t0 = Instant::now();
-        let heuristic = self.heuristic_for(&goal, cell_m.clamp(0.1, 0.5), &stop);
+        let heuristic = self.heuristic_for(&goal, self.heuristic_cell_m(), &stop);
         let heuristic_ms = t0.elapsed().as_secs_f64() * 1e3;
         let Some((h2d, cached)) = heuristic else {
             let stats = PlanStats {

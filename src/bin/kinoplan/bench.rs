@@ -329,7 +329,8 @@ fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result
         robot: Some(s.robot_path.display().to_string()),
     };
     let planner = Planner::new(s.robot, s.world, config)
-        .map_err(|e| cli_err!("{}: {e}", s.source.display()))?;
+        .map_err(|e| cli_err!("{}: {e}", s.source.display()))?
+        .with_max_table_cells(args.max_map_cells);
     check_search_cells(&planner, args.max_map_cells, &s.source)?;
     Ok(Job {
         index,
@@ -418,7 +419,11 @@ fn panel_jobs(
                 let robot = load_robot(&robot_path).map_err(|e| at(e.into()))?;
                 let config = config_for(args, &toml::Table::new(), panel_path)?;
                 let world = World::from_grid(grid).with_allow_unknown(allow);
-                let pl = Arc::new(Planner::new(robot, world, config).map_err(|e| at(e.into()))?);
+                let pl = Arc::new(
+                    Planner::new(robot, world, config)
+                        .map_err(|e| at(e.into()))?
+                        .with_max_table_cells(args.max_map_cells),
+                );
                 check_search_cells(&pl, args.max_map_cells, &map_path).map_err(at)?;
                 planners.insert(key, pl.clone());
                 pl
@@ -505,7 +510,8 @@ fn generate(args: &Args) -> Result<ExitCode, CliError> {
     let limits = MapLimits::with_max_cells(args.max_map_cells);
     let grid = load_grid(map, args.map_resolution_m, &limits)?;
     let robot = load_robot(robot_path)?;
-    let planner = Planner::new(robot, World::from_grid(grid), PlannerConfig::default())?;
+    let planner = Planner::new(robot, World::from_grid(grid), PlannerConfig::default())?
+        .with_max_table_cells(args.max_map_cells);
     check_search_cells(&planner, args.max_map_cells, map)?;
     let options = GenerateOptions::new(args.pairs, args.seed, args.min_distance_m);
     let (pairs, attempts) = generate_pairs(&planner, &options)?;

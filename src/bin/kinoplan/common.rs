@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use kinoplan::Pose2;
 use kinoplan::map::{RosMapMeta, human_bytes, human_count};
-use kinoplan::planner::Planner;
+use kinoplan::planner::{Planner, TABLE_BYTES_PER_CELL};
 
 /// A bad input or usage (exit code 2), as one sentence.
 #[derive(Debug)]
@@ -81,33 +81,27 @@ pub fn parse_max_cells(text: &str) -> Result<usize, String> {
     Ok(v as usize)
 }
 
-/// Estimated memory of one search-grid cell (the obstacle-aware heuristic table: two `f64`
-/// bounds, two `f32` distances, masks and the Dijkstra queue), bytes.
-pub const SEARCH_BYTES_PER_CELL: u64 = 32;
-
 /// Refuses a planner whose search grid (the heuristic table over the world's bounds at the
 /// lattice cell) would have more than `max_cells` cells, before any query builds it. For a
 /// grid map the lattice cell is at least a map cell, so only polygon-only worlds (scenario
-/// `bounds_m`, TPCAP cases) and tiny `lattice_cell_m` settings can trip this.
+/// `bounds_m`, TPCAP cases) and tiny `lattice_cell_m` settings can trip this. (The planner
+/// itself refuses such a query too, see `Planner::with_max_table_cells`; this names the file.)
 pub fn check_search_cells(
     planner: &Planner,
     max_cells: usize,
     source: &Path,
 ) -> Result<(), CliError> {
     let b = planner.world().bounds_m();
-    // The planner builds its heuristic table at the lattice cell clamped to [0.1, 0.5] m
-    // (Planner::search).
-    let cell = planner.lattice_cell_m().clamp(0.1, 0.5);
-    let (w, h) = ((b[2] - b[0]) / cell, (b[3] - b[1]) / cell);
-    let cells = w.ceil().max(1.0) * h.ceil().max(1.0);
-    if !cells.is_finite() || cells > max_cells as f64 {
+    let cell = planner.heuristic_cell_m();
+    let cells = planner.heuristic_table_cells();
+    if !(cells <= max_cells as f64) {
         return Err(cli_err!(
             "{}: the search grid over the world's {} m x {} m at lattice cell {cell} m has {} cells and needs about {}; the limit is {max_cells} cells (--max-map-cells)",
             source.display(),
             b[2] - b[0],
             b[3] - b[1],
             human_count(cells),
-            human_bytes(cells * SEARCH_BYTES_PER_CELL as f64)
+            human_bytes(cells * TABLE_BYTES_PER_CELL as f64)
         ));
     }
     Ok(())

@@ -215,7 +215,8 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         config.time_budget_ms = t;
     }
     config.validate()?;
-    let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?;
+    let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?
+        .with_max_table_cells(args.max_map_cells);
     check_search_cells(&planner, args.max_map_cells, &scenario.source)?;
     let tolerance = scenario.goal_tolerance;
     let mut record: EvidenceRecord = evidence::plan_and_record(
