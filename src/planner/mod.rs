@@ -709,7 +709,7 @@ impl Planner {
     ) -> Result<Plan, PlanError> {
         let cell_m = self.lattice_cell_m();
         let table_cells = self.heuristic_table_cells();
-        if !(table_cells <= self.max_table_cells as f64) {
+        if table_cells.is_nan() || table_cells > self.max_table_cells as f64 {
             let b = self.world.bounds_m();
             return Err(PlanError::InvalidConfig {
                 field: "lattice_cell_m",

@@ -94,7 +94,7 @@ pub fn check_search_cells(
     let b = planner.world().bounds_m();
     let cell = planner.heuristic_cell_m();
     let cells = planner.heuristic_table_cells();
-    if !(cells <= max_cells as f64) {
+    if cells.is_nan() || cells > max_cells as f64 {
         return Err(cli_err!(
             "{}: the search grid over the world's {} m x {} m at lattice cell {cell} m has {} cells and needs about {}; the limit is {max_cells} cells (--max-map-cells)",
             source.display(),
