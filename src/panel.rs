@@ -224,7 +224,7 @@ impl Panel {
         let header: PanelHeader = serde_json::from_str(first).map_err(|e| PanelError::Line {
             file: file.to_string(),
             line: hl + 1,
-            message: format!("header: {e}"),
+            message: format!("header: {}", crate::text::one_line(&e.to_string())),
         })?;
         if header.schema != PANEL_SCHEMA {
             return Err(header_err(format!("schema \"{}\"", header.schema)));
@@ -234,7 +234,7 @@ impl Panel {
             let line_err = |message: String| PanelError::Line {
                 file: file.to_string(),
                 line: i + 1,
-                message,
+                message: crate::text::one_line(&message),
             };
             let p: PanelProblem = serde_json::from_str(l).map_err(|e| line_err(e.to_string()))?;
             p.validate().map_err(line_err)?;

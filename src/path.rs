@@ -397,7 +397,8 @@ pub fn parse_path_json(text: &str) -> Result<Vec<TimedPose>, PathError> {
         })?;
         if let Some(key) = obj.keys().find(|k| !KNOWN_KEYS.contains(&k.as_str())) {
             return Err(PathError::Json(format!(
-                "sample {index}: unknown key `{key}` (expected x_m, y_m, theta_rad, optional t_s)"
+                "sample {index}: unknown key `{}` (expected x_m, y_m, theta_rad, optional t_s)",
+                crate::text::one_line(key)
             )));
         }
         let field = |name: &'static str| -> Result<Option<f64>, PathError> {
@@ -451,7 +452,7 @@ pub fn parse_path_csv(text: &str) -> Result<Vec<TimedPose>, PathError> {
                 line: header_idx + 1,
                 message: format!(
                     "header `{}` is not `x_m,y_m,theta_rad` (optionally `,t_s`)",
-                    header.trim()
+                    crate::text::one_line(header.trim())
                 ),
             });
         }
@@ -473,7 +474,11 @@ pub fn parse_path_csv(text: &str) -> Result<Vec<TimedPose>, PathError> {
                 .filter(|x| x.is_finite())
                 .ok_or_else(|| PathError::Csv {
                     line: idx + 1,
-                    message: format!("column `{}`: `{cell}` is not a finite number", columns[k]),
+                    message: format!(
+                        "column `{}`: `{}` is not a finite number",
+                        columns[k],
+                        crate::text::one_line(cell)
+                    ),
                 })?;
         }
         out.push(TimedPose {

@@ -22,6 +22,8 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::text::one_line;
+
 mod movingai;
 pub(crate) mod polygon;
 mod ros;
@@ -94,16 +96,16 @@ impl MapError {
     ) -> Self {
         MapError::Invalid {
             file: file.to_string(),
-            field: field.to_string(),
-            value: value.to_string(),
-            reason: reason.to_string(),
+            field: one_line(field),
+            value: one_line(&value.to_string()),
+            reason: one_line(reason),
         }
     }
 
     pub(crate) fn image(file: &str, reason: impl Into<String>) -> Self {
         MapError::Image {
             file: file.to_string(),
-            reason: reason.into(),
+            reason: one_line(&reason.into()),
         }
     }
 

@@ -68,7 +68,9 @@ pub fn parse_movingai(
     let width = width
         .ok_or_else(|| MapError::invalid(file, "width", "(missing)", "required header line"))?;
     OccupancyGrid::check_dims(file, width, height)?;
-    let mut cells = vec![Cell::Occupied; width * height];
+    // Rows in file order (top first), allocated as they are read: a header claiming a huge
+    // grid costs nothing until its rows are there.
+    let mut cells = Vec::with_capacity((width * height).min(text.len()));
     let mut img_row = 0;
     for (no, line) in lines {
         let line = line.trim_end_matches('\r');
@@ -91,9 +93,8 @@ pub fn parse_movingai(
                 &format!("row length disagrees with the header's width {width}"),
             ));
         }
-        let row = height - 1 - img_row;
         for (col, ch) in line.chars().enumerate() {
-            cells[row * width + col] = match ch {
+            cells.push(match ch {
                 '.' | 'G' | 'S' => Cell::Free,
                 '@' | 'O' | 'T' | 'W' => Cell::Occupied,
                 other => {
@@ -104,7 +105,7 @@ pub fn parse_movingai(
                         "unknown terrain character (expected . G S @ O T W)",
                     ));
                 }
-            };
+            });
         }
         img_row += 1;
     }
@@ -116,5 +117,7 @@ pub fn parse_movingai(
             &format!("truncated: the header's height is {height}"),
         ));
     }
+    // Grid row 0 is the bottom row: the last row of the file.
+    let cells: Vec<Cell> = cells.chunks(width).rev().flatten().copied().collect();
     OccupancyGrid::from_cells(width, height, resolution_m, [0.0, 0.0], cells)
 }

@@ -76,8 +76,12 @@ fn number(file: &str, field: &str, v: &Value) -> Result<f64, MapError> {
 }
 
 fn yaml_text(v: &Value) -> String {
-    serde_yaml_ng::to_string(v)
-        .map(|s| s.trim().to_string())
+    if let Value::String(s) = v {
+        return s.clone();
+    }
+    // Flow (JSON) style keeps block values on one line.
+    serde_json::to_string(v)
+        .or_else(|_| serde_yaml_ng::to_string(v).map(|s| s.trim().to_string()))
         .unwrap_or_else(|_| format!("{v:?}"))
 }
 
@@ -368,7 +372,8 @@ pub fn parse_pgm(bytes: &[u8], file: &str) -> Result<(usize, usize, u16, Vec<u16
     }
     pos += 1;
     let n = width * height;
-    let mut samples = Vec::with_capacity(n);
+    // At most one sample per byte of the file, whatever the header claims.
+    let mut samples = Vec::with_capacity(n.min(bytes.len()));
     if binary {
         let bps = if maxval < 256 { 1 } else { 2 };
         let data = &bytes[pos..];

@@ -5,6 +5,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::{BodyLimits, Car, DiffDrive, Footprint, Platform, Robot, RobotError};
+use crate::text::one_line;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -50,7 +51,7 @@ struct RawDiffDrive {
 /// Turns a TOML deserialisation error into one sentence naming the file, the line and,
 /// where the line has one, the key.
 pub(crate) fn toml_error_sentence(text: &str, err: &toml::de::Error) -> String {
-    let message = err.message().trim().trim_end_matches('.').to_string();
+    let message = one_line(err.message().trim().trim_end_matches('.'));
     match err.span() {
         Some(span) => {
             let start = span.start.min(text.len());
@@ -70,12 +71,12 @@ pub(crate) fn toml_error_sentence(text: &str, err: &toml::de::Error) -> String {
                 })
                 .last();
             let place = match section {
-                Some(sec) => format!("line {line_no}, section [{sec}]"),
+                Some(sec) => format!("line {line_no}, section [{}]", one_line(sec)),
                 None => format!("line {line_no}"),
             };
             match key {
                 Some(k) if !message.contains(&format!("`{k}`")) => {
-                    format!("{place}, key `{k}`: {message}")
+                    format!("{place}, key `{}`: {message}", one_line(k))
                 }
                 _ => format!("{place}: {message}"),
             }

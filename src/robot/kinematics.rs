@@ -186,6 +186,18 @@ pub enum RolloutError {
         /// What the model takes.
         expected: &'static str,
     },
+    /// The commands span more steps of `dt_s` than [`MAX_ROLLOUT_SAMPLES`].
+    #[error(
+        "the commands span {duration_s} s, {steps} steps of dt_s = {dt_s} s: more than the limit of {MAX_ROLLOUT_SAMPLES} samples (raise dt_s or shorten the commands)"
+    )]
+    TooManySamples {
+        /// Last minus first command time, seconds.
+        duration_s: f64,
+        /// The output step, seconds.
+        dt_s: f64,
+        /// Steps needed.
+        steps: f64,
+    },
     /// The start pose or step is not usable.
     #[error("invalid {what}: {value}")]
     InvalidOption {
@@ -195,6 +207,10 @@ pub enum RolloutError {
         value: String,
     },
 }
+
+/// The most samples a rollout writes (a guard against command times such as `1e300` that
+/// would ask for more memory than any machine has).
+pub const MAX_ROLLOUT_SAMPLES: usize = 5_000_000;
 
 const WHEEL_COLUMNS: &str = "t_s,wheel_left_radps,wheel_right_radps";
 const STEER_COLUMNS: &str = "t_s,v_mps,steer_rad";
@@ -452,6 +468,17 @@ pub fn rollout(
         }
     }
 
+    let steps: f64 = commands
+        .windows(2)
+        .map(|w| ((w[1].t_s - w[0].t_s) / options.dt_s).ceil().max(1.0))
+        .sum();
+    if steps >= MAX_ROLLOUT_SAMPLES as f64 {
+        return Err(RolloutError::TooManySamples {
+            duration_s: commands[commands.len() - 1].t_s - commands[0].t_s,
+            dt_s: options.dt_s,
+            steps,
+        });
+    }
     let mut samples = Vec::new();
     let mut exceedances = Vec::new();
     let mut pose = start;
@@ -528,7 +555,8 @@ pub fn parse_commands_csv(text: &str) -> Result<Vec<TimedCommand>, String> {
         STEER_COLUMNS => false,
         other => {
             return Err(format!(
-                "header `{other}` is neither `{WHEEL_COLUMNS}` (diff-drive) nor `{STEER_COLUMNS}` (car)"
+                "header `{}` is neither `{WHEEL_COLUMNS}` (diff-drive) nor `{STEER_COLUMNS}` (car)",
+                crate::text::one_line(other)
             ));
         }
     };
@@ -546,8 +574,9 @@ pub fn parse_commands_csv(text: &str) -> Result<Vec<TimedCommand>, String> {
         for (k, cell) in cells.iter().enumerate() {
             values[k] = cell.parse::<f64>().map_err(|_| {
                 format!(
-                    "line {line_no}, column `{}`: `{cell}` is not a number",
-                    columns[k]
+                    "line {line_no}, column `{}`: `{}` is not a number",
+                    columns[k],
+                    crate::text::one_line(cell)
                 )
             })?;
         }
