@@ -668,3 +668,129 @@ fn fuzz_nav2_footprint() {
 
 // ---------------------------------------------------------------------------------------------
 // Regression tests: every crash found by the targets above, with its exact input.
+
+/// The error is one non-empty line that contains every `needle`.
+fn assert_one_line(err: impl std::fmt::Display, needles: &[&str]) {
+    let msg = err.to_string();
+    assert!(
+        !msg.trim().is_empty() && !msg.contains('\n') && !msg.contains('\r'),
+        "not one line: {msg:?}"
+    );
+    for n in needles {
+        assert!(msg.contains(n), "{msg:?} lacks {n:?}");
+    }
+}
+
+#[test]
+fn regression_yaml_block_scalar_in_message() {
+    // A YAML document that is a multi-line string was echoed as a block scalar.
+    let e = RosMapMeta::parse("a\n\na", "fuzz.yaml").unwrap_err();
+    assert_one_line(e, &["fuzz.yaml", "expected a mapping of map_server keys"]);
+}
+
+#[test]
+fn regression_movingai_header_line_with_carriage_return() {
+    let e = parse_movingai("\0\r\0", 1e-300, "fuzz.map").unwrap_err();
+    assert_one_line(e, &["line 1", "\\r", "unexpected header line"]);
+}
+
+#[test]
+fn regression_path_csv_header_with_carriage_return() {
+    let e = parse_path_csv("\u{e}\r\u{e}").unwrap_err();
+    assert_one_line(e, &["line 1", "\\r", "is not `x_m,y_m,theta_rad`"]);
+}
+
+#[test]
+fn regression_commands_csv_header_with_carriage_return() {
+    let e = parse_commands_csv("\0\r\0").unwrap_err();
+    assert_one_line(e, &["header `\\u{0}\\r\\u{0}`"]);
+    let e = parse_commands_csv("t_s,v_mps,steer_rad\n0,1\r2,0\n").unwrap_err();
+    assert_one_line(e, &["line 2", "`1\\r2` is not a number"]);
+}
+
+#[test]
+fn regression_toml_key_with_carriage_return() {
+    let e = Robot::from_toml_str("\u{e}\r\0=", "fuzz.toml").unwrap_err();
+    assert_one_line(e, &["fuzz.toml: line 1", "\\r"]);
+    let dir = tempfile::tempdir().unwrap();
+    let e =
+        Scenario::from_toml_str("\u{e}\r\u{e}=", Path::new("fuzz.toml"), dir.path()).unwrap_err();
+    assert_one_line(e, &["fuzz.toml: line 1", "\\r"]);
+}
+
+#[test]
+fn regression_panel_unknown_key_with_escaped_newline() {
+    let text = "{\"schema\":\"kinoplan/panel/v1\"}\n{\"map\":\"a.map\",\"map_res\\n_m\":0.5}\n";
+    let e = Panel::parse(text, "fuzz.jsonl").unwrap_err();
+    assert_one_line(e, &["fuzz.jsonl: line 2", "unknown field `map_res\\n_m`"]);
+}
+
+#[test]
+fn regression_path_json_unknown_key_with_escaped_newline() {
+    let e = parse_path_json(r#"[{"x_m": 0, "y_m": 0, "theta_rad": 0, "a\nb": 1}]"#).unwrap_err();
+    assert_one_line(e, &["sample 0", "unknown key `a\\nb`"]);
+}
+
+#[test]
+fn regression_rollout_huge_time_span() {
+    // A command time of 1e300 asked for 1e302 samples of 0.01 s (the first fuzz run hung and
+    // ran out of memory here); now refused before anything is allocated.
+    let commands = parse_commands_csv("t_s,v_mps,steer_rad\n0,1,0\n1e300,0,0\n").unwrap();
+    let e = rollout(
+        &car(),
+        Pose2::new(0.0, 0.0, 0.0),
+        &commands,
+        &RolloutOptions::default(),
+    )
+    .unwrap_err();
+    assert_one_line(e, &["the commands span 1e300 s", "5000000 samples"]);
+    // At the limit (5e6 steps of 1 s) refused; a short span rolls out, one sample a step.
+    let one_s = RolloutOptions {
+        dt_s: 1.0,
+        ..RolloutOptions::default()
+    };
+    let commands = parse_commands_csv("t_s,v_mps,steer_rad\n0,1,0\n5000000,0,0\n").unwrap();
+    let e = rollout(&car(), Pose2::new(0.0, 0.0, 0.0), &commands, &one_s).unwrap_err();
+    assert_one_line(e, &["the commands span 5e6 s, 5e6 steps"]);
+    let commands = parse_commands_csv("t_s,v_mps,steer_rad\n0,1,0\n1000,0,0\n").unwrap();
+    let r = rollout(&car(), Pose2::new(0.0, 0.0, 0.0), &commands, &one_s).unwrap();
+    assert_eq!(r.samples.len(), 1001);
+}
+
+#[test]
+fn regression_movingai_huge_header_is_truncated_not_allocated() {
+    // 7000 x 7000 is within the size limit, but the file holds one row: the error comes before
+    // any grid-sized allocation (the cells are now allocated as rows are read).
+    let text = format!(
+        "type octile\nheight 7000\nwidth 7000\nmap\n{}\n",
+        ".".repeat(7000)
+    );
+    let e = parse_movingai(&text, 1.0, "big.map").unwrap_err();
+    assert_one_line(
+        e,
+        &[
+            "big.map",
+            "1 rows",
+            "truncated: the header's height is 7000",
+        ],
+    );
+    // Row order survives the new allocation: the file's last row is grid row 0.
+    let g = parse_movingai("height 2\nwidth 3\nmap\n@..\n..T\n", 1.0, "m.map").unwrap();
+    use kinoplan::map::Cell::{Free, Occupied};
+    assert_eq!(g.cells(), &[Free, Free, Occupied, Occupied, Free, Free]);
+}
+
+#[test]
+fn regression_pgm_huge_header_is_truncated_not_allocated() {
+    let e = parse_pgm(b"P5 7000 7000 255\n\x00", "big.pgm").unwrap_err();
+    assert_one_line(
+        e,
+        &[
+            "truncated PGM",
+            "7000 x 7000 x 1 bytes = 49000000",
+            "file has 1",
+        ],
+    );
+    let e = parse_pgm(b"P2 7000 7000 255\n0 1 2", "big.pgm").unwrap_err();
+    assert_one_line(e, &["truncated P2 PGM", "49000000 samples, file has 3"]);
+}

@@ -188,7 +188,7 @@ pub enum RolloutError {
     },
     /// The commands span more steps of `dt_s` than [`MAX_ROLLOUT_SAMPLES`].
     #[error(
-        "the commands span {duration_s} s, {steps} steps of dt_s = {dt_s} s: more than the limit of {MAX_ROLLOUT_SAMPLES} samples (raise dt_s or shorten the commands)"
+        "the commands span {duration_s:e} s, {steps:e} steps of dt_s = {dt_s} s: more than the limit of {MAX_ROLLOUT_SAMPLES} samples (raise dt_s or shorten the commands)"
     )]
     TooManySamples {
         /// Last minus first command time, seconds.
