@@ -32,7 +32,13 @@ pub fn normalize_angle(theta_rad: f64) -> f64 {
 /// The signed smallest rotation from `from_rad` to `to_rad`, in (-pi, pi].
 #[inline]
 pub fn angle_diff(to_rad: f64, from_rad: f64) -> f64 {
-    normalize_angle(to_rad - from_rad)
+    let d = to_rad - from_rad;
+    if d.is_finite() || !(to_rad.is_finite() && from_rad.is_finite()) {
+        normalize_angle(d)
+    } else {
+        // Two finite headings whose difference overflows (such as 1e308 and -1e308).
+        normalize_angle(normalize_angle(to_rad) - normalize_angle(from_rad))
+    }
 }
 
 /// A pose in SE(2): position in metres and heading in radians.
