@@ -12,7 +12,7 @@ use proptest::test_runner::{Config, TestCaseError, TestRunner};
 
 /// Cases per target when `KINOPLAN_FUZZ_CASES` is not set: keeps both fuzz suites under about a
 /// minute in the dev profile on two cores.
-pub const DEFAULT_CASES: u32 = 512;
+pub const DEFAULT_CASES: u32 = 5000;
 
 /// A single call slower than this is reported as a hang (generous: the machine is shared; the
 /// inputs are a few hundred bytes and every reader is linear in them).
