@@ -318,7 +318,7 @@ fn fuzz_profile_path() {
         ..ProfileOptions::default()
     };
     let input = prop_oneof![
-        3 => random_path().prop_map(|p| Err::<Vec<PathSample>, RandomPath>(p)),
+        3 => random_path().prop_map(Err::<Vec<PathSample>, RandomPath>),
         1 => raw_samples().prop_map(Ok),
     ];
     fuzz("profile_path", (input, 0..robots.len()), |(input, k)| {

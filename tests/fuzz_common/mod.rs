@@ -193,9 +193,8 @@ pub fn number_spans(b: &[u8]) -> Vec<(usize, usize)> {
         i += 1;
         while i < b.len() {
             let c = b[i];
-            if c.is_ascii_digit() || c == b'.' || c == b'e' || c == b'E' {
-                i += 1;
-            } else if matches!(c, b'+' | b'-') && matches!(b[i - 1], b'e' | b'E') {
+            let exponent_sign = matches!(c, b'+' | b'-') && matches!(b[i - 1], b'e' | b'E');
+            if c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'E') || exponent_sign {
                 i += 1;
             } else {
                 break;
