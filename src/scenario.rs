@@ -151,9 +151,9 @@ pub struct Scenario {
 
 fn invalid(file: &str, field: &str, value: impl std::fmt::Display, reason: &str) -> ScenarioError {
     ScenarioError::Invalid {
-        file: file.to_string(),
+        file: crate::text::one_line(file),
         field: field.to_string(),
-        value: value.to_string(),
+        value: crate::text::one_line(&value.to_string()),
         reason: reason.to_string(),
     }
 }

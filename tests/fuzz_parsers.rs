@@ -794,3 +794,20 @@ fn regression_pgm_huge_header_is_truncated_not_allocated() {
     let e = parse_pgm(b"P2 7000 7000 255\n0 1 2", "big.pgm").unwrap_err();
     assert_one_line(e, &["truncated P2 PGM", "49000000 samples, file has 3"]);
 }
+
+#[test]
+fn regression_scenario_file_name_with_carriage_return() {
+    // Found by the 100k campaign: `robot = "ca\r.toml"` was echoed raw in the read error. The
+    // same holds for map file names and every value echoed from the scenario.
+    let files = Files::new();
+    let base = files.dir.path();
+    let text = SCENARIO_POLYGONS.replace("robot = \"car.toml\"", "robot = \"ca\\r.toml\"");
+    let e = Scenario::from_toml_str(&text, Path::new("fuzz.toml"), base).unwrap_err();
+    assert_one_line(e, &["cannot read robot file", "ca\\r.toml"]);
+    let text = SCENARIO_ROS.replace("map = \"small.yaml\"", "map = \"sm\\nall.yaml\"");
+    let e = Scenario::from_toml_str(&text, Path::new("fuzz.toml"), base).unwrap_err();
+    assert_one_line(e, &["cannot read map file", "sm\\nall.yaml"]);
+    let text = SCENARIO_ROS.replace("map = \"small.yaml\"", "map = \"small\\r.png\"");
+    let e = Scenario::from_toml_str(&text, Path::new("fuzz.toml"), base).unwrap_err();
+    assert_one_line(e, &["`map` = small\\r.png", "expected a ROS map YAML"]);
+}

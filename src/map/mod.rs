@@ -45,7 +45,7 @@ pub const MAX_MAP_SIDE_CELLS: usize = 65_536;
 #[derive(Debug, thiserror::Error)]
 pub enum MapError {
     /// A file could not be read.
-    #[error("cannot read map file {path}: {message}")]
+    #[error("cannot read map file {}: {message}", one_line(&.path.display().to_string()))]
     Io {
         /// The file.
         path: PathBuf,
@@ -95,7 +95,7 @@ impl MapError {
         reason: &str,
     ) -> Self {
         MapError::Invalid {
-            file: file.to_string(),
+            file: one_line(file),
             field: one_line(field),
             value: one_line(&value.to_string()),
             reason: one_line(reason),
@@ -104,7 +104,7 @@ impl MapError {
 
     pub(crate) fn image(file: &str, reason: impl Into<String>) -> Self {
         MapError::Image {
-            file: file.to_string(),
+            file: one_line(file),
             reason: one_line(&reason.into()),
         }
     }
@@ -207,7 +207,7 @@ impl OccupancyGrid {
             || width.saturating_mul(height) > MAX_MAP_CELLS
         {
             return Err(MapError::TooLarge {
-                file: file.to_string(),
+                file: one_line(file),
                 width,
                 height,
             });

@@ -203,7 +203,7 @@ impl Robot {
 
 /// Reads and validates a robot file. Errors name the file, the key and the value.
 pub fn load_robot(path: &Path) -> Result<Robot, RobotError> {
-    let origin = path.display().to_string();
+    let origin = one_line(&path.display().to_string());
     let bytes = std::fs::read(path).map_err(|e| RobotError::Io {
         file: origin.clone(),
         message: e.to_string(),
