@@ -26,6 +26,8 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::text::one_line;
+
 mod movingai;
 pub(crate) mod polygon;
 mod ros;
@@ -151,7 +153,7 @@ fn too_large_message(width: &usize, height: &usize, max_cells: &usize) -> String
 #[derive(Debug, thiserror::Error)]
 pub enum MapError {
     /// A file could not be read.
-    #[error("cannot read map file {path}: {message}")]
+    #[error("cannot read map file {}: {message}", one_line(&.path.display().to_string()))]
     Io {
         /// The file.
         path: PathBuf,
@@ -200,17 +202,17 @@ impl MapError {
         reason: &str,
     ) -> Self {
         MapError::Invalid {
-            file: file.to_string(),
-            field: field.to_string(),
-            value: value.to_string(),
-            reason: reason.to_string(),
+            file: one_line(file),
+            field: one_line(field),
+            value: one_line(&value.to_string()),
+            reason: one_line(reason),
         }
     }
 
     pub(crate) fn image(file: &str, reason: impl Into<String>) -> Self {
         MapError::Image {
-            file: file.to_string(),
-            reason: reason.into(),
+            file: one_line(file),
+            reason: one_line(&reason.into()),
         }
     }
 
@@ -381,7 +383,7 @@ impl OccupancyGrid {
             return Err(MapError::invalid(
                 file,
                 field,
-                value,
+                crate::text::number(value),
                 &format!(
                     "a map cell must measure between {MIN_RESOLUTION_M} m and {MAX_RESOLUTION_M} m"
                 ),

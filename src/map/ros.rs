@@ -77,10 +77,13 @@ fn number(file: &str, field: &str, v: &Value) -> Result<f64, MapError> {
 
 /// A YAML value as one line of text (flow style, as JSON) for error messages.
 fn yaml_text(v: &Value) -> String {
-    match v {
-        Value::String(s) => s.clone(),
-        other => serde_json::to_string(other).unwrap_or_else(|_| format!("{other:?}")),
+    if let Value::String(s) = v {
+        return s.clone();
     }
+    // Flow (JSON) style keeps block values on one line.
+    serde_json::to_string(v)
+        .or_else(|_| serde_yaml_ng::to_string(v).map(|s| s.trim().to_string()))
+        .unwrap_or_else(|_| format!("{v:?}"))
 }
 
 impl RosMapMeta {
@@ -391,7 +394,8 @@ fn parse_pgm_limited(bytes: &[u8], file: &str, limits: &MapLimits) -> Result<Pgm
     }
     pos += 1;
     let n = width * height;
-    let mut samples = Vec::with_capacity(n);
+    // At most one sample per byte of the file, whatever the header claims.
+    let mut samples = Vec::with_capacity(n.min(bytes.len()));
     if binary {
         let bps = if maxval < 256 { 1 } else { 2 };
         let data = &bytes[pos..];
