@@ -219,8 +219,8 @@ impl Panel {
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty());
         let header_err = |found: String| PanelError::Header {
-            file: file.to_string(),
-            found,
+            file: crate::text::one_line(file),
+            found: crate::text::one_line(&found),
         };
         let (hl, first) = lines
             .next()

@@ -726,6 +726,20 @@ fn regression_panel_unknown_key_with_escaped_newline() {
 }
 
 #[test]
+fn regression_panel_header_schema_with_escaped_newline() {
+    // Found in CI-style reruns: the header's schema value was echoed with its decoded newline.
+    let text = "{\"schema\":\"kinopla\\n/panel/v1\"}\n{\"id\":\"s0\",\"scenario\":\"p.toml\"}\n";
+    let e = Panel::parse(text, "fuzz.jsonl").unwrap_err();
+    assert_one_line(
+        e,
+        &[
+            "fuzz.jsonl: the first line must be the header",
+            "kinopla\\n/panel/v1",
+        ],
+    );
+}
+
+#[test]
 fn regression_path_json_unknown_key_with_escaped_newline() {
     let e = parse_path_json(r#"[{"x_m": 0, "y_m": 0, "theta_rad": 0, "a\nb": 1}]"#).unwrap_err();
     assert_one_line(e, &["sample 0", "unknown key `a\\nb`"]);

@@ -8,7 +8,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 
 /// Cases per target when `KINOPLAN_FUZZ_CASES` is not set: keeps both fuzz suites under about a
 /// minute in the dev profile on two cores.
@@ -34,6 +34,33 @@ pub fn cases() -> u32 {
     }
 }
 
+/// The seed of every target's generator: `KINOPLAN_FUZZ_SEED` (any u64), or a fixed default so
+/// that CI runs the same inputs every time (a campaign varies it; a failure names it).
+pub fn seed() -> u64 {
+    match std::env::var("KINOPLAN_FUZZ_SEED") {
+        Ok(v) => v
+            .trim()
+            .parse()
+            .unwrap_or_else(|_| panic!("KINOPLAN_FUZZ_SEED = {v:?} is not a u64")),
+        Err(_) => 20_261_213,
+    }
+}
+
+/// A generator seeded from [`seed`] and the target's name (each target draws its own inputs).
+fn rng(name: &str) -> TestRng {
+    // FNV-1a of the name, mixed with the seed.
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ seed();
+    for b in name.bytes() {
+        h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+    }
+    let mut bytes = [0u8; 32];
+    for (k, chunk) in bytes.chunks_mut(8).enumerate() {
+        let v = h.wrapping_add(0x9e37_79b9_7f4a_7c15_u64.wrapping_mul(k as u64 + 1));
+        chunk.copy_from_slice(&v.to_le_bytes());
+    }
+    TestRng::from_seed(RngAlgorithm::ChaCha, &bytes)
+}
+
 /// The proptest configuration of every fuzz target (no persistence files: every crash found
 /// becomes a named regression test instead).
 pub fn config() -> Config {
@@ -53,7 +80,7 @@ pub fn fuzz<S: Strategy>(
 ) where
     S::Value: Debug,
 {
-    let mut runner = TestRunner::new(config());
+    let mut runner = TestRunner::new_with_rng(config(), rng(name));
     let calls = std::cell::Cell::new(0u64);
     let t0 = Instant::now();
     let result = runner.run(&strategy, |v| {
@@ -61,7 +88,11 @@ pub fn fuzz<S: Strategy>(
         property(v)
     });
     if let Err(e) = result {
-        panic!("fuzz target {name} failed: {e}");
+        panic!(
+            "fuzz target {name} failed (KINOPLAN_FUZZ_SEED={}, KINOPLAN_FUZZ_CASES={}): {e}",
+            seed(),
+            cases()
+        );
     }
     eprintln!(
         "fuzz target {name}: {} inputs clean in {:.2} s ({} calls returned Ok)",
