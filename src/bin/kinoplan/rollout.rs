@@ -12,8 +12,8 @@ use crate::cli_err;
 use crate::common::{CliError, Output, parse_pose, read_text};
 
 /// Most samples one rollout may write (guards memory against a long command file or a tiny
-/// `--dt-s`).
-const MAX_SAMPLES: usize = 10_000_000;
+/// `--dt-s`): the library's own limit, checked here first to name the flag.
+const MAX_SAMPLES: usize = kinoplan::robot::kinematics::MAX_ROLLOUT_SAMPLES;
 
 /// Output format.
 #[derive(Clone, Copy, clap::ValueEnum)]
