@@ -16,6 +16,9 @@ pub(crate) struct DistanceField {
     /// Distance between cell centres to the nearest blocked cell centre; infinite when no
     /// cell is blocked.
     dist_m: Vec<f32>,
+    /// Phase-1 result kept for local updates: the vertical distance in cells to the nearest
+    /// blocked cell of the same column (`u32::MAX` for none; 0 exactly at blocked cells).
+    col_cells: Vec<u32>,
 }
 
 const FAR: f64 = 1e20;
@@ -60,66 +63,198 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     }
 }
 
+/// Phase 1 for one column: the vertical distance (in cells) from each cell to the nearest
+/// blocked cell of the same column, `u32::MAX` when the column has none. `blocked(row)` tells
+/// whether a cell is blocked; `run` has the column's height.
+fn column_pass(blocked: impl Fn(usize) -> bool, run: &mut [u32]) {
+    let mut g = u32::MAX;
+    for (row, r) in run.iter_mut().enumerate() {
+        g = if blocked(row) { 0 } else { g.saturating_add(1) };
+        *r = g;
+    }
+    let mut g = u32::MAX;
+    for r in run.iter_mut().rev() {
+        g = if *r == 0 { 0 } else { g.saturating_add(1) };
+        *r = (*r).min(g);
+    }
+}
+
+/// The squared phase-1 distance fed to the row pass.
+#[inline]
+fn squared(g: u32) -> f64 {
+    if g == u32::MAX {
+        FAR
+    } else {
+        let b = g as f64;
+        b * b
+    }
+}
+
+/// The stored metric distance of a squared cell distance.
+#[inline]
+fn metric(s: f64, h_m: f64) -> f32 {
+    if s >= FAR * 0.5 {
+        f32::INFINITY
+    } else {
+        (s.sqrt() * h_m) as f32
+    }
+}
+
+/// Scratch buffers of the row pass.
+struct RowScratch {
+    f: Vec<f64>,
+    d: Vec<f64>,
+    v: Vec<usize>,
+    z: Vec<f64>,
+}
+
+impl RowScratch {
+    fn new(width: usize) -> Self {
+        RowScratch {
+            f: vec![0.0; width],
+            d: vec![0.0; width],
+            v: vec![0usize; width],
+            z: vec![0.0; width + 1],
+        }
+    }
+}
+
+/// What [`DistanceField::update`] changed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct FieldChange {
+    /// Rows whose row pass was re-run.
+    pub rows_recomputed: usize,
+    /// Cells whose stored distance changed.
+    pub cells_changed: usize,
+    /// The smallest box `[col0, row0, col1, row1)` holding every changed cell, when any.
+    pub changed_box: Option<[usize; 4]>,
+}
+
 impl DistanceField {
     /// Builds the field from a row-major blocked mask (row 0 at the bottom).
     pub fn new(width: usize, height: usize, h_m: f64, blocked: &[bool]) -> Self {
         let n = width * height;
         // Columns: for a binary mask the 1-D distance is a forward and a backward scan
-        // (the first phase of Meijster et al. 2000); squared afterwards.
-        let mut sq = vec![FAR; n];
+        // (the first phase of Meijster et al. 2000).
+        let mut col_cells = vec![u32::MAX; n];
         let mut run = vec![u32::MAX; height];
         for col in 0..width {
-            let mut g = u32::MAX;
-            for (row, r) in run.iter_mut().enumerate() {
-                g = if blocked[row * width + col] {
-                    0
-                } else {
-                    g.saturating_add(1)
-                };
-                *r = g;
-            }
-            let mut g = u32::MAX;
-            for row in (0..height).rev() {
-                g = if run[row] == 0 {
-                    0
-                } else {
-                    g.saturating_add(1)
-                };
-                let best = run[row].min(g);
-                if best != u32::MAX {
-                    let b = best as f64;
-                    sq[row * width + col] = b * b;
-                }
+            column_pass(|row| blocked[row * width + col], &mut run);
+            for (row, &g) in run.iter().enumerate() {
+                col_cells[row * width + col] = g;
             }
         }
-        let m = width.max(height);
-        let mut f = vec![0.0; m];
-        let mut d = vec![0.0; m];
-        let mut v = vec![0usize; m];
-        let mut z = vec![0.0; m + 1];
-        // Rows.
-        for row in 0..height {
-            f[..width].copy_from_slice(&sq[row * width..(row + 1) * width]);
-            edt_1d(&f[..width], &mut d[..width], &mut v, &mut z);
-            sq[row * width..(row + 1) * width].copy_from_slice(&d[..width]);
-        }
-        let dist_m = sq
-            .iter()
-            .map(|&s| {
-                if s >= FAR * 0.5 {
-                    f32::INFINITY
-                } else {
-                    (s.sqrt() * h_m) as f32
-                }
-            })
-            .collect();
-        DistanceField {
+        let mut field = DistanceField {
             width,
             height,
             h_m,
             inv_h: 1.0 / h_m,
-            dist_m,
+            dist_m: vec![f32::INFINITY; n],
+            col_cells,
+        };
+        // Rows.
+        let mut scratch = RowScratch::new(width);
+        for row in 0..height {
+            field.row_pass(row, &mut scratch);
         }
+        field
+    }
+
+    /// Runs the row pass (Felzenszwalb & Huttenlocher) of `row` from the stored column
+    /// distances; returns the columns whose stored distance changed, as `[first, last]`,
+    /// and their number.
+    fn row_pass(&mut self, row: usize, s: &mut RowScratch) -> Option<(usize, usize, usize)> {
+        let w = self.width;
+        for (f, &g) in s.f.iter_mut().zip(&self.col_cells[row * w..(row + 1) * w]) {
+            *f = squared(g);
+        }
+        edt_1d(&s.f, &mut s.d, &mut s.v, &mut s.z);
+        let mut changed: Option<(usize, usize, usize)> = None;
+        for (col, (out, &sq)) in self.dist_m[row * w..(row + 1) * w]
+            .iter_mut()
+            .zip(&s.d)
+            .enumerate()
+        {
+            let m = metric(sq, self.h_m);
+            if m.to_bits() != out.to_bits() {
+                *out = m;
+                changed = Some(match changed {
+                    None => (col, col, 1),
+                    Some((a, _, k)) => (a, col, k + 1),
+                });
+            }
+        }
+        changed
+    }
+
+    /// Whether cell `(col, row)` is blocked.
+    #[inline]
+    pub fn is_blocked(&self, col: usize, row: usize) -> bool {
+        self.col_cells[row * self.width + col] == 0
+    }
+
+    /// Re-blocks the cells of the box `[col0, col1) x [row0, row1)` by `blocked(col, row)`
+    /// and brings the field to exactly the state [`DistanceField::new`] gives on the new mask.
+    ///
+    /// Why it is exact: phase 1 is independent per column, so the columns of the box are
+    /// re-run in full (from the stored mask outside the box, which `col_cells == 0`
+    /// encodes); every other column keeps its phase-1 values, which depend on its own column
+    /// only. Phase 2 is independent per row and reads that row's phase-1 values only, so it
+    /// is re-run exactly on the rows where some phase-1 value changed; all other rows have
+    /// unchanged inputs and keep their outputs. Each pass is the same code as in `new`, so the
+    /// stored values are bit-equal to a rebuild.
+    pub fn update(
+        &mut self,
+        col0: usize,
+        row0: usize,
+        col1: usize,
+        row1: usize,
+        blocked: impl Fn(usize, usize) -> bool,
+    ) -> FieldChange {
+        let (w, h) = (self.width, self.height);
+        let (col1, row1) = (col1.min(w), row1.min(h));
+        let mut dirty = vec![false; h];
+        let mut run = vec![u32::MAX; h];
+        for col in col0..col1 {
+            let cells = &self.col_cells;
+            column_pass(
+                |row| {
+                    if (row0..row1).contains(&row) {
+                        blocked(col, row)
+                    } else {
+                        cells[row * w + col] == 0
+                    }
+                },
+                &mut run,
+            );
+            for (row, &g) in run.iter().enumerate() {
+                let old = &mut self.col_cells[row * w + col];
+                if *old != g {
+                    *old = g;
+                    dirty[row] = true;
+                }
+            }
+        }
+        let mut change = FieldChange::default();
+        let mut scratch = RowScratch::new(w);
+        let mut bx: Option<[usize; 4]> = None;
+        for (row, _) in dirty.iter().enumerate().filter(|(_, d)| **d) {
+            change.rows_recomputed += 1;
+            if let Some((a, b, k)) = self.row_pass(row, &mut scratch) {
+                change.cells_changed += k;
+                bx = Some(match bx {
+                    None => [a, row, b + 1, row + 1],
+                    Some(q) => [q[0].min(a), q[1].min(row), q[2].max(b + 1), row + 1],
+                });
+            }
+        }
+        change.changed_box = bx;
+        change
+    }
+
+    /// The stored values, row-major (for equality checks against a rebuild).
+    pub fn values(&self) -> &[f32] {
+        &self.dist_m
     }
 
     /// The cell-centre distance stored for cell `(col, row)`.
@@ -195,6 +330,59 @@ mod tests {
                 );
             }
         }
+    }
+
+    fn lcg_mask(w: usize, h: usize, seed: u64, one_in: u64) -> Vec<bool> {
+        let mut state = seed;
+        (0..w * h)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 33).is_multiple_of(one_in)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn local_updates_equal_a_rebuild_bit_for_bit() {
+        let (w, h) = (61, 47);
+        let mut mask = lcg_mask(w, h, 7, 23);
+        let mut field = DistanceField::new(w, h, 0.05, &mask);
+        let mut state = 99u64;
+        let mut next = |n: usize| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) as usize) % n
+        };
+        for round in 0..60 {
+            let (c0, r0) = (next(w), next(h));
+            let (c1, r1) = ((c0 + 1 + next(12)).min(w), (r0 + 1 + next(12)).min(h));
+            // Alternate: fill, clear, random.
+            let patch = lcg_mask(c1 - c0, r1 - r0, round as u64, 3);
+            for row in r0..r1 {
+                for col in c0..c1 {
+                    mask[row * w + col] = match round % 3 {
+                        0 => true,
+                        1 => false,
+                        _ => patch[(row - r0) * (c1 - c0) + col - c0],
+                    };
+                }
+            }
+            let change = field.update(c0, r0, c1, r1, |c, r| mask[r * w + c]);
+            let fresh = DistanceField::new(w, h, 0.05, &mask);
+            let bits = |f: &DistanceField| f.dist_m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&field), bits(&fresh), "round {round}");
+            assert_eq!(field.col_cells, fresh.col_cells, "round {round}");
+            assert!(change.rows_recomputed <= h);
+        }
+        // Clearing everything makes the field infinite, then one cell brings it back.
+        field.update(0, 0, w, h, |_, _| false);
+        assert!(field.values().iter().all(|v| v.is_infinite()));
+        let c = field.update(5, 5, 6, 6, |_, _| true);
+        assert_eq!(c.cells_changed, w * h);
+        assert!((field.at(0, 0) - 0.05 * 50f64.sqrt()).abs() < 1e-6);
     }
 
     #[test]

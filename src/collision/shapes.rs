@@ -30,6 +30,8 @@ pub(crate) struct Part {
     pub iso: Isometry<f64>,
     pub shape: PartShape,
     pub tag: PartTag,
+    /// For a grid run: the grid cells `[col0, row0, col1, row1)` it covers.
+    pub cells: Option<[usize; 4]>,
 }
 
 impl Part {
@@ -39,6 +41,15 @@ impl Part {
             PartShape::Convex(c) => c,
         }
     }
+}
+
+/// Sorts parts into the canonical order: grid runs by `(row0, col0)` (unique: runs of one row
+/// do not overlap), then the other parts in their given order (the sort is stable).
+pub(crate) fn sort_canonical(parts: &mut [Part]) {
+    parts.sort_by_key(|p| match p.cells {
+        Some(c) => (0u8, c[1], c[0]),
+        None => (1u8, 0, 0),
+    });
 }
 
 /// The set of obstacle parts in the local frame, with a BVH over their AABBs.
@@ -148,12 +159,48 @@ impl Obstacles {
         self.parts.len()
     }
 
-    /// A cuboid part for a run of grid cells `[x0, x1] x [y0, y1]` (local frame).
-    pub fn cell_run(x0: f64, y0: f64, x1: f64, y1: f64, tag: PartTag) -> Part {
+    /// Same parts (grid cells, tags, placement and AABBs) in the same order.
+    pub fn same_parts_as(&self, other: &Obstacles) -> bool {
+        self.parts.len() == other.parts.len()
+            && self
+                .parts
+                .iter()
+                .zip(&other.parts)
+                .all(|(a, b)| a.cells == b.cells && a.tag == b.tag && a.iso == b.iso)
+            && self.aabbs == other.aabbs
+    }
+
+    /// Replaces the grid parts for which `remove` holds by `added`, and rebuilds the BVH over
+    /// the parts in canonical order (grid parts by `(row0, col0)`, then polygon parts in
+    /// their order), the same order [`Obstacles::new`] receives from the checker's build, so
+    /// the result equals a rebuild. Returns the number of parts removed.
+    pub fn replace_grid_parts(
+        &mut self,
+        remove: impl Fn(&[usize; 4]) -> bool,
+        added: Vec<Part>,
+    ) -> usize {
+        let before = self.parts.len();
+        let mut parts: Vec<Part> = std::mem::take(&mut self.parts)
+            .into_iter()
+            .filter(|p| p.cells.is_none_or(|c| !remove(&c)))
+            .collect();
+        let removed = before - parts.len();
+        parts.extend(added);
+        sort_canonical(&mut parts);
+        *self = Obstacles::new(parts);
+        removed
+    }
+
+    /// A cuboid part for the grid cells `cells = [col0, row0, col1, row1)` of edge `res`
+    /// (local frame).
+    pub fn cell_run(cells: [usize; 4], res: f64, tag: PartTag) -> Part {
+        let (x0, y0) = (cells[0] as f64 * res, cells[1] as f64 * res);
+        let (x1, y1) = (cells[2] as f64 * res, cells[3] as f64 * res);
         Part {
             iso: Isometry::translation((x0 + x1) / 2.0, (y0 + y1) / 2.0),
             shape: PartShape::Cuboid(Cuboid::new(Vector::new((x1 - x0) / 2.0, (y1 - y0) / 2.0))),
             tag,
+            cells: Some(cells),
         }
     }
 
@@ -167,6 +214,7 @@ impl Obstacles {
                     iso: Isometry::identity(),
                     shape: PartShape::Convex(c),
                     tag,
+                    cells: None,
                 })
         };
         if is_convex(v)

@@ -126,6 +126,81 @@ pub enum Cell {
     Unknown,
 }
 
+/// A rectangle of grid cells: columns `col0 .. col0 + width`, rows `row0 .. row0 + height`
+/// (row 0 at the bottom). The unit of local map updates ([`OccupancyGrid::set_region`],
+/// [`World::set_cells`], `CollisionChecker::update_cells`, `Planner::update_cells`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct CellRegion {
+    /// First column.
+    pub col0: usize,
+    /// First row.
+    pub row0: usize,
+    /// Number of columns.
+    pub width: usize,
+    /// Number of rows.
+    pub height: usize,
+}
+
+impl CellRegion {
+    /// The region of `width x height` cells whose lower-left cell is `(col0, row0)`.
+    pub fn new(col0: usize, row0: usize, width: usize, height: usize) -> Self {
+        CellRegion {
+            col0,
+            row0,
+            width,
+            height,
+        }
+    }
+
+    /// One past the last column (saturating).
+    pub fn col_end(&self) -> usize {
+        self.col0.saturating_add(self.width)
+    }
+
+    /// One past the last row (saturating).
+    pub fn row_end(&self) -> usize {
+        self.row0.saturating_add(self.height)
+    }
+
+    /// Number of cells.
+    pub fn cell_count(&self) -> usize {
+        self.width.saturating_mul(self.height)
+    }
+
+    /// The cells of `grid` whose squares meet the world rectangle `[x0, y0, x1, y1]`
+    /// (clipped to the grid); `None` when the rectangle misses the grid or is not finite.
+    pub fn covering_m(grid: &OccupancyGrid, rect_m: [f64; 4]) -> Option<Self> {
+        if !rect_m.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let (a, b) = (
+            grid.world_to_cell([rect_m[0].min(rect_m[2]), rect_m[1].min(rect_m[3])]),
+            grid.world_to_cell([rect_m[0].max(rect_m[2]), rect_m[1].max(rect_m[3])]),
+        );
+        let (w, h) = (grid.width() as i64, grid.height() as i64);
+        let (c0, r0) = (a.0.max(0), a.1.max(0));
+        let (c1, r1) = (b.0.min(w - 1), b.1.min(h - 1));
+        (c0 <= c1 && r0 <= r1).then(|| {
+            CellRegion::new(
+                c0 as usize,
+                r0 as usize,
+                (c1 - c0 + 1) as usize,
+                (r1 - r0 + 1) as usize,
+            )
+        })
+    }
+}
+
+impl std::fmt::Display for CellRegion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} x {} cells from (col {}, row {})",
+            self.width, self.height, self.col0, self.row0
+        )
+    }
+}
+
 /// A rectangular occupancy grid. Cell `(col, row)` covers
 /// `[origin_x + col h, origin_x + (col+1) h] x [origin_y + row h, origin_y + (row+1) h]`
 /// in the world frame (`h` = resolution); row 0 is the bottom row (smallest y).
@@ -288,6 +363,50 @@ impl OccupancyGrid {
         }
     }
 
+    /// Overwrites the cells of `region` with `cells` (row-major, `region.width` per row, the
+    /// region's bottom row first) and returns how many cells changed state. Errors, changing
+    /// nothing, when the region is empty or leaves the grid, or `cells` has the wrong length.
+    pub fn set_region(&mut self, region: CellRegion, cells: &[Cell]) -> Result<usize, MapError> {
+        self.check_region(region)?;
+        if cells.len() != region.cell_count() {
+            return Err(MapError::invalid(
+                "<update>",
+                "cells",
+                cells.len(),
+                &format!("the region {region} needs {} cells", region.cell_count()),
+            ));
+        }
+        let mut changed = 0;
+        for (dr, src) in cells.chunks_exact(region.width).enumerate() {
+            let start = (region.row0 + dr) * self.width + region.col0;
+            for (dst, &c) in self.cells[start..start + region.width].iter_mut().zip(src) {
+                changed += usize::from(*dst != c);
+                *dst = c;
+            }
+        }
+        Ok(changed)
+    }
+
+    /// Errors unless `region` is non-empty and inside the grid.
+    pub fn check_region(&self, region: CellRegion) -> Result<(), MapError> {
+        if region.width == 0
+            || region.height == 0
+            || region.col_end() > self.width
+            || region.row_end() > self.height
+        {
+            return Err(MapError::invalid(
+                "<update>",
+                "region",
+                region,
+                &format!(
+                    "must be non-empty and inside the {} x {} grid",
+                    self.width, self.height
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The cell containing the world point `p_m`, as signed `(col, row)` (may lie outside
     /// the grid). Computed relative to the local origin.
     pub fn world_to_cell(&self, p_m: [f64; 2]) -> (i64, i64) {
@@ -408,6 +527,20 @@ impl World {
     pub fn with_allow_unknown(mut self, allow_unknown: bool) -> Self {
         self.allow_unknown = allow_unknown;
         self
+    }
+
+    /// Overwrites the grid cells of `region` (see [`OccupancyGrid::set_region`]); returns how
+    /// many changed. Errors when the world has no grid, or as `set_region`.
+    pub fn set_cells(&mut self, region: CellRegion, cells: &[Cell]) -> Result<usize, MapError> {
+        match self.grid.as_mut() {
+            Some(g) => g.set_region(region, cells),
+            None => Err(MapError::invalid(
+                "<update>",
+                "region",
+                region,
+                "the world has no occupancy grid to update",
+            )),
+        }
     }
 
     /// The grid, if any.
