@@ -31,6 +31,24 @@ pub struct ObstacleHeuristic {
     height: usize,
     dist_m: Vec<f32>,
     centre_dist_m: Vec<f32>,
+    inscribed_m: f64,
+    /// The open masks the tables were computed from (kept to decide whether a map update
+    /// leaves the table unchanged).
+    sound: Vec<bool>,
+    centre: Vec<bool>,
+}
+
+/// The sound mask: open unless no point of the cell can hold the inscribed disk.
+#[inline]
+fn sound_open(ub: f64, half_diag: f64, inscribed_m: f64) -> bool {
+    ub > 0.0 && ub + half_diag >= inscribed_m
+}
+
+/// The centre mask: open when the cell's centre itself may hold the inscribed disk (a tighter,
+/// inadmissible picture of narrow passages; used only as an estimate, never to prune).
+#[inline]
+fn centre_open(lb: f64, ub: f64, inscribed_m: f64) -> bool {
+    ub > 0.0 && 0.5 * (lb + ub) >= inscribed_m
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -76,16 +94,13 @@ impl ObstacleHeuristic {
                 ])
             })
             .collect();
-        // Sound: open unless no point of the cell can hold the inscribed disk.
         let sound: Vec<bool> = bounds
             .iter()
-            .map(|&(_, ub)| ub > 0.0 && ub + half_diag >= inscribed_m)
+            .map(|&(_, ub)| sound_open(ub, half_diag, inscribed_m))
             .collect();
-        // Centre: open when the cell's centre itself may hold it (a tighter, inadmissible
-        // picture of narrow passages; used only as an estimate, never to prune).
         let centre: Vec<bool> = bounds
             .iter()
-            .map(|&(lb, ub)| ub > 0.0 && 0.5 * (lb + ub) >= inscribed_m)
+            .map(|&(lb, ub)| centre_open(lb, ub, inscribed_m))
             .collect();
         let mut table = Self {
             origin_m,
@@ -94,6 +109,9 @@ impl ObstacleHeuristic {
             height,
             dist_m: Vec::new(),
             centre_dist_m: Vec::new(),
+            inscribed_m,
+            sound: Vec::new(),
+            centre: Vec::new(),
         };
         let goal = table.index_of(goal_m);
         let (a, b) = rayon::join(
@@ -102,7 +120,44 @@ impl ObstacleHeuristic {
         );
         table.dist_m = a;
         table.centre_dist_m = b;
+        table.sound = sound;
+        table.centre = centre;
         table
+    }
+
+    /// After a map update: true when [`ObstacleHeuristic::build`] with the new `clearance_m`
+    /// (same bounds, cell, goal and radius) would give exactly this table. `changed(p)` must
+    /// be true for every cell centre `p` (clamped into `bounds_m`) at which `clearance_m` may
+    /// have changed. The table is a deterministic function of the two open masks, and a mask
+    /// entry depends only on `clearance_m` at its cell centre, so it suffices to re-evaluate
+    /// the masks where `changed` holds and compare.
+    pub fn is_unchanged_by(
+        &self,
+        bounds_m: [f64; 4],
+        changed: impl Fn([f64; 2]) -> bool,
+        clearance_m: impl Fn([f64; 2]) -> (f64, f64),
+    ) -> bool {
+        let half_diag = 0.5 * self.cell_m * std::f64::consts::SQRT_2;
+        for k in 0..self.width * self.height {
+            let p = [
+                self.origin_m[0] + ((k % self.width) as f64 + 0.5) * self.cell_m,
+                self.origin_m[1] + ((k / self.width) as f64 + 0.5) * self.cell_m,
+            ];
+            let q = [
+                p[0].clamp(bounds_m[0], bounds_m[2]),
+                p[1].clamp(bounds_m[1], bounds_m[3]),
+            ];
+            if !changed(q) {
+                continue;
+            }
+            let (lb, ub) = clearance_m(p);
+            if sound_open(ub, half_diag, self.inscribed_m) != self.sound[k]
+                || centre_open(lb, ub, self.inscribed_m) != self.centre[k]
+            {
+                return false;
+            }
+        }
+        true
     }
 
     fn index_of(&self, p: [f64; 2]) -> Option<usize> {

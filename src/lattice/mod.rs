@@ -2,7 +2,8 @@
 //! expansion, and the [`SearchProblem`] the planner hands to [`crate::search::astar`].
 //!
 //! Entry points: [`LatticeSpec`], [`CostModel`], [`LatticeProblem`], [`MotionValidator`],
-//! [`ObstacleHeuristic`], [`sample_motions`]. Motions are [`Primitive`]s of the collision
+//! [`ObstacleHeuristic`], [`Heuristic`] (a pluggable cost-to-go, [`FnHeuristic`] for closures,
+//! combined per [`HeuristicMode`]), [`sample_motions`]. Motions are [`Primitive`]s of the collision
 //! module (signed lengths and angles).
 //!
 //! - Differential drive: a state lattice (Pivtoraiko & Kelly 2005) on 16 heading directions
@@ -50,6 +51,45 @@ impl<F: Fn(&Pose2, &Primitive) -> bool + Sync> MotionValidator for FnValidator<F
     fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
         (self.0)(start, primitive)
     }
+}
+
+/// A cost-to-go estimate a caller plugs into the search (for example a navigation stack's
+/// own distance map or a learned estimate); a closure works through [`FnHeuristic`].
+///
+/// The value is in the units of the search cost: metres of driven length, times the
+/// configured reverse and turn penalties, plus gear-change and rotation costs (see
+/// [`CostModel`]). How it combines with the built-in heuristic is set by [`HeuristicMode`].
+/// An estimate that never exceeds the true remaining cost (admissible) keeps A* optimal up to
+/// the configured heuristic weight; any other estimate only costs optimality (and maybe
+/// expansions), never soundness: every motion of a returned path is still collision-checked.
+pub trait Heuristic: Sync {
+    /// The estimated remaining cost from `pose` to `goal`, in cost metres. NaN and negative
+    /// values count as 0; `+inf` marks states the search should expand last.
+    fn cost_to_go_m(&self, pose: &Pose2, goal: &Pose2) -> f64;
+}
+
+/// A [`Heuristic`] from a closure `(pose, goal) -> cost metres`.
+pub struct FnHeuristic<F>(pub F);
+
+impl<F: Fn(&Pose2, &Pose2) -> f64 + Sync> Heuristic for FnHeuristic<F> {
+    fn cost_to_go_m(&self, pose: &Pose2, goal: &Pose2) -> f64 {
+        (self.0)(pose, goal)
+    }
+}
+
+/// How a caller's [`Heuristic`] combines with the built-in one (the max of the Dubins /
+/// Reeds-Shepp or Euclidean length, the obstacle-aware 2D table, and the remaining rotation
+/// cost). In both modes the configured `heuristic_weight` multiplies the result, states the
+/// built-in sound 2D table proves cut off from the goal keep an infinite heuristic, and
+/// analytic-shot pruning and the `goal_unreachable` test use the built-in admissible bounds
+/// only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeuristicMode {
+    /// Use the caller's estimate instead of the built-in one.
+    Replace,
+    /// Use the larger of both: never weaker than the built-in heuristic; admissible when
+    /// both are.
+    Max,
 }
 
 /// The motion kind of a primitive.
@@ -336,6 +376,9 @@ pub struct LatticeProblem<'a> {
     pub analytic: bool,
     /// Weight on the heuristic (>= 1; 1 keeps it admissible). Set after construction.
     pub heuristic_weight: f64,
+    /// The caller's heuristic and how it combines with the built-in one; `None` = built-in
+    /// only. Set after construction.
+    pub custom_heuristic: Option<(&'a dyn Heuristic, HeuristicMode)>,
     /// Returns true to stop (time budget, cancellation).
     pub stop: &'a dyn Fn() -> bool,
     /// Motion checks performed.
@@ -370,6 +413,7 @@ impl<'a> LatticeProblem<'a> {
             max_gear_changes,
             analytic,
             heuristic_weight: 1.0,
+            custom_heuristic: None,
             stop,
             motion_checks: 0,
             shots_tried: 0,
@@ -645,7 +689,22 @@ impl SearchProblem for LatticeProblem<'_> {
     fn heuristic(&mut self, s: &LatticeState) -> f64 {
         let geometric = self.geometric_bound(&s.pose);
         let h2d = self.heuristic2d.estimate_m([s.pose.x, s.pose.y]);
-        self.heuristic_weight * (geometric.max(h2d) + self.rotation_bound(&s.pose))
+        let built_in = geometric.max(h2d) + self.rotation_bound(&s.pose);
+        let h = match self.custom_heuristic {
+            None => built_in,
+            // Proven unreachable (the sound 2D table) stays infinite in every mode.
+            Some(_) if h2d == f64::INFINITY => f64::INFINITY,
+            Some((custom, mode)) => {
+                let c = custom.cost_to_go_m(&s.pose, &self.goal);
+                // NaN and negative estimates count as 0.
+                let c = if c >= 0.0 { c } else { 0.0 };
+                match mode {
+                    HeuristicMode::Replace => c,
+                    HeuristicMode::Max => built_in.max(c),
+                }
+            }
+        };
+        self.heuristic_weight * h
     }
 
     fn is_goal(&mut self, s: &LatticeState) -> bool {

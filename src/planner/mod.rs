@@ -7,6 +7,44 @@
 //! distance field) and answers many queries; the obstacle-aware heuristic table is cached per
 //! goal cell, so replanning to the same goal on the same map reuses it. The search is
 //! [`crate::search::astar`] over [`crate::lattice`]; see there for primitives and costs.
+//!
+//! # Map updates
+//! [`Planner::update_cells`] (and [`Planner::fill_cells`]) overwrite a rectangle of grid cells
+//! ([`CellRegion`]) and bring the planner to the state [`Planner::new`] would build on the
+//! updated world, without rebuilding it: the collision checker re-runs its distance transform
+//! only on the affected columns and rows and recomputes only the obstacle shapes near the
+//! region ([`CollisionChecker::update_cells`] explains why the result is bit-equal to a
+//! rebuild), and a cached heuristic table is kept only when the update provably leaves it
+//! unchanged ([`ObstacleHeuristic::is_unchanged_by`]); the others are dropped and rebuilt on
+//! the next query to their goal. Plans after an update are therefore identical to plans of a
+//! fresh planner on the updated world.
+//!
+//! Threading: [`Planner::plan`] takes `&self` and may run on many threads at once; an update
+//! takes `&mut self`, so the borrow checker guarantees that no query runs during an update
+//! (share a planner that is updated as `Arc<RwLock<Planner>>`: queries take the read lock,
+//! updates the write lock). A query never sees a half-updated map.
+//!
+//! ```
+//! use kinoplan::map::{Cell, CellRegion, OccupancyGrid, World};
+//! use kinoplan::planner::{Budget, Planner, PlannerConfig};
+//! use kinoplan::robot::load_robot;
+//! use kinoplan::scenario::GoalTolerance;
+//! use kinoplan::Pose2;
+//!
+//! let robot_file = concat!(env!("CARGO_MANIFEST_DIR"), "/maps/robots/warehouse-amr.toml");
+//! let robot = load_robot(std::path::Path::new(robot_file)).unwrap();
+//! // A 6 m x 5 m empty room at 5 cm.
+//! let grid = OccupancyGrid::new(120, 100, 0.05, [0.0, 0.0], Cell::Free).unwrap();
+//! let mut planner = Planner::new(robot, World::from_grid(grid), PlannerConfig::default()).unwrap();
+//! let (start, goal) = (Pose2::new(0.8, 2.5, 0.0), Pose2::new(5.2, 2.5, 0.0));
+//! let first = planner.plan(start, goal, GoalTolerance::default(), &Budget::default()).unwrap();
+//! // A 0.5 m x 2 m box appears across the straight line, 1.5 m from either wall.
+//! let stats = planner.fill_cells(CellRegion::new(55, 30, 10, 40), Cell::Occupied).unwrap();
+//! assert_eq!(stats.cells_changed, 400);
+//! assert!(first.motions.iter().any(|(p, m)| !planner.checker().check_motion(p, m).is_free()));
+//! let second = planner.plan(start, goal, GoalTolerance::default(), &Budget::default()).unwrap();
+//! assert!(second.motions.iter().all(|(p, m)| planner.checker().check_motion(p, m).is_free()));
+//! ```
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -16,13 +54,15 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-use crate::collision::{CollisionChecker, CollisionOptions, HitCause, PoseVerdict, Primitive};
+use crate::collision::{
+    CheckerUpdate, CollisionChecker, CollisionOptions, HitCause, PoseVerdict, Primitive,
+};
 use crate::geom::Pose2;
 use crate::lattice::{
-    CostModel, GoalTolerance, LatticeProblem, LatticeSpec, MotionValidator, ObstacleHeuristic,
-    sample_motions,
+    CostModel, GoalTolerance, Heuristic, HeuristicMode, LatticeProblem, LatticeSpec,
+    MotionValidator, ObstacleHeuristic, sample_motions,
 };
-use crate::map::World;
+use crate::map::{Cell, CellRegion, World};
 use crate::path::Path;
 use crate::robot::{Platform, Robot};
 use crate::search::{SearchOptions, SearchStatus, astar};
@@ -426,6 +466,20 @@ pub struct Planner {
     checker: CollisionChecker,
     heuristics: Mutex<HashMap<(i64, i64, u64), Arc<ObstacleHeuristic>>>,
     validator: Option<Arc<dyn MotionValidator + Send + Sync>>,
+    heuristic: Option<(Arc<dyn Heuristic + Send + Sync>, HeuristicMode)>,
+}
+
+/// What [`Planner::update_cells`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MapUpdate {
+    /// Grid cells whose state changed.
+    pub cells_changed: usize,
+    /// The collision checker's work (zero when no cell changed).
+    pub checker: CheckerUpdate,
+    /// Cached heuristic tables kept because the update provably leaves them unchanged.
+    pub heuristics_kept: usize,
+    /// Cached heuristic tables dropped (rebuilt on the next query to their goal).
+    pub heuristics_dropped: usize,
 }
 
 impl Planner {
@@ -441,7 +495,81 @@ impl Planner {
             checker,
             heuristics: Mutex::new(HashMap::new()),
             validator: None,
+            heuristic: None,
         })
+    }
+
+    /// Plugs the caller's cost-to-go estimate into the search, combined with the built-in
+    /// heuristic as `mode` says (see [`HeuristicMode`]; the configured `heuristic_weight`
+    /// still multiplies it). An inadmissible estimate may cost optimality, never soundness:
+    /// every motion of a returned path passes the swept collision check.
+    pub fn with_heuristic(
+        mut self,
+        heuristic: Arc<dyn Heuristic + Send + Sync>,
+        mode: HeuristicMode,
+    ) -> Self {
+        self.heuristic = Some((heuristic, mode));
+        self
+    }
+
+    /// Overwrites the grid cells of `region` with `cells` (row-major, `region.width` per row,
+    /// bottom row first) and updates the collision checker and the heuristic cache locally;
+    /// afterwards the planner answers exactly as one built by [`Planner::new`] on the updated
+    /// world (see the module docs). Errors ([`PlanError::InvalidWorld`]), changing nothing,
+    /// when the world has no grid, the region is empty or leaves the grid, or `cells` has the
+    /// wrong length.
+    pub fn update_cells(
+        &mut self,
+        region: CellRegion,
+        cells: &[Cell],
+    ) -> Result<MapUpdate, PlanError> {
+        let cells_changed = self
+            .world
+            .set_cells(region, cells)
+            .map_err(|e| PlanError::InvalidWorld(e.to_string()))?;
+        let mut out = MapUpdate {
+            cells_changed,
+            ..MapUpdate::default()
+        };
+        if cells_changed == 0 {
+            let n = self.heuristics.get_mut().map_or(0, |m| m.len());
+            out.heuristics_kept = n;
+            return Ok(out);
+        }
+        out.checker = self
+            .checker
+            .update_cells(&self.world, region)
+            .map_err(|e| PlanError::InvalidWorld(e.to_string()))?;
+        let bounds = self.world.bounds_m();
+        let checker = &self.checker;
+        let cache = match self.heuristics.get_mut() {
+            Ok(m) => m,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        let before = cache.len();
+        match out.checker.changed_bounds_m {
+            None => {}
+            Some(r) => cache.retain(|_, table| {
+                table.is_unchanged_by(
+                    bounds,
+                    |p| p[0] >= r[0] && p[0] <= r[2] && p[1] >= r[1] && p[1] <= r[3],
+                    |p| {
+                        (
+                            checker.obstacle_distance_lower_bound_m(p),
+                            checker.obstacle_distance_upper_bound_m(p),
+                        )
+                    },
+                )
+            }),
+        }
+        out.heuristics_kept = cache.len();
+        out.heuristics_dropped = before - cache.len();
+        Ok(out)
+    }
+
+    /// Sets every cell of `region` to `cell`; see [`Planner::update_cells`].
+    pub fn fill_cells(&mut self, region: CellRegion, cell: Cell) -> Result<MapUpdate, PlanError> {
+        self.update_cells(region, &vec![cell; region.cell_count()])
     }
 
     /// Adds the caller's own validity check (for example over a navigation stack's costmap):
@@ -690,6 +818,10 @@ impl Planner {
             &stop,
         );
         problem.heuristic_weight = self.config.heuristic_weight;
+        problem.custom_heuristic = self
+            .heuristic
+            .as_ref()
+            .map(|(h, mode)| (h.as_ref() as &dyn Heuristic, *mode));
         let start_state = problem.start_state();
         let options = SearchOptions {
             max_expansions: self.config.max_expansions,
