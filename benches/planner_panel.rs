@@ -183,8 +183,10 @@ fn route_75m() {
     let robot =
         load_robot(&Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/warehouse-amr.toml"))
             .expect("robot loads");
-    let planner =
-        Planner::new(robot, office_2000(), PlannerConfig::default()).expect("planner builds");
+    let t = Instant::now();
+    let mut planner = Planner::new(robot.clone(), office_2000(), PlannerConfig::default())
+        .expect("planner builds");
+    let build_ms = t.elapsed().as_secs_f64() * 1e3;
     let (start, goal) = (Pose2::new(5.0, 5.0, 0.0), Pose2::new(55.0, 55.0, 1.0));
     let mut row = Row {
         name: "75 m office route, 2000 x 2000 cells (5 cm) / warehouse-amr".into(),
@@ -203,6 +205,103 @@ fn route_75m() {
     }
     print_row(&mut row);
     println!("(first query {first:.1} ms including the 2D heuristic table; the rest reuse it)");
+    route_updates(&mut planner, robot, start, goal, build_ms);
+}
+
+/// Local map updates on the route's office map: 2 m and 10 m square regions (median of 6
+/// alternating close/reopen updates) against `Planner::new`, and the replan after closing the
+/// route's first doorway. Checked outside the timings: the updated checker equals a rebuild,
+/// the replan equals a fresh planner's plan and avoids the closed doorway.
+fn route_updates(
+    planner: &mut Planner,
+    robot: kinoplan::Robot,
+    start: Pose2,
+    goal: Pose2,
+    build_ms: f64,
+) {
+    use kinoplan::map::CellRegion;
+    let original = planner.world().clone();
+    let grid = original.grid().expect("grid").clone();
+    let cells_of = |r: CellRegion| -> Vec<Cell> {
+        (r.row0..r.row_end())
+            .flat_map(|row| (r.col0..r.col_end()).map(move |col| (col, row)))
+            .map(|(col, row)| grid.cell(col, row).expect("inside"))
+            .collect()
+    };
+    let square = |x: f64, y: f64, side: f64| {
+        let h = side / 2.0;
+        CellRegion::covering_m(&grid, [x - h, y - h, x + h - 1e-6, y + h - 1e-6]).expect("cells")
+    };
+    for side in [2.0, 10.0] {
+        let r = square(25.0, 35.0, side);
+        let (open, closed) = (cells_of(r), vec![Cell::Occupied; r.cell_count()]);
+        let mut times = Vec::new();
+        for k in 0..6 {
+            let cells = if k % 2 == 0 { &closed } else { &open };
+            let t = Instant::now();
+            planner.update_cells(r, cells).expect("update");
+            times.push(t.elapsed().as_secs_f64() * 1e3);
+            if k == 0 {
+                let fresh = Planner::new(robot.clone(), planner.world().clone(), *planner.config())
+                    .expect("fresh");
+                assert!(planner.checker().has_same_state_as(fresh.checker()));
+            }
+        }
+        assert_eq!(planner.world(), &original);
+        println!(
+            "update {side} m x {side} m ({} cells): median {:.2} ms vs Planner::new {build_ms:.1} ms",
+            r.cell_count(),
+            pct(&mut times, 0.5)
+        );
+    }
+    let tol = GoalTolerance::default();
+    let first = planner
+        .plan(start, goal, tol, &Budget::default())
+        .expect("plan");
+    let door = first
+        .path
+        .samples
+        .iter()
+        .find(|s| {
+            let on = |v: f64| ((v / 10.0).round() * 10.0 - v).abs() < 0.15;
+            on(s.pose.x) || on(s.pose.y)
+        })
+        .expect("the route crosses a wall")
+        .pose;
+    let (dx, dy) = ((door.x / 5.0).round() * 5.0, (door.y / 5.0).round() * 5.0);
+    let r = square(dx, dy, 2.0);
+    let t = Instant::now();
+    planner.fill_cells(r, Cell::Occupied).expect("update");
+    let update_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let replan = planner
+        .plan(start, goal, tol, &Budget::default())
+        .expect("replan");
+    let replan_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let cached = planner
+        .plan(start, goal, tol, &Budget::default())
+        .expect("replan");
+    let cached_ms = t.elapsed().as_secs_f64() * 1e3;
+    assert_eq!(cached.motions, replan.motions);
+    assert!(
+        first
+            .motions
+            .iter()
+            .any(|(p, m)| !planner.checker().check_motion(p, m).is_free())
+    );
+    let fresh = Planner::new(robot, planner.world().clone(), *planner.config()).expect("fresh");
+    let expected = fresh
+        .plan(start, goal, tol, &Budget::default())
+        .expect("plan");
+    assert_eq!(replan.motions, expected.motions);
+    println!(
+        "closing the doorway at ({dx}, {dy}): update {update_ms:.2} ms; replan {replan_ms:.1} ms \
+         ({} expansions, {:.1} m, heuristic rebuilt), then {cached_ms:.1} ms cached",
+        replan.stats.expansions,
+        replan.path.length_m()
+    );
+    planner.update_cells(r, &cells_of(r)).expect("restore");
 }
 
 fn main() {

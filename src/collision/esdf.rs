@@ -63,19 +63,55 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
     }
 }
 
-/// Phase 1 for one column: the vertical distance (in cells) from each cell to the nearest
-/// blocked cell of the same column, `u32::MAX` when the column has none. `blocked(row)` tells
-/// whether a cell is blocked; `run` has the column's height.
-fn column_pass(blocked: impl Fn(usize) -> bool, run: &mut [u32]) {
-    let mut g = u32::MAX;
-    for (row, r) in run.iter_mut().enumerate() {
-        g = if blocked(row) { 0 } else { g.saturating_add(1) };
-        *r = g;
+/// Phase 1 for the columns `c0..c1` (all rows): the vertical distance (in cells) from each
+/// cell to the nearest blocked cell of the same column, `u32::MAX` when the column has none,
+/// written into `col_cells` (row-major, `w` per row). Each column is independent of the
+/// others; the band is swept row by row (a forward and a backward scan per column, as in
+/// the first phase of Meijster et al. 2000) so that memory is read in row order. Rows whose
+/// stored value changed are flagged in `dirty`. `blocked(col, row)` is read in the forward
+/// scan only, before anything is written.
+fn column_band(
+    col_cells: &mut [u32],
+    w: usize,
+    h: usize,
+    c0: usize,
+    c1: usize,
+    blocked: impl Fn(usize, usize) -> bool,
+    dirty: &mut [bool],
+) {
+    let bw = c1 - c0;
+    if bw == 0 {
+        return;
     }
-    let mut g = u32::MAX;
-    for r in run.iter_mut().rev() {
-        g = if *r == 0 { 0 } else { g.saturating_add(1) };
-        *r = (*r).min(g);
+    let mut fwd = vec![0u32; bw * h];
+    let mut g = vec![u32::MAX; bw];
+    for row in 0..h {
+        let out = &mut fwd[row * bw..(row + 1) * bw];
+        for (j, (gj, o)) in g.iter_mut().zip(out.iter_mut()).enumerate() {
+            *gj = if blocked(c0 + j, row) {
+                0
+            } else {
+                gj.saturating_add(1)
+            };
+            *o = *gj;
+        }
+    }
+    g.fill(u32::MAX);
+    for row in (0..h).rev() {
+        let f = &fwd[row * bw..(row + 1) * bw];
+        let dst = &mut col_cells[row * w + c0..row * w + c1];
+        let mut changed = false;
+        for ((gj, &fj), d) in g.iter_mut().zip(f).zip(dst.iter_mut()) {
+            *gj = if fj == 0 { 0 } else { gj.saturating_add(1) };
+            let v = fj.min(*gj);
+            if *d != v {
+                *d = v;
+                changed = true;
+            }
+        }
+        if changed {
+            dirty[row] = true;
+        }
     }
 }
 
@@ -137,13 +173,16 @@ impl DistanceField {
         // Columns: for a binary mask the 1-D distance is a forward and a backward scan
         // (the first phase of Meijster et al. 2000).
         let mut col_cells = vec![u32::MAX; n];
-        let mut run = vec![u32::MAX; height];
-        for col in 0..width {
-            column_pass(|row| blocked[row * width + col], &mut run);
-            for (row, &g) in run.iter().enumerate() {
-                col_cells[row * width + col] = g;
-            }
-        }
+        let mut dirty = vec![false; height];
+        column_band(
+            &mut col_cells,
+            width,
+            height,
+            0,
+            width,
+            |col, row| blocked[row * width + col],
+            &mut dirty,
+        );
         let mut field = DistanceField {
             width,
             height,
@@ -214,27 +253,28 @@ impl DistanceField {
         let (w, h) = (self.width, self.height);
         let (col1, row1) = (col1.min(w), row1.min(h));
         let mut dirty = vec![false; h];
-        let mut run = vec![u32::MAX; h];
-        for col in col0..col1 {
-            let cells = &self.col_cells;
-            column_pass(
-                |row| {
-                    if (row0..row1).contains(&row) {
-                        blocked(col, row)
-                    } else {
-                        cells[row * w + col] == 0
-                    }
-                },
-                &mut run,
-            );
-            for (row, &g) in run.iter().enumerate() {
-                let old = &mut self.col_cells[row * w + col];
-                if *old != g {
-                    *old = g;
-                    dirty[row] = true;
-                }
+        // The band's mask: the new cells inside the box, the stored ones elsewhere.
+        let bw = col1.saturating_sub(col0);
+        let mut mask = vec![false; bw * h];
+        for row in 0..h {
+            for (j, m) in mask[row * bw..(row + 1) * bw].iter_mut().enumerate() {
+                let col = col0 + j;
+                *m = if (row0..row1).contains(&row) {
+                    blocked(col, row)
+                } else {
+                    self.col_cells[row * w + col] == 0
+                };
             }
         }
+        column_band(
+            &mut self.col_cells,
+            w,
+            h,
+            col0,
+            col1,
+            |col, row| mask[row * bw + col - col0],
+            &mut dirty,
+        );
         let mut change = FieldChange::default();
         let mut scratch = RowScratch::new(w);
         let mut bx: Option<[usize; 4]> = None;

@@ -9,6 +9,10 @@
 //!   cause, which polygon, how deep), [`CollisionChecker::clearance_m`] (signed, exact).
 //! - [`CollisionChecker::check_motion`] with a [`Primitive`] -> [`MotionVerdict`].
 //! - [`CollisionChecker::stats`]: counters of the checks performed.
+//! - [`CollisionChecker::update_cells`]: after grid cells of a [`CellRegion`] changed (see
+//!   [`World::set_cells`]), brings the checker to exactly the state a rebuild would give, doing
+//!   only local work ([`CheckerUpdate`] reports it); [`CollisionChecker::has_same_state_as`]
+//!   compares two checkers bit for bit.
 //!
 //! This module is the only place in the crate that names parry2d types (parry2d-f64 0.25.3,
 //! nalgebra 0.34).
@@ -39,6 +43,18 @@
 //! any pose of the continuous motion has a footprint point deeper than
 //! [`CollisionOptions::tolerance_m`] inside an obstacle (or outside the bounds), the check
 //! reports a hit, at most `tolerance_m / V` after the first contact.
+//!
+//! # Local updates
+//! The distance transform is separable: a column pass (each column on its own) and a row pass
+//! (each row on its own, from that row's column values). An update re-runs the column pass on
+//! the columns under the region and the row pass on the rows where a column value changed, so
+//! the field stays bit-equal to a rebuild, however far a change propagates. The exact shapes
+//! are stacks of equal row runs; a stack depends only on its cells, their left and right
+//! neighbours and the rows just above and below, so only stacks near the region are
+//! recomputed, and parts are kept in a canonical order so the BVH is the one a rebuild makes.
+//! Cost: the columns under the region times the map height, plus the changed rows times the
+//! map width, plus rebuilding the BVH over all parts; memory: 4 bytes per field cell for the
+//! kept column pass.
 
 mod esdf;
 mod shapes;

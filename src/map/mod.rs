@@ -6,6 +6,9 @@
 //! - [`parse_tpcap_case`]: one TPCAP parking case (`CaseN.csv`): start, goal, obstacle polygons.
 //! - [`OccupancyGrid`]: cells [`Cell::Free`] / [`Cell::Occupied`] / [`Cell::Unknown`], row 0 at the
 //!   bottom (smallest y), with world <-> cell conversions.
+//! - [`CellRegion`], [`OccupancyGrid::set_region`], [`World::set_cells`]: overwrite a rectangle
+//!   of cells (a local map update; the collision checker and the planner follow it without a
+//!   rebuild).
 //! - [`World`]: an optional grid plus [`PolygonObstacle`]s inside rectangular bounds, and the
 //!   policy for unknown space ([`World::allow_unknown`]).
 //! - [`write_ros_map`]: writes a grid as ROS YAML + binary PGM (used by the map generator).
