@@ -226,6 +226,99 @@ impl DistanceField {
         changed
     }
 
+    /// The row pass of `row` after column values changed only in the columns `a..b`, doing
+    /// work only near them. Exact: with `d(q)` the column distance from q to `a..b`, the old
+    /// squared distance `D(q)` (an exact integer) below `d(q)^2` came from a column outside
+    /// the band, and every band column contributes at least `d(q)^2` before and after, so
+    /// `D(q)` is unchanged. The remaining columns `lo..=hi` are recomputed by the same 1-D
+    /// transform over a window around them; a window value `v` at q is the row's true
+    /// minimum when no column outside the window can beat it (`v <= m^2`, m the distance
+    /// from q to the nearest column outside), and the values are exact integers, so they are
+    /// bit-equal to the full pass. Otherwise (or when an old distance is infinite) the whole
+    /// row is redone with [`DistanceField::row_pass`].
+    fn row_pass_band(
+        &mut self,
+        row: usize,
+        a: usize,
+        b: usize,
+        s: &mut RowScratch,
+    ) -> Option<(usize, usize, usize)> {
+        let w = self.width;
+        let base = row * w;
+        let inv = 1.0 / self.h_m;
+        let (mut lo, mut hi) = (usize::MAX, 0usize);
+        let mut r2max = 0.0f64;
+        for q in 0..w {
+            let d = if q < a {
+                (a - q) as f64
+            } else if q >= b {
+                (q + 1 - b) as f64
+            } else {
+                0.0
+            };
+            let old = self.dist_m[base + q] as f64;
+            if !old.is_finite() {
+                return self.row_pass(row, s);
+            }
+            // An upper bound on the exact squared cell distance behind the f32 value.
+            let c = old * inv * (1.0 + 1e-6) + 1e-6;
+            let ub = c * c;
+            if ub >= d * d {
+                lo = lo.min(q);
+                hi = q;
+                r2max = r2max.max(ub);
+            }
+        }
+        if lo == usize::MAX {
+            return None;
+        }
+        let r = (r2max.sqrt().ceil() as usize)
+            .saturating_add(b - a)
+            .saturating_add(2);
+        let wl = lo.saturating_sub(r);
+        let wr = hi.saturating_add(1).saturating_add(r).min(w);
+        if wl == 0 && wr == w {
+            return self.row_pass(row, s);
+        }
+        let n = wr - wl;
+        for (f, &g) in s.f[..n]
+            .iter_mut()
+            .zip(&self.col_cells[base + wl..base + wr])
+        {
+            *f = squared(g);
+        }
+        edt_1d(&s.f[..n], &mut s.d[..n], &mut s.v, &mut s.z);
+        for q in lo..=hi {
+            let left = if wl == 0 {
+                f64::INFINITY
+            } else {
+                (q + 1 - wl) as f64
+            };
+            let right = if wr == w {
+                f64::INFINITY
+            } else {
+                (wr - q) as f64
+            };
+            let m = left.min(right);
+            if s.d[q - wl] > m * m {
+                return self.row_pass(row, s);
+            }
+        }
+        let mut changed: Option<(usize, usize, usize)> = None;
+        for q in lo..=hi {
+            let m = metric(s.d[q - wl], self.h_m);
+            let out = &mut self.dist_m[base + q];
+            if m.to_bits() != out.to_bits() {
+                *out = m;
+                changed = Some(match changed {
+                    None => (q, q, 1),
+                    Some((x, _, k)) => (x, q, k + 1),
+                });
+            }
+        }
+        changed
+    }
+
     /// Whether cell `(col, row)` is blocked.
     #[inline]
     pub fn is_blocked(&self, col: usize, row: usize) -> bool {
@@ -239,7 +332,8 @@ impl DistanceField {
     /// re-run in full (from the stored mask outside the box, which `col_cells == 0`
     /// encodes); every other column keeps its phase-1 values, which depend on its own column
     /// only. Phase 2 is independent per row and reads that row's phase-1 values only, so it
-    /// is re-run exactly on the rows where some phase-1 value changed; all other rows have
+    /// is re-run exactly on the rows where some phase-1 value changed (near the box's
+    /// columns only, see [`DistanceField::row_pass_band`]); all other rows have
     /// unchanged inputs and keep their outputs. Each pass is the same code as in `new`, so the
     /// stored values are bit-equal to a rebuild.
     pub fn update(
@@ -280,7 +374,7 @@ impl DistanceField {
         let mut bx: Option<[usize; 4]> = None;
         for (row, _) in dirty.iter().enumerate().filter(|(_, d)| **d) {
             change.rows_recomputed += 1;
-            if let Some((a, b, k)) = self.row_pass(row, &mut scratch) {
+            if let Some((a, b, k)) = self.row_pass_band(row, col0, col1, &mut scratch) {
                 change.cells_changed += k;
                 bx = Some(match bx {
                     None => [a, row, b + 1, row + 1],
