@@ -55,7 +55,11 @@ fn random_cells(rng: &mut SplitMix64, n: usize, round: usize) -> Vec<Cell> {
 }
 
 fn random_primitive(rng: &mut SplitMix64) -> Primitive {
-    let sign = if rng.next_u64() % 4 == 0 { -1.0 } else { 1.0 };
+    let sign = if rng.next_u64().is_multiple_of(4) {
+        -1.0
+    } else {
+        1.0
+    };
     match rng.next_u64() % 10 {
         0..=3 => Primitive::Straight {
             length_m: sign * rng.range(0.1, 2.0),
