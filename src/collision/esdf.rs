@@ -226,9 +226,9 @@ impl DistanceField {
         changed
     }
 
-    /// The row pass of `row` after column values changed only in the columns `a..b`, doing
-    /// work only near them. Exact: with `d(q)` the column distance from q to `a..b`, the old
-    /// squared distance `D(q)` (an exact integer) below `d(q)^2` came from a column outside
+    /// The row pass of `row` after column values changed only in the columns `a..b` (`a < b`),
+    /// doing work only near them. Exact: with `d(q)` the column distance from q to `a..b`, an
+    /// old squared distance `D(q)` (an exact integer) below `d(q)^2` came from a column outside
     /// the band, and every band column contributes at least `d(q)^2` before and after, so
     /// `D(q)` is unchanged. The remaining columns `lo..=hi` are recomputed by the same 1-D
     /// transform over a window around them; a window value `v` at q is the row's true
@@ -244,33 +244,53 @@ impl DistanceField {
         s: &mut RowScratch,
     ) -> Option<(usize, usize, usize)> {
         let w = self.width;
+        if a >= b || b > w {
+            return self.row_pass(row, s);
+        }
         let base = row * w;
         let inv = 1.0 / self.h_m;
-        let (mut lo, mut hi) = (usize::MAX, 0usize);
-        let mut r2max = 0.0f64;
-        for q in 0..w {
-            let d = if q < a {
-                (a - q) as f64
-            } else if q >= b {
-                (q + 1 - b) as f64
-            } else {
-                0.0
-            };
+        // An upper bound on the exact squared cell distance behind each stored f32 value;
+        // `None` for an infinite one.
+        let ub = |q: usize| {
             let old = self.dist_m[base + q] as f64;
-            if !old.is_finite() {
-                return self.row_pass(row, s);
-            }
-            // An upper bound on the exact squared cell distance behind the f32 value.
-            let c = old * inv * (1.0 + 1e-6) + 1e-6;
-            let ub = c * c;
-            if ub >= d * d {
-                lo = lo.min(q);
-                hi = q;
-                r2max = r2max.max(ub);
+            old.is_finite().then(|| {
+                let c = old * inv * (1.0 + 1e-6) + 1e-6;
+                c * c
+            })
+        };
+        let mut r2max = 0.0f64;
+        for q in a..b {
+            match ub(q) {
+                Some(u) => r2max = r2max.max(u),
+                None => return self.row_pass(row, s),
             }
         }
-        if lo == usize::MAX {
-            return None;
+        // Walk outwards while columns may change. The distance is 1-Lipschitz along the row
+        // and d(q) grows by 1 per column, so once `ub(q) < d(q)^2` holds it holds for every
+        // column further out: the walk may stop there.
+        let mut lo = a;
+        while lo > 0 {
+            let d = (a - (lo - 1)) as f64;
+            match ub(lo - 1) {
+                None => return self.row_pass(row, s),
+                Some(u) if u >= d * d => {
+                    r2max = r2max.max(u);
+                    lo -= 1;
+                }
+                Some(_) => break,
+            }
+        }
+        let mut hi = b - 1;
+        while hi + 1 < w {
+            let d = (hi + 2 - b) as f64;
+            match ub(hi + 1) {
+                None => return self.row_pass(row, s),
+                Some(u) if u >= d * d => {
+                    r2max = r2max.max(u);
+                    hi += 1;
+                }
+                Some(_) => break,
+            }
         }
         let r = (r2max.sqrt().ceil() as usize)
             .saturating_add(b - a)
@@ -517,6 +537,40 @@ mod tests {
         let c = field.update(5, 5, 6, 6, |_, _| true);
         assert_eq!(c.cells_changed, w * h);
         assert!((field.at(0, 0) - 0.05 * 50f64.sqrt()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn banded_row_updates_on_a_wide_grid_equal_a_rebuild() {
+        // Wide rows with obstacles everywhere (finite distances): the banded row pass works
+        // on windows much narrower than the row.
+        let (w, h) = (420, 36);
+        let mut mask = lcg_mask(w, h, 3, 40);
+        let mut field = DistanceField::new(w, h, 0.1, &mask);
+        let mut state = 5u64;
+        let mut next = |n: usize| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) as usize) % n
+        };
+        let mut narrow = 0;
+        for round in 0..80 {
+            let (c0, r0) = (next(w - 8), next(h - 4));
+            let (c1, r1) = (c0 + 1 + next(8), r0 + 1 + next(4));
+            for row in r0..r1 {
+                for col in c0..c1 {
+                    mask[row * w + col] = round % 2 == 0;
+                }
+            }
+            let c = field.update(c0, r0, c1, r1, |c, r| mask[r * w + c]);
+            if let Some(b) = c.changed_box {
+                narrow += usize::from(b[2] - b[0] < w / 2);
+            }
+            let fresh = DistanceField::new(w, h, 0.1, &mask);
+            let bits = |f: &DistanceField| f.dist_m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&field), bits(&fresh), "round {round}");
+        }
+        assert!(narrow > 40, "only {narrow} updates stayed local");
     }
 
     #[test]
