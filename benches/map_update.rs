@@ -5,6 +5,11 @@
 //! `Planner::new`, and the 75 m route's replan after an update that closes a doorway on its
 //! path against the first plan on a fresh planner.
 //!
+//! Measured (2-vCPU VM shared with other jobs, criterion medians): `Planner::new` 304 ms;
+//! 2 m x 2 m update 14.3 ms; 10 m x 10 m update 41 ms; first plan on a fresh planner 33 ms;
+//! replan after closing the route's first doorway 37 ms (its heuristic table is rebuilt);
+//! cached replan on an unchanged map 6.2 ms.
+//!
 //! Run: `cargo bench --bench map_update`. Before timing, every update is checked against a
 //! rebuild (`has_same_state_as`) and the replan against a fresh planner's plan; the timed
 //! closures assert nothing.
