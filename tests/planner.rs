@@ -584,3 +584,40 @@ fn a_heuristic_table_too_large_is_refused_with_its_size() {
     let err = below.plan(q.0, q.1, tol(), &Budget::default()).unwrap_err();
     assert!(err.to_string().contains("has 40000 cells"), "{err}");
 }
+
+/// The heuristic-table cache is bounded: asking for more distinct goals than
+/// `MAX_CACHED_TABLES` starts it afresh (the plans themselves do not change).
+#[test]
+fn the_heuristic_cache_is_bounded() {
+    use kinoplan::planner::MAX_CACHED_TABLES;
+    let planner = Planner::new(
+        robot("turtlebot3-burger"),
+        world([0.0, 0.0, 20.0, 20.0], vec![]),
+        PlannerConfig::default(),
+    )
+    .unwrap();
+    let start = Pose2::new(1.0, 1.0, 0.0);
+    let goal = |k: usize| Pose2::new(2.0 + k as f64, 10.0, 0.0);
+    let first = planner
+        .plan(start, goal(0), tol(), &Budget::default())
+        .unwrap();
+    assert!(!first.stats.heuristic_cached);
+    let again = planner
+        .plan(start, goal(0), tol(), &Budget::default())
+        .unwrap();
+    assert!(again.stats.heuristic_cached);
+    assert_eq!(again.path, first.path);
+    for k in 1..=MAX_CACHED_TABLES {
+        planner
+            .plan(start, goal(k), tol(), &Budget::default())
+            .unwrap();
+    }
+    let after = planner
+        .plan(start, goal(0), tol(), &Budget::default())
+        .unwrap();
+    assert!(
+        !after.stats.heuristic_cached,
+        "the cache was started afresh"
+    );
+    assert_eq!(after.path, first.path);
+}
