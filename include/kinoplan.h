@@ -199,6 +199,18 @@ typedef struct KpPose {
   double theta_rad;
 } KpPose;
 
+// What [`kp_planner_update_cells`] did.
+typedef struct KpMapUpdate {
+  // Grid cells whose state changed.
+  size_t cells_changed;
+  // Rows of the collision checker's distance field recomputed.
+  size_t field_rows_recomputed;
+  // Cached heuristic tables kept (provably unchanged by the update).
+  size_t heuristics_kept;
+  // Cached heuristic tables dropped (rebuilt on the next query to their goal).
+  size_t heuristics_dropped;
+} KpMapUpdate;
+
 // One planned motion (a lattice primitive or a piece of an analytic curve) from its start pose.
 typedef struct KpMotion {
   // Where the motion starts.
@@ -609,6 +621,33 @@ enum KpStatus kp_cancel_reset(const struct KpCancel *cancel);
 // # Safety
 // `cancel` is NULL or a live flag not used afterwards.
 void kp_cancel_free(struct KpCancel *cancel);
+
+// Overwrites a rectangle of the planner's occupancy grid, the way a costmap update arrives:
+// `width x height` cells whose lower-left cell is `(col0, row0)`, `data` row-major with row 0
+// at the bottom (the order of [`KpGridSpec`]), each byte classified by `spec`'s
+// `occupied_min` and `unknown_value` (its other fields are ignored). The collision checker's
+// distance field, its exact shapes and the cached heuristic tables are updated locally;
+// afterwards the planner answers exactly as one built afresh on the updated map. `out` may
+// be NULL; otherwise it receives what the update did.
+//
+// Errors (`KP_ERR_MAP`, nothing changed): the planner's world has no grid, the region is
+// empty or leaves the grid, or `data_len != width * height`.
+//
+// # Safety
+// `planner` is a live planner that no other thread uses during the call (an update is the
+// one call that changes a planner: serialise it with your planning calls, as a navigation
+// stack does with its costmap lock; planners made from it by [`kp_planner_with_validator`]
+// are separate copies and are not updated). `data` is valid for reading `data_len` bytes;
+// `spec` is readable; `out` is NULL or writable.
+enum KpStatus kp_planner_update_cells(struct KpPlanner *planner,
+                                      uint32_t col0,
+                                      uint32_t row0,
+                                      uint32_t width,
+                                      uint32_t height,
+                                      const uint8_t *data,
+                                      size_t data_len,
+                                      const struct KpGridSpec *spec,
+                                      struct KpMapUpdate *out);
 
 // Frees a planner (NULL is ignored).
 //

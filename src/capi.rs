@@ -7,6 +7,8 @@
 //!   buffer described by a [`KpGridSpec`], see [`kp_grid_spec_default`]), [`kp_world_free`];
 //! - scenarios: [`kp_scenario_load`], [`kp_scenario_query`], [`kp_scenario_robot`],
 //!   [`kp_scenario_world`], [`kp_planner_from_scenario`], [`kp_scenario_free`];
+//! - map updates: [`kp_planner_update_cells`] (a costmap rectangle, updated locally; the one
+//!   call that changes a handle, see its safety contract);
 //! - planning: [`kp_planner_new`] (optional `[planner]`-style TOML settings), [`kp_plan`],
 //!   [`kp_planner_free`]; cancellation from another thread: [`kp_cancel_new`],
 //!   [`kp_cancel_request`], [`kp_cancel_reset`], [`kp_cancel_free`];
@@ -31,9 +33,10 @@
 //! # Contract
 //! - Ownership: every `kp_*_new` / `_from_*` / `_load` / [`kp_plan`] result is owned by the
 //!   caller and released with its `kp_*_free` (which accepts NULL). Handles are immutable after
-//!   creation (a validator makes a new planner: [`kp_planner_with_validator`]); a [`KpPlanner`]
-//!   may be used from several threads at once (it is `Sync`), the other handles may be shared
-//!   read-only.
+//!   creation (a validator makes a new planner: [`kp_planner_with_validator`]), except a
+//!   planner's map under [`kp_planner_update_cells`], which needs the planner to itself during
+//!   the call; otherwise a [`KpPlanner`] may be used from several threads at once (it is
+//!   `Sync`), and the other handles may be shared read-only.
 //! - Callbacks ([`KpValidator`]) are called only inside [`kp_plan`], on the calling thread, and
 //!   must not unwind: a C++ callback catches every exception (mark the trampoline `noexcept`).
 //! - Output handles are set to NULL on entry and only set on success.
@@ -68,7 +71,7 @@ use crate::check::{
 use crate::collision::Primitive;
 use crate::geom::Pose2;
 use crate::lattice::{GoalTolerance, MotionValidator};
-use crate::map::{Cell, OccupancyGrid, World, load_ros_map};
+use crate::map::{Cell, CellRegion, OccupancyGrid, World, load_ros_map};
 use crate::path::{Motion, Path, TimedPose};
 use crate::planner::{Budget, PlanError, Planner, PlannerConfig};
 use crate::profile::{ProfileOptions, Trajectory, profile_path};
@@ -936,18 +939,7 @@ pub unsafe extern "C" fn kp_world_from_occupancy(
                 ),
             ));
         }
-        let cells: Vec<Cell> = data
-            .iter()
-            .map(|&v| {
-                if v == spec.unknown_value {
-                    Cell::Unknown
-                } else if v >= spec.occupied_min {
-                    Cell::Occupied
-                } else {
-                    Cell::Free
-                }
-            })
-            .collect();
+        let cells: Vec<Cell> = data.iter().map(|&v| classify(v, &spec)).collect();
         let grid = OccupancyGrid::from_cells(
             w,
             h,
@@ -1320,6 +1312,95 @@ pub unsafe extern "C" fn kp_cancel_reset(cancel: *const KpCancel) -> KpStatus {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn kp_cancel_free(cancel: *mut KpCancel) {
     free_handle(cancel);
+}
+
+/// A cell value classified as [`KpGridSpec`] says.
+fn classify(v: u8, spec: &KpGridSpec) -> Cell {
+    if v == spec.unknown_value {
+        Cell::Unknown
+    } else if v >= spec.occupied_min {
+        Cell::Occupied
+    } else {
+        Cell::Free
+    }
+}
+
+/// What [`kp_planner_update_cells`] did.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct KpMapUpdate {
+    /// Grid cells whose state changed.
+    pub cells_changed: usize,
+    /// Rows of the collision checker's distance field recomputed.
+    pub field_rows_recomputed: usize,
+    /// Cached heuristic tables kept (provably unchanged by the update).
+    pub heuristics_kept: usize,
+    /// Cached heuristic tables dropped (rebuilt on the next query to their goal).
+    pub heuristics_dropped: usize,
+}
+
+/// Overwrites a rectangle of the planner's occupancy grid, the way a costmap update arrives:
+/// `width x height` cells whose lower-left cell is `(col0, row0)`, `data` row-major with row 0
+/// at the bottom (the order of [`KpGridSpec`]), each byte classified by `spec`'s
+/// `occupied_min` and `unknown_value` (its other fields are ignored). The collision checker's
+/// distance field, its exact shapes and the cached heuristic tables are updated locally;
+/// afterwards the planner answers exactly as one built afresh on the updated map. `out` may
+/// be NULL; otherwise it receives what the update did.
+///
+/// Errors (`KP_ERR_MAP`, nothing changed): the planner's world has no grid, the region is
+/// empty or leaves the grid, or `data_len != width * height`.
+///
+/// # Safety
+/// `planner` is a live planner that no other thread uses during the call (an update is the
+/// one call that changes a planner: serialise it with your planning calls, as a navigation
+/// stack does with its costmap lock; planners made from it by [`kp_planner_with_validator`]
+/// are separate copies and are not updated). `data` is valid for reading `data_len` bytes;
+/// `spec` is readable; `out` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_planner_update_cells(
+    planner: *mut KpPlanner,
+    col0: u32,
+    row0: u32,
+    width: u32,
+    height: u32,
+    data: *const u8,
+    data_len: usize,
+    spec: *const KpGridSpec,
+    out: *mut KpMapUpdate,
+) -> KpStatus {
+    boundary(|| {
+        // SAFETY: by the caller's contract a non-null `planner` is live and not shared
+        // during the call.
+        let planner = unsafe { planner.as_mut() }.ok_or_else(|| Failure::null("planner"))?;
+        let spec = *unsafe { handle(spec, "spec") }?;
+        let data = unsafe { slice_arg(data, data_len, "data") }?;
+        let (w, h) = (width as usize, height as usize);
+        if w.checked_mul(h) != Some(data_len) {
+            return Err(Failure::invalid(
+                "bad_size",
+                format!(
+                    "data_len = {data_len} bytes but width x height = {width} x {height} = {} cells",
+                    w.saturating_mul(h)
+                ),
+            ));
+        }
+        let cells: Vec<Cell> = data.iter().map(|&v| classify(v, &spec)).collect();
+        let region = CellRegion::new(col0 as usize, row0 as usize, w, h);
+        let update = planner
+            .planner
+            .update_cells(region, &cells)
+            .map_err(|e| Failure::plan(&e))?;
+        // SAFETY: by the caller's contract a non-null `out` is writable.
+        if let Some(out) = unsafe { out.as_mut() } {
+            *out = KpMapUpdate {
+                cells_changed: update.cells_changed,
+                field_rows_recomputed: update.checker.field_rows_recomputed,
+                heuristics_kept: update.heuristics_kept,
+                heuristics_dropped: update.heuristics_dropped,
+            };
+        }
+        Ok(())
+    })
 }
 
 /// Frees a planner (NULL is ignored).
@@ -2527,6 +2608,112 @@ max_speed_mps = 0.3
             kp_plan_free(plan);
             Ok(buf)
         }
+    }
+
+    #[test]
+    fn a_costmap_update_moves_the_plan_and_bad_updates_change_nothing() {
+        let planner = disk_planner();
+        let (start, goal) = (pose(0.5, 2.0, 0.0), pose(3.5, 2.0, 0.0));
+        let before = plan_path(planner, start, goal).expect("a straight plan");
+        assert!(before.iter().all(|p| (p.pose.y_m - 2.0).abs() < 1e-6));
+        // A wall x in [1.9, 2.1], y in [0, 3.0]: columns 19-20, rows 0-29, lethal (100).
+        let wall = [100u8; 2 * 30];
+        let spec = kp_grid_spec_default(40, 40, 0.1, 0.0, 0.0);
+        let mut update = KpMapUpdate::default();
+        // SAFETY: a live planner used by this thread only; valid buffers.
+        let s = unsafe {
+            kp_planner_update_cells(
+                planner,
+                19,
+                0,
+                2,
+                30,
+                wall.as_ptr(),
+                wall.len(),
+                &spec,
+                &mut update,
+            )
+        };
+        assert_eq!(s, KpStatus::KP_OK, "{}", last_kind());
+        assert_eq!(update.cells_changed, 60);
+        assert!(update.field_rows_recomputed > 0);
+        let after = plan_path(planner, start, goal).expect("a plan over the wall's end");
+        // The disk (radius 0.1) passes above the wall: some reference point lies above
+        // y = 3.1, and none within 0.1 m of the wall.
+        assert!(after.iter().any(|p| p.pose.y_m >= 3.1 - 1e-9));
+        for p in &after {
+            let (x, y) = (p.pose.x_m, p.pose.y_m);
+            let dx = (1.9 - x).max(x - 2.1).max(0.0);
+            let dy = (y - 3.0).max(0.0);
+            assert!(
+                dx.hypot(dy) >= 0.1 - 1e-3,
+                "sample ({x}, {y}) touches the wall"
+            );
+        }
+        // Bad updates: wrong length, outside the grid, NULL planner; the map is unchanged.
+        // SAFETY: as above.
+        unsafe {
+            let s = kp_planner_update_cells(
+                planner,
+                0,
+                0,
+                3,
+                3,
+                wall.as_ptr(),
+                8,
+                &spec,
+                ptr::null_mut(),
+            );
+            assert_eq!(s, KpStatus::KP_ERR_INVALID_ARGUMENT);
+            let s = kp_planner_update_cells(
+                planner,
+                39,
+                39,
+                2,
+                1,
+                wall.as_ptr(),
+                2,
+                &spec,
+                ptr::null_mut(),
+            );
+            assert_eq!(s, KpStatus::KP_ERR_MAP, "{}", last_kind());
+            let s = kp_planner_update_cells(
+                ptr::null_mut(),
+                0,
+                0,
+                1,
+                1,
+                wall.as_ptr(),
+                1,
+                &spec,
+                ptr::null_mut(),
+            );
+            assert_eq!(s, KpStatus::KP_ERR_NULL_POINTER);
+        }
+        let again = plan_path(planner, start, goal).expect("still the detour");
+        assert_eq!(again.len(), after.len());
+        // Clearing the wall gives the straight plan back.
+        let free = [0u8; 60];
+        // SAFETY: as above.
+        let s = unsafe {
+            kp_planner_update_cells(
+                planner,
+                19,
+                0,
+                2,
+                30,
+                free.as_ptr(),
+                free.len(),
+                &spec,
+                ptr::null_mut(),
+            )
+        };
+        assert_eq!(s, KpStatus::KP_OK);
+        let cleared = plan_path(planner, start, goal).expect("straight again");
+        assert_eq!(cleared.len(), before.len());
+        assert!(cleared.iter().all(|p| (p.pose.y_m - 2.0).abs() < 1e-6));
+        // SAFETY: freed once.
+        unsafe { kp_planner_free(planner) };
     }
 
     /// What the test callbacks see: a call counter and a forbidden box for reference points.

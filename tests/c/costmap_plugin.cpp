@@ -289,6 +289,41 @@ int main() {
                "bad setting refused");
         expect(std::string(kp_last_error_message()).find("heuristic_weight") != std::string::npos,
                std::string("message ") + kp_last_error_message());
+
+        // Costmap updates, as a navigation stack pushes them: close the bottom gap (columns
+        // 78-81, rows 8-23), then open one at the top (rows 52-67, y in [1.6, 2.4]).
+        const std::vector<uint8_t> lethal(4 * 16, 100), clear(4 * 16, 0);
+        KpMapUpdate upd{};
+        ok(kp_planner_update_cells(planner.get(), 78, 8, 4, 16, lethal.data(), lethal.size(), &spec, &upd),
+           "close the gap");
+        expect(upd.cells_changed == 64, "64 cells changed, got " + std::to_string(upd.cells_changed));
+        KpPlan* walled = nullptr;
+        const KpStatus wst = kp_plan(planner.get(), start, goal, nullptr, 0.0, nullptr, &walled);
+        expect(wst == KP_ERR_NO_PATH && walled == nullptr,
+               "no way through a closed wall, got " + std::to_string(wst));
+        expect(std::string(kp_last_error_kind()) == "goal_unreachable", kp_last_error_kind());
+        ok(kp_planner_update_cells(planner.get(), 78, 52, 4, 16, clear.data(), clear.size(), &spec, nullptr),
+           "open a gap at the top");
+        KpPlan* top = nullptr;
+        ok(kp_plan(planner.get(), start, goal, nullptr, 0.0, nullptr, &top), "plan through the new gap");
+        Handle<KpPlan> top_plan(top);
+        auto top_path = copy_array<KpPathSample>(kp_plan_path, top_plan.get());
+        bool crossed_top = false;
+        for (size_t i = 1; i < top_path.size(); i++) {
+            const KpPose a = top_path[i - 1].pose, b = top_path[i].pose;
+            if (a.x_m < 2.0 && b.x_m >= 2.0) {
+                crossed_top = true;
+                expect(b.y_m > 1.6 + 0.105 - 1e-6 && b.y_m < 2.4 - 0.105 + 1e-6,
+                       "crosses x = 2 at y = " + std::to_string(b.y_m) + ", outside the new gap");
+            }
+        }
+        expect(crossed_top, "the replanned path crosses the wall");
+        const std::vector<uint8_t> short_buf(3, 0);
+        expect(kp_planner_update_cells(planner.get(), 0, 0, 2, 2, short_buf.data(), short_buf.size(), &spec,
+                                       nullptr) == KP_ERR_INVALID_ARGUMENT,
+               "a short update buffer is refused");
+        std::printf("  costmap updates: gap closed (goal unreachable), new gap used: %zu samples\n",
+                    top_path.size());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "FAIL: %s\n", e.what());
         return 1;
