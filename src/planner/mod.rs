@@ -102,7 +102,8 @@ pub struct PlannerConfig {
     /// It counts from the call's entry and covers the heuristic table, the search and, for a
     /// forward-only robot that found no path, the probe that asks whether reverse would help.
     /// The search polls the clock every [`POLL_EVERY_EXPANSIONS`] expansions, so it stops
-    /// within one such batch after the deadline (measured: under 1 ms, see README "Limits").
+    /// within one such batch after the deadline (`cargo bench --bench time_budget` measures
+    /// how late calls return; README, "Time budget").
     /// The heuristic table build polls the same deadline every
     /// [`crate::lattice::STOP_POLL_CELLS`] cells; a build cut short is not cached.
     /// Building the [`Planner`] (the collision checker's
