@@ -353,8 +353,27 @@ impl Hash for LatticeState {
     }
 }
 
-/// An edge: the motions it drives, each from its start pose.
-pub type LatticeEdge = Vec<(Pose2, Primitive)>;
+/// An edge: the motions it drives, each from its start pose. A search edge is one motion and
+/// is stored inline (no allocation per generated node, so a large search is also freed in
+/// one go when it stops); an analytic finishing edge holds its whole chain. Derefs to the
+/// slice of motions.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LatticeEdge {
+    /// One motion.
+    One((Pose2, Primitive)),
+    /// A chain of motions (an analytic shot).
+    Chain(Vec<(Pose2, Primitive)>),
+}
+
+impl std::ops::Deref for LatticeEdge {
+    type Target = [(Pose2, Primitive)];
+    fn deref(&self) -> &Self::Target {
+        match self {
+            LatticeEdge::One(m) => std::slice::from_ref(m),
+            LatticeEdge::Chain(v) => v,
+        }
+    }
+}
 
 /// The lattice search problem for one query.
 pub struct LatticeProblem<'a> {
@@ -600,7 +619,7 @@ impl SearchProblem for LatticeProblem<'_> {
                                 cusps,
                             },
                             cost,
-                            vec![(s.pose, p)],
+                            LatticeEdge::One((s.pose, p)),
                         ));
                     }
                 }
@@ -634,7 +653,7 @@ impl SearchProblem for LatticeProblem<'_> {
                                 cusps: s.cusps + cusp as u32,
                             },
                             cost,
-                            vec![(s.pose, p)],
+                            LatticeEdge::One((s.pose, p)),
                         ));
                     };
                 if s.heading == 16 {
@@ -744,7 +763,7 @@ impl SearchProblem for LatticeProblem<'_> {
             edge.push((pose, p));
             pose = p.end_pose(&pose);
         }
-        Some((cost, edge))
+        Some((cost, LatticeEdge::Chain(edge)))
     }
 
     fn should_stop(&mut self) -> bool {
