@@ -671,10 +671,9 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             .and_then(|_| out.flush())
             .map_err(stdout_error)?;
     }
-    if let Some(o) = csv_out {
-        o.write(to_csv(&rows).as_bytes())?;
-    }
-    if let Some(o) = json_out {
+    let csv_text = csv_out.as_ref().map(|_| to_csv(&rows));
+    let mut json_text = None;
+    if json_out.is_some() {
         #[derive(Serialize)]
         struct Out<'a> {
             schema: &'static str,
@@ -691,8 +690,17 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             results: &rows,
         })?;
         text.push('\n');
-        o.write(text.as_bytes())?;
+        json_text = Some(text);
     }
+    // Both result files land together or not at all.
+    let mut outputs: Vec<(&Output, &[u8])> = Vec::new();
+    if let (Some(o), Some(t)) = (&csv_out, &csv_text) {
+        outputs.push((o, t.as_bytes()));
+    }
+    if let (Some(o), Some(t)) = (&json_out, &json_text) {
+        outputs.push((o, t.as_bytes()));
+    }
+    crate::common::write_together(&outputs)?;
     Ok(if summary.planned == summary.problems {
         ExitCode::SUCCESS
     } else {

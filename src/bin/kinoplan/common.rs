@@ -178,6 +178,41 @@ impl Output {
     }
 }
 
+/// Writes several outputs as one: every file output is first written in full to its
+/// temporary file, and only when all of them are written are they renamed into place (then
+/// stdout, if one of them is stdout). A failure leaves none of the files, not some of them.
+pub fn write_together(items: &[(&Output, &[u8])]) -> Result<(), CliError> {
+    let mut staged: Vec<(PathBuf, &Path)> = Vec::new();
+    let discard = |staged: &[(PathBuf, &Path)]| {
+        for (tmp, _) in staged {
+            let _ = std::fs::remove_file(tmp);
+        }
+    };
+    for (out, bytes) in items {
+        if let Some(p) = &out.path {
+            match stage(p, bytes) {
+                Ok(tmp) => staged.push((tmp, p.as_path())),
+                Err(e) => {
+                    discard(&staged);
+                    return Err(e);
+                }
+            }
+        }
+    }
+    for (k, (tmp, path)) in staged.iter().enumerate() {
+        if let Err(e) = std::fs::rename(tmp, path) {
+            discard(&staged[k..]);
+            return Err(cli_err!("cannot write {}: {e}", path.display()));
+        }
+    }
+    for (out, bytes) in items {
+        if out.path.is_none() {
+            out.write(bytes)?;
+        }
+    }
+    Ok(())
+}
+
 /// The error of a failed write to stdout (a closed pipe is said so, in one line).
 pub fn stdout_error(e: std::io::Error) -> CliError {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
@@ -189,6 +224,16 @@ pub fn stdout_error(e: std::io::Error) -> CliError {
 
 /// Writes `bytes` to `path` through a temporary file and a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let tmp = stage(path, bytes)?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        cli_err!("cannot write {}: {e}", path.display())
+    })
+}
+
+/// Writes `bytes` in full to a temporary file beside `path` (synced) and returns its name;
+/// on failure nothing is left.
+fn stage(path: &Path, bytes: &[u8]) -> Result<PathBuf, CliError> {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -204,13 +249,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     let result = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        f.sync_all()
     })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        cli_err!("cannot write {}: {e}", path.display())
-    })
+    match result {
+        Ok(()) => Ok(tmp),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(cli_err!("cannot write {}: {e}", path.display()))
+        }
+    }
 }
 
 /// True when `a` and `b` name the same file; a path that does not exist yet is compared
@@ -227,5 +274,42 @@ fn same_file(a: &Path, b: &Path) -> bool {
     match (canonical(a), canonical(b)) {
         (Some(x), Some(y)) => x == y,
         _ => false,
+    }
+}
+
+#[cfg(test)]
+mod write_together_tests {
+    use super::*;
+
+    fn dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("kinoplan-wt-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).expect("temp dir");
+        d
+    }
+
+    #[test]
+    fn a_failing_second_output_leaves_neither_file() {
+        let (a, b) = (dir("a"), dir("b"));
+        let first = Output::new(Some(a.join("plan.json")), &[]).expect("output");
+        let second = Output::new(Some(b.join("plan.svg")), &[]).expect("output");
+        // The second output's directory disappears after the checks (a full disk, a
+        // removed mount): its temporary file cannot be written.
+        std::fs::remove_dir_all(&b).expect("remove");
+        let err = write_together(&[(&first, b"{}"), (&second, b"<svg/>")]).unwrap_err();
+        assert!(err.to_string().contains("plan.svg"), "{err}");
+        let left: Vec<_> = std::fs::read_dir(&a).expect("dir").collect();
+        assert!(
+            left.is_empty(),
+            "nothing may be left in {}: {left:?}",
+            a.display()
+        );
+        // Both directories present: both files land, in full.
+        std::fs::create_dir_all(&b).expect("dir");
+        write_together(&[(&first, b"{}"), (&second, b"<svg/>")]).expect("written");
+        assert_eq!(std::fs::read(a.join("plan.json")).expect("json"), b"{}");
+        assert_eq!(std::fs::read(b.join("plan.svg")).expect("svg"), b"<svg/>");
+        let _ = std::fs::remove_dir_all(&a);
+        let _ = std::fs::remove_dir_all(&b);
     }
 }

@@ -243,10 +243,12 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         }
         None => None,
     };
-    output.write(text.as_bytes())?;
-    if let (Some(o), Some(svg)) = (svg_output, svg) {
-        o.write(svg.as_bytes())?;
+    // The record and its picture land together or not at all.
+    let mut outputs: Vec<(&Output, &[u8])> = vec![(&output, text.as_bytes())];
+    if let (Some(o), Some(svg)) = (&svg_output, &svg) {
+        outputs.push((o, svg.as_bytes()));
     }
+    crate::common::write_together(&outputs)?;
     if let Some(f) = &record.failure {
         eprintln!(
             "kinoplan: {}: {} ({}): {}",
