@@ -161,6 +161,22 @@ fn invalid(file: &str, field: &str, value: impl std::fmt::Display, reason: &str)
     }
 }
 
+/// A map or robot file the scenario names could not be read: the error names the scenario
+/// and its key too (other errors name the map or robot file, where the fix is).
+fn unreadable_map(file: &str, value: &str, e: MapError) -> ScenarioError {
+    match e {
+        MapError::Io { .. } => invalid(file, "map", format!("{value:?}"), &e.to_string()),
+        other => other.into(),
+    }
+}
+
+fn unreadable_robot(file: &str, value: &str, e: RobotError) -> ScenarioError {
+    match e {
+        RobotError::Io { .. } => invalid(file, "robot", format!("{value:?}"), &e.to_string()),
+        other => other.into(),
+    }
+}
+
 fn pose(file: &str, field: &str, v: [f64; 3]) -> Result<Pose2, ScenarioError> {
     if !v.iter().all(|x| x.is_finite()) {
         return Err(invalid(
@@ -223,7 +239,7 @@ impl Scenario {
             }
         }
         let robot_path = base_dir.join(&raw.robot);
-        let robot = load_robot(&robot_path)?;
+        let robot = load_robot(&robot_path).map_err(|e| unreadable_robot(&file, &raw.robot, e))?;
         let mut obstacles = Vec::with_capacity(raw.obstacles.len());
         for (i, o) in raw.obstacles.into_iter().enumerate() {
             obstacles.push(PolygonObstacle::new(
@@ -285,7 +301,9 @@ impl Scenario {
                                 "a ROS map carries its own resolution; remove this key",
                             ));
                         }
-                        load_ros_map_with(&p, limits)?.0
+                        load_ros_map_with(&p, limits)
+                            .map_err(|e| unreadable_map(&file, m, e))?
+                            .0
                     }
                     "map" => {
                         let r = raw.map_resolution_m.ok_or_else(|| {
@@ -304,7 +322,8 @@ impl Scenario {
                                 "must be a finite positive number of metres per cell",
                             ));
                         }
-                        load_movingai_with(&p, r, limits)?
+                        load_movingai_with(&p, r, limits)
+                            .map_err(|e| unreadable_map(&file, m, e))?
                     }
                     _ => {
                         return Err(invalid(

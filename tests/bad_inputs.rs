@@ -304,7 +304,12 @@ fn rows() -> Vec<Row> {
             &["goal_tolerance.position_m"],
         ),
         scen(scenario("map.txt", ""), &["map.txt"]),
-        row("plan scen.toml", &["nomap.yaml", "No such file"]).file("scen.toml", scenario("nomap.yaml", "")),
+        row("plan scen.toml", &["scen.toml", "`map` = \"nomap.yaml\"", "No such file"])
+            .file("scen.toml", scenario("nomap.yaml", "")),
+        row("plan scen.toml", &["scen.toml", "`robot` = \"norobot.toml\"", "No such file"]).file(
+            "scen.toml",
+            scenario("map.yaml", "").replace("robot = \"robot.toml\"", "robot = \"norobot.toml\""),
+        ),
         scen(scenario("map.yaml", "map_resolution_m = 1.0\n"), &["map_resolution_m"]),
         scen(scenario("map.yaml", "[planner]\nturbo = 1\n"), &["turbo"]),
         scen(
