@@ -20,29 +20,15 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinoplan::Pose2;
-use kinoplan::map::{Cell, CellRegion, OccupancyGrid, World};
+use kinoplan::map::synthetic::office_floor;
+use kinoplan::map::{Cell, CellRegion, World};
 use kinoplan::planner::{Budget, Plan, Planner, PlannerConfig};
 use kinoplan::robot::{Robot, load_robot};
 use kinoplan::scenario::GoalTolerance;
 
-/// The planner panel's office floor: rooms 10 m square with 0.2 m walls and a 1.6 m doorway
-/// in the middle of every wall.
+/// The planner panel's office floor (2000 x 2000 cells, see `synthetic::office_floor`).
 fn office_2000() -> World {
-    let mut g = OccupancyGrid::new(2000, 2000, 0.05, [0.0, 0.0], Cell::Free).expect("grid");
-    for k in 0..=10 {
-        let c = k as f64 * 10.0;
-        g.fill_rect_m(c - 0.1, 0.0, c + 0.1, 100.0, Cell::Occupied);
-        g.fill_rect_m(0.0, c - 0.1, 100.0, c + 0.1, Cell::Occupied);
-    }
-    for i in 0..10 {
-        for k in 1..10 {
-            let mid = i as f64 * 10.0 + 5.0;
-            let c = k as f64 * 10.0;
-            g.fill_rect_m(c - 0.2, mid - 0.8, c + 0.2, mid + 0.8, Cell::Free);
-            g.fill_rect_m(mid - 0.8, c - 0.2, mid + 0.8, c + 0.2, Cell::Free);
-        }
-    }
-    World::from_grid(g)
+    World::from_grid(office_floor(10).expect("grid"))
 }
 
 fn robot() -> Robot {

@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use kinoplan::Pose2;
-use kinoplan::map::{Cell, OccupancyGrid, World, load_movingai, load_ros_map};
+use kinoplan::map::synthetic::office_floor;
+use kinoplan::map::{Cell, World, load_movingai, load_ros_map};
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
 use kinoplan::robot::load_robot;
 use kinoplan::scenario::{GoalTolerance, Scenario};
@@ -160,23 +161,9 @@ fn panel(name: &str, world: World, robot: &str, pairs: usize, min_dist_m: f64, s
 }
 
 /// A 100 m x 100 m office floor at 5 cm (2000 x 2000 cells): rooms 10 m square with 0.2 m
-/// walls and a 1.6 m doorway in the middle of every wall.
+/// walls and a 1.6 m doorway in the middle of every wall (`synthetic::office_floor`).
 fn office_2000() -> World {
-    let mut g = OccupancyGrid::new(2000, 2000, 0.05, [0.0, 0.0], Cell::Free).expect("grid");
-    for k in 0..=10 {
-        let c = k as f64 * 10.0;
-        g.fill_rect_m(c - 0.1, 0.0, c + 0.1, 100.0, Cell::Occupied);
-        g.fill_rect_m(0.0, c - 0.1, 100.0, c + 0.1, Cell::Occupied);
-    }
-    for i in 0..10 {
-        for k in 1..10 {
-            let mid = i as f64 * 10.0 + 5.0;
-            let c = k as f64 * 10.0;
-            g.fill_rect_m(c - 0.2, mid - 0.8, c + 0.2, mid + 0.8, Cell::Free);
-            g.fill_rect_m(mid - 0.8, c - 0.2, mid + 0.8, c + 0.2, Cell::Free);
-        }
-    }
-    World::from_grid(g)
+    World::from_grid(office_floor(10).expect("grid"))
 }
 
 fn route_75m() {

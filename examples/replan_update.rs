@@ -10,28 +10,15 @@ use std::path::Path;
 use std::time::Instant;
 
 use kinoplan::Pose2;
-use kinoplan::map::{Cell, CellRegion, OccupancyGrid, World};
+use kinoplan::map::synthetic::office_floor;
+use kinoplan::map::{Cell, CellRegion, World};
 use kinoplan::planner::{Budget, Planner, PlannerConfig};
 use kinoplan::robot::load_robot;
 use kinoplan::scenario::GoalTolerance;
 
 /// Nine 10 m rooms with 0.2 m walls and a 1.6 m doorway in the middle of every inner wall.
 fn office() -> World {
-    let mut g = OccupancyGrid::new(600, 600, 0.05, [0.0, 0.0], Cell::Free).expect("grid");
-    for k in 0..=3 {
-        let c = k as f64 * 10.0;
-        g.fill_rect_m(c - 0.1, 0.0, c + 0.1, 30.0, Cell::Occupied);
-        g.fill_rect_m(0.0, c - 0.1, 30.0, c + 0.1, Cell::Occupied);
-    }
-    for i in 0..3 {
-        for k in 1..3 {
-            let mid = i as f64 * 10.0 + 5.0;
-            let c = k as f64 * 10.0;
-            g.fill_rect_m(c - 0.2, mid - 0.8, c + 0.2, mid + 0.8, Cell::Free);
-            g.fill_rect_m(mid - 0.8, c - 0.2, mid + 0.8, c + 0.2, Cell::Free);
-        }
-    }
-    World::from_grid(g)
+    World::from_grid(office_floor(3).expect("grid"))
 }
 
 fn ms(t: Instant) -> f64 {

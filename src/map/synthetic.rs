@@ -33,6 +33,30 @@ impl SplitMix64 {
     }
 }
 
+/// An office floor of `rooms x rooms` rooms, each 10 m square, at 5 cm: 0.2 m walls on every
+/// room edge (the outer ones included) and a 1.6 m doorway in the middle of every inner wall.
+/// `office_floor(10)` is the 2000 x 2000-cell floor of the route and map-update benchmarks.
+/// `None` when the grid would not fit (`rooms` is 0 or too large).
+pub fn office_floor(rooms: usize) -> Option<OccupancyGrid> {
+    let cells = rooms.checked_mul(200)?;
+    let mut g = OccupancyGrid::new(cells, cells, 0.05, [0.0, 0.0], Cell::Free).ok()?;
+    let side_m = rooms as f64 * 10.0;
+    for k in 0..=rooms {
+        let c = k as f64 * 10.0;
+        g.fill_rect_m(c - 0.1, 0.0, c + 0.1, side_m, Cell::Occupied);
+        g.fill_rect_m(0.0, c - 0.1, side_m, c + 0.1, Cell::Occupied);
+    }
+    for i in 0..rooms {
+        for k in 1..rooms {
+            let mid = i as f64 * 10.0 + 5.0;
+            let c = k as f64 * 10.0;
+            g.fill_rect_m(c - 0.2, mid - 0.8, c + 0.2, mid + 0.8, Cell::Free);
+            g.fill_rect_m(mid - 0.8, c - 0.2, mid + 0.8, c + 0.2, Cell::Free);
+        }
+    }
+    Some(g)
+}
+
 /// The "structured" map of the project's collision design study: 20 m x 20 m at 5 cm
 /// (400 x 400 cells), four one-cell-thick walls with door gaps, 28 boxes of 0.15..0.45 m and 30
 /// single noise cells (about 2,000 occupied cells), all from `seed`.
@@ -75,4 +99,25 @@ pub fn structured_map(seed: u64) -> OccupancyGrid {
         g.set_cell(c, r, Cell::Occupied);
     }
     g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn office_floor_has_walls_and_doorways_where_documented() {
+        let g = office_floor(3).expect("grid");
+        assert_eq!((g.width(), g.height()), (600, 600));
+        // Outer and inner walls are occupied; the middle of an inner wall is a doorway.
+        assert_eq!(g.cell_at([0.05, 15.0]), Some(Cell::Occupied));
+        assert_eq!(g.cell_at([10.0, 2.0]), Some(Cell::Occupied));
+        assert_eq!(g.cell_at([10.0, 5.0]), Some(Cell::Free));
+        assert_eq!(g.cell_at([15.0, 20.0]), Some(Cell::Free));
+        // The outer walls have no doorway; room interiors are free.
+        assert_eq!(g.cell_at([0.05, 5.0]), Some(Cell::Occupied));
+        assert_eq!(g.cell_at([5.0, 5.0]), Some(Cell::Free));
+        assert!(office_floor(0).is_none());
+        assert!(office_floor(usize::MAX).is_none());
+    }
 }
