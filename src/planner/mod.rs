@@ -884,19 +884,23 @@ impl Planner {
         let t0 = Instant::now();
         let heuristic = self.heuristic_for(&goal, self.heuristic_cell_m(), &stop);
         let heuristic_ms = t0.elapsed().as_secs_f64() * 1e3;
+        // A stop by `stop`, during the table build or the search: cancelled, or out of time.
+        let stopped = |stats: PlanStats| {
+            if cancelled.load(Ordering::Relaxed) {
+                PlanError::Cancelled { stats }
+            } else {
+                PlanError::BudgetExhausted {
+                    budget: format!("time_budget_ms = {}", self.config.time_budget_ms),
+                    stats,
+                    reverse_would_help: None,
+                }
+            }
+        };
         let Some((h2d, cached)) = heuristic else {
-            let stats = PlanStats {
+            return Err(stopped(PlanStats {
                 heuristic_ms,
                 ..PlanStats::default()
-            };
-            if cancelled.load(Ordering::Relaxed) {
-                return Err(PlanError::Cancelled { stats });
-            }
-            return Err(PlanError::BudgetExhausted {
-                budget: format!("time_budget_ms = {}", self.config.time_budget_ms),
-                stats,
-                reverse_would_help: None,
-            });
+            }));
         };
         if !h2d.is_reachable([start.x, start.y]) {
             return Err(PlanError::GoalUnreachable);
@@ -967,16 +971,7 @@ impl Planner {
                     reverse_would_help: None,
                 });
             }
-            SearchStatus::Stopped => {
-                if cancelled.load(Ordering::Relaxed) {
-                    return Err(PlanError::Cancelled { stats });
-                }
-                return Err(PlanError::BudgetExhausted {
-                    budget: format!("time_budget_ms = {}", self.config.time_budget_ms),
-                    stats,
-                    reverse_would_help: None,
-                });
-            }
+            SearchStatus::Stopped => return Err(stopped(stats)),
         }
         let mut motions: Vec<(Pose2, Primitive)> = Vec::new();
         for (_, edge) in &outcome.path {
