@@ -73,10 +73,32 @@
 //!
 //! Each motion is checked against the platform (curvature `<= tan(delta_max)/L` within
 //! [`CheckOptions::curvature_tolerance`], no rotation in place for a car, no reverse where the
-//! robot file forbids it) and swept through the world with the collision module's sound swept
-//! check ([`CollisionChecker::check_motion`]): collisions, leaving the map and unknown space
-//! are found between samples too, and reported with the deepest penetration found on that
-//! motion. The optional [`PathRequest`] adds `start_mismatch` / `goal_mismatch`.
+//! robot file forbids it) and swept through the world by the checker's own collision method
+//! (below): collisions, leaving the map and unknown space are found between samples too, and
+//! reported with the deepest penetration found on that motion. The optional [`PathRequest`]
+//! adds `start_mismatch` / `goal_mismatch`.
+//!
+//! # Collision verdict
+//! The checker does not ask the planner's swept check ([`CollisionChecker::check_motion`]).
+//! It decides every pose and motion by a second method that shares nothing with it but the
+//! loaded map: the map's blocked cells as sorted runs per grid row, the polygon obstacles and
+//! the bounds, tested with the checker's own planar geometry (the footprint's slice of each
+//! grid row against the row's runs; the convex hull of a convex footprint part at both ends of
+//! a straight, which is exactly what it sweeps; for arcs and rotations the hull grown by the
+//! largest sagitta of a footprint point's circle, refined by bisection). Guarantees, with the
+//! collision tolerance `tol` ([`crate::collision::CollisionOptions::tolerance_m`], 1 mm by
+//! default):
+//! - a reported collision is a pose at which the footprint truly overlaps an obstacle (by more
+//!   than 1e-9 m), leaves the bounds or enters forbidden unknown space;
+//! - a motion reported free has no pose with a footprint point deeper than `tol / 2` inside an
+//!   obstacle or outside the bounds.
+//!
+//! The planner's own swept check never lets the footprint touch an obstacle (it keeps `tol`
+//! at every pose it evaluates), so a correct plan always passes this check, and a plan it
+//! rejects points at a real overlap. [`Margins::min_clearance_m`] is the path's smallest
+//! clearance within 1 mm, from exact distances (the collision module's) refined by branch and
+//! bound. [`check_motion_independent`] and [`check_pose_independent`] expose the verdict for
+//! one motion or pose.
 //!
 //! # Timing (when every pose has a time stamp)
 //! From poses and times only, with bounds that never reject a feasible motion: the mean speed
@@ -105,20 +127,19 @@
 //! its own plan ([`CheckOptions::own_plan`]), every violation is `evaluation_error`: the final
 //! check disagrees with the planner, which is a bug, reported and never hidden.
 
+mod collide;
 pub mod input;
 
 use serde::Serialize;
 
-use crate::collision::{
-    CollisionChecker, CollisionError, CollisionOptions, HitCause, MotionVerdict, PoseVerdict,
-    Primitive,
-};
+use crate::collision::{CollisionChecker, CollisionError, CollisionOptions, Primitive};
 use crate::geom::{Pose2, angle_diff};
 use crate::map::World;
 use crate::path::{Motion, TimedPose};
 use crate::profile::Trajectory;
 use crate::robot::{Platform, Robot};
 use crate::scenario::GoalTolerance;
+use collide::{Body, Contact, Motion as SweepMotion, MotionShape, Scene, SweepVerdict};
 
 pub use input::{load_path_any, parse_path_any_json, parse_path_nav_msgs};
 
@@ -432,8 +453,12 @@ pub struct Violation {
 /// How far the path stays from its limits.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default, schemars::JsonSchema)]
 pub struct Margins {
-    /// The smallest clearance lower bound of the swept checks, metres (negative when
-    /// colliding). A lower bound: exact near obstacles, the distance field's bound far away.
+    /// The smallest clearance of the footprint over the whole path, metres (negative when
+    /// colliding: minus the deepest penetration found), within 1 mm of the true minimum over
+    /// the continuous motions: exact clearances at the poses and at points between them,
+    /// refined where the clearance's Lipschitz bound could hide a smaller value. (Computed
+    /// with the collision module's exact distance; the collision verdict itself is the
+    /// checker's own, see the module docs.)
     pub min_clearance_m: Option<f64>,
     /// The smallest `kappa_max - |kappa|` over translations, 1/m (cars only).
     pub curvature_margin_per_m: Option<f64>,
@@ -454,6 +479,8 @@ pub struct CheckStats {
     pub swept_checks: usize,
     /// Exact pose checks.
     pub pose_checks: usize,
+    /// Exact clearance evaluations for [`Margins::min_clearance_m`].
+    pub clearance_evaluations: usize,
 }
 
 /// The verdict on a path or trajectory.
@@ -780,19 +807,80 @@ fn max_opt(a: Option<f64>, b: f64) -> Option<f64> {
     Some(a.map_or(b, |a| a.max(b)))
 }
 
-fn kind_of(cause: HitCause) -> ViolationKind {
-    match cause {
-        HitCause::Obstacle => ViolationKind::Collision,
-        HitCause::OutOfMap => ViolationKind::OutOfMap,
-        HitCause::Unknown => ViolationKind::UnknownSpace,
+fn kind_of(contact: Contact) -> ViolationKind {
+    match contact {
+        Contact::Obstacle(_) => ViolationKind::Collision,
+        Contact::OutOfMap => ViolationKind::OutOfMap,
+        Contact::Unknown => ViolationKind::UnknownSpace,
     }
 }
 
-fn cause_text(cause: HitCause) -> &'static str {
-    match cause {
-        HitCause::Obstacle => "overlaps an obstacle",
-        HitCause::OutOfMap => "leaves the map",
-        HitCause::Unknown => "enters unknown space",
+fn cause_text(contact: Contact) -> String {
+    match contact {
+        Contact::Obstacle(None) => "overlaps an occupied map cell".to_string(),
+        Contact::Obstacle(Some(i)) => format!("overlaps polygon obstacle {i}"),
+        Contact::OutOfMap => "leaves the map".to_string(),
+        Contact::Unknown => "enters unknown space".to_string(),
+    }
+}
+
+/// The accuracy of [`Margins::min_clearance_m`], metres.
+pub const CLEARANCE_ACCURACY_M: f64 = 1e-3;
+
+/// One interval of a motion in the clearance branch and bound, ordered by its lower bound.
+#[derive(Debug, Clone, Copy)]
+struct Interval {
+    lb: f64,
+    m: usize,
+    u0: f64,
+    u1: f64,
+    c0: f64,
+    c1: f64,
+}
+
+impl PartialEq for Interval {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == std::cmp::Ordering::Equal
+    }
+}
+
+impl Eq for Interval {}
+
+impl PartialOrd for Interval {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Interval {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.lb
+            .total_cmp(&other.lb)
+            .then(self.m.cmp(&other.m))
+            .then(self.u0.total_cmp(&other.u0))
+    }
+}
+
+/// The checker's reading of a collision-module primitive as a motion to sweep.
+fn sweep_motion(p: &Primitive) -> SweepMotion {
+    match *p {
+        Primitive::Straight { length_m } => SweepMotion {
+            shape: MotionShape::Straight,
+            extent: length_m,
+        },
+        Primitive::Arc {
+            curvature_per_m,
+            length_m,
+        } => SweepMotion {
+            shape: MotionShape::Arc {
+                kappa: curvature_per_m,
+            },
+            extent: length_m,
+        },
+        Primitive::Rotate { angle_rad } => SweepMotion {
+            shape: MotionShape::Rotate,
+            extent: angle_rad,
+        },
     }
 }
 
@@ -858,6 +946,63 @@ pub fn check_path(
         ctx.timing();
     }
     Ok(ctx.finish())
+}
+
+/// The checker's own collision verdict on one motion (see the [module docs](self#collision-verdict)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IndependentVerdict {
+    /// No pose of the motion has a footprint point deeper than half the tolerance inside an
+    /// obstacle or outside the bounds.
+    Free,
+    /// The footprint truly overlaps an obstacle (or leaves the bounds, or enters unknown space)
+    /// at `pose`, reached at the signed parameter `at` (length in m, angle in rad).
+    Collides {
+        /// Signed parameter of the overlapping pose found first.
+        at: f64,
+        /// That pose.
+        pose: Pose2,
+        /// `collision`, `out_of_map` or `unknown_space`.
+        kind: ViolationKind,
+    },
+}
+
+/// Decides one motion `primitive` from `start` for `footprint` in the world of `checker` by the
+/// checker's own method (not [`CollisionChecker::check_motion`]: that is the planner's), with
+/// the bisection tolerance `tolerance_m`. For cross-checks of the two methods; [`check_path`]
+/// uses the same verdict on every reconstructed motion.
+pub fn check_motion_independent(
+    checker: &CollisionChecker,
+    footprint: &crate::Footprint,
+    start: &Pose2,
+    primitive: &Primitive,
+    tolerance_m: f64,
+) -> IndependentVerdict {
+    let scene = Scene::new(checker.world(), checker.row_runs());
+    match scene.sweep(
+        &Body::new(footprint),
+        [start.x, start.y, start.theta],
+        sweep_motion(primitive),
+        tolerance_m,
+    ) {
+        SweepVerdict::Free => IndependentVerdict::Free,
+        SweepVerdict::Hit { at, pose, contact } => IndependentVerdict::Collides {
+            at,
+            pose: Pose2::new(pose[0], pose[1], pose[2]).normalized(),
+            kind: kind_of(contact),
+        },
+    }
+}
+
+/// The checker's own verdict on one pose: `None` when free, else `collision`, `out_of_map` or
+/// `unknown_space`. Overlaps thinner than 1e-9 m count as touching, which is free.
+pub fn check_pose_independent(
+    checker: &CollisionChecker,
+    footprint: &crate::Footprint,
+    pose: &Pose2,
+) -> Option<ViolationKind> {
+    Scene::new(checker.world(), checker.row_runs())
+        .pose_contact(&Body::new(footprint), pose.x, pose.y, pose.theta)
+        .map(kind_of)
 }
 
 /// [`check_path`] with a collision checker built from `world` (default collision options).
@@ -973,6 +1118,9 @@ pub fn check_plan(
 struct Context<'a> {
     robot: &'a Robot,
     checker: &'a CollisionChecker,
+    /// The world as the checker's own collision verdict sees it.
+    scene: Scene<'a>,
+    body: Body,
     poses: &'a [TimedPose],
     request: Option<&'a PathRequest>,
     o: &'a CheckOptions,
@@ -1028,6 +1176,8 @@ impl<'a> Context<'a> {
         Ok(Context {
             robot,
             checker,
+            scene: Scene::new(checker.world(), checker.row_runs()),
+            body: Body::new(&robot.footprint),
             poses,
             request,
             o,
@@ -1084,15 +1234,18 @@ impl<'a> Context<'a> {
         }
     }
 
-    /// Exact check of one pose; a violation at `index` when it collides.
+    /// The checker's own verdict on one pose; a violation at `index` when it collides.
     fn check_pose_at(&mut self, index: usize) {
         self.stats.pose_checks += 1;
         let pose = self.pose(index);
-        if let PoseVerdict::Collision { cause, .. } = self.checker.check_pose(&pose) {
+        if let Some(contact) = self
+            .scene
+            .pose_contact(&self.body, pose.x, pose.y, pose.theta)
+        {
             let clearance = self.checker.clearance_m(&pose).min(0.0);
             self.margins.min_clearance_m = min_opt(self.margins.min_clearance_m, clearance);
             self.out.push(
-                kind_of(cause),
+                kind_of(contact),
                 index,
                 self.s[index],
                 clearance,
@@ -1104,56 +1257,138 @@ impl<'a> Context<'a> {
                     pose.x,
                     pose.y,
                     pose.theta,
-                    cause_text(cause)
+                    cause_text(contact)
                 ),
             );
         }
     }
 
-    /// Swept check of motion `i`; a violation when it collides.
+    /// The checker's own swept verdict on motion `i`; a violation when it collides.
     fn sweep(&mut self, i: usize, primitive: &Primitive) {
         self.stats.swept_checks += 1;
         let a = self.pose(i);
-        match self.checker.check_motion(&a, primitive) {
-            MotionVerdict::Free { min_clearance_m } => {
-                self.margins.min_clearance_m =
-                    min_opt(self.margins.min_clearance_m, min_clearance_m);
+        let verdict = self.scene.sweep(
+            &self.body,
+            [a.x, a.y, a.theta],
+            sweep_motion(primitive),
+            self.checker.options().tolerance_m,
+        );
+        if let SweepVerdict::Hit { at, pose, contact } = verdict {
+            let pose = Pose2::new(pose[0], pose[1], pose[2]).normalized();
+            // The deepest penetration found on the rest of the motion.
+            let extent = primitive.signed_extent();
+            let mut depth = self.checker.clearance_m(&pose);
+            for k in 1..=8 {
+                let u = at + (extent - at) * k as f64 / 8.0;
+                let p = primitive.pose_at(&a, u).normalized();
+                depth = depth.min(self.checker.clearance_m(&p));
             }
-            MotionVerdict::Hit { at, pose, cause } => {
-                // The deepest penetration found on the rest of the motion.
-                let extent = primitive.signed_extent();
-                let mut depth = self.checker.clearance_m(&pose);
-                for k in 1..=8 {
-                    let u = at + (extent - at) * k as f64 / 8.0;
-                    let p = primitive.pose_at(&a, u).normalized();
-                    depth = depth.min(self.checker.clearance_m(&p));
+            let depth = depth.min(0.0);
+            self.margins.min_clearance_m = min_opt(self.margins.min_clearance_m, depth);
+            let s_at = match primitive {
+                Primitive::Rotate { .. } => self.s[i],
+                _ => self.s[i] + at.abs(),
+            };
+            self.out.push(
+                kind_of(contact),
+                i,
+                s_at,
+                depth,
+                0.0,
+                "m",
+                Some(pose),
+                format!(
+                    "the motion from pose {i} to pose {} {} at ({:.3}, {:.3}, {:.4}), s = {s_at:.3} m (deepest penetration found {:.4} m)",
+                    i + 1,
+                    cause_text(contact),
+                    pose.x,
+                    pose.y,
+                    pose.theta,
+                    -depth
+                ),
+            );
+        }
+    }
+
+    /// The path's smallest clearance within [`CLEARANCE_ACCURACY_M`] of the true minimum over
+    /// the continuous motions: exact clearances at every pose, then branch and bound over
+    /// the motions (the clearance changes at most `V` per unit of a motion's parameter, `V`
+    /// the fastest footprint point, so an interval with end clearances `ca`, `cb` and extent
+    /// `d` holds nothing below `(ca + cb - V d) / 2`).
+    fn clearance_margin(&mut self) {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let n = self.poses.len();
+        if n == 0 {
+            return;
+        }
+        let c: Vec<f64> = (0..n)
+            .map(|i| self.checker.clearance_m(&self.pose(i)))
+            .collect();
+        let mut best = c.iter().copied().fold(f64::INFINITY, f64::min);
+        let mut heap = BinaryHeap::new();
+        let mut motions = Vec::new();
+        for (i, step) in self.steps.iter().enumerate() {
+            let Some(p) = step.primitive() else {
+                continue;
+            };
+            let inconsistent = matches!(step, Step::Drive { lateral_m, along_m, .. }
+                if lateral_m.abs() > self.o.lateral_tolerance_m
+                    + along_m * (0.5 * self.o.angle_tolerance_rad).tan());
+            if inconsistent {
+                continue; // not a motion this robot drives: its poses count, nothing between
+            }
+            let v = self.body.max_speed(sweep_motion(&p).shape);
+            let extent = p.signed_extent().abs();
+            if !(v.is_finite() && extent.is_finite()) {
+                continue;
+            }
+            let m = motions.len();
+            motions.push((i, p, v));
+            let lb = 0.5 * (c[i] + c[i + 1] - v * extent);
+            heap.push(Reverse(Interval {
+                lb,
+                m,
+                u0: 0.0,
+                u1: extent,
+                c0: c[i],
+                c1: c[i + 1],
+            }));
+        }
+        let mut budget = 20_000usize;
+        while let Some(Reverse(iv)) = heap.pop() {
+            if !(iv.lb < best - CLEARANCE_ACCURACY_M) || budget == 0 {
+                break;
+            }
+            budget -= 1;
+            let (i, p, v) = motions[iv.m];
+            let sign = p.signed_extent().signum();
+            let mid = 0.5 * (iv.u0 + iv.u1);
+            let cm = self
+                .checker
+                .clearance_m(&p.pose_at(&self.pose(i), sign * mid).normalized());
+            best = best.min(cm);
+            for (u0, u1, c0, c1) in [(iv.u0, mid, iv.c0, cm), (mid, iv.u1, cm, iv.c1)] {
+                let lb = 0.5 * (c0 + c1 - v * (u1 - u0));
+                if lb < best - CLEARANCE_ACCURACY_M {
+                    heap.push(Reverse(Interval {
+                        lb,
+                        m: iv.m,
+                        u0,
+                        u1,
+                        c0,
+                        c1,
+                    }));
                 }
-                let depth = depth.min(0.0);
-                self.margins.min_clearance_m = min_opt(self.margins.min_clearance_m, depth);
-                let s_at = match primitive {
-                    Primitive::Rotate { .. } => self.s[i],
-                    _ => self.s[i] + at.abs(),
-                };
-                self.out.push(
-                    kind_of(cause),
-                    i,
-                    s_at,
-                    depth,
-                    0.0,
-                    "m",
-                    Some(pose),
-                    format!(
-                        "the motion from pose {i} to pose {} {} at ({:.3}, {:.3}, {:.4}), s = {s_at:.3} m (deepest penetration found {:.4} m)",
-                        i + 1,
-                        cause_text(cause),
-                        pose.x,
-                        pose.y,
-                        pose.theta,
-                        -depth
-                    ),
-                );
             }
         }
+        // Past the work cap, the unrefined intervals still bound the minimum from below.
+        let floor = match heap.peek() {
+            Some(Reverse(iv)) if budget == 0 => best.min(iv.lb),
+            _ => best,
+        };
+        self.stats.clearance_evaluations = n + (20_000 - budget);
+        self.margins.min_clearance_m = min_opt(self.margins.min_clearance_m, floor);
     }
 
     fn geometry(&mut self) {
@@ -1290,6 +1525,7 @@ impl<'a> Context<'a> {
                 }
             }
         }
+        self.clearance_margin();
     }
 
     fn endpoint(&mut self, index: usize, want: &Pose2, kind: ViolationKind, tol: GoalTolerance) {

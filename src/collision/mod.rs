@@ -36,13 +36,15 @@
 //! footprint point moves faster than V per unit parameter, the motion is free on `[u, u + d/V]`.
 //! Far from obstacles, disks of the cover (each needs only its centre's speed, since a disk is
 //! rotation-invariant) give long steps from the distance field. Near obstacles, the exact
-//! distance from parry gives the step. Every step is lengthened by the tolerance: from a pose
-//! with clearance d, the step `(d + tolerance_m) / V` lets no point move deeper than
-//! `tolerance_m` into an obstacle, and it is never shorter than `tolerance_m / V`, so the loop
-//! ends after at most `length x V / tolerance_m` steps. Soundness: if
-//! any pose of the continuous motion has a footprint point deeper than
-//! [`CollisionOptions::tolerance_m`] inside an obstacle (or outside the bounds), the check
-//! reports a hit, at most `tolerance_m / V` after the first contact.
+//! distance from parry gives the step. From a pose with clearance d the step is `d / V`, so no
+//! point reaches an obstacle before the next pose; a pose closer than
+//! [`CollisionOptions::tolerance_m`] to an obstacle (or to the bounds) ends the check as a
+//! hit, so every step is at least `tolerance_m / V` and the loop ends after at most
+//! `length x V / tolerance_m` steps. Soundness: a motion reported free never overlaps an
+//! obstacle or leaves the bounds at any pose of the continuous motion; a motion that comes
+//! within `tolerance_m` of one at an evaluated pose is reported as a hit there (a near miss
+//! closer than the tolerance counts as a collision). The feasibility checker
+//! ([`crate::check`]) re-decides every motion by a second, independent method.
 //!
 //! # Local updates
 //! The distance transform is separable: a column pass (each column on its own) and a row pass
@@ -67,15 +69,17 @@ use shapes::{FootprintShape, Obstacles, PartTag};
 
 use crate::geom::Pose2;
 use crate::map::polygon::{boundary_distance, contains_point};
+use crate::map::runs::RowRuns;
 use crate::map::{Cell, CellRegion, World};
 use crate::robot::Footprint;
 
 /// Settings of the collision checker, with documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CollisionOptions {
-    /// Swept checks report every motion in which some footprint point goes deeper than this
-    /// into an obstacle, metres. Default 0.001 (1 mm). Smaller values cost more steps only
-    /// where the footprint grazes an obstacle.
+    /// Swept checks report a hit where the footprint comes closer than this to an obstacle
+    /// or to the bounds at an evaluated pose, metres; a motion reported free never touches
+    /// one. Default 0.001 (1 mm). Smaller values cost more steps only where the footprint
+    /// grazes an obstacle.
     pub tolerance_m: f64,
     /// Cell size of the distance field of a polygon-only world, metres. Default 0.05. (Grid
     /// worlds use the grid's cells.)
@@ -267,7 +271,7 @@ pub enum HitCause {
 /// The verdict on one motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum MotionVerdict {
-    /// No pose of the motion overlaps an obstacle by more than the tolerance.
+    /// No pose of the motion overlaps an obstacle or leaves the bounds.
     Free {
         /// The smallest clearance lower bound found at the evaluated poses, metres (each is
         /// at most the true clearance there).
@@ -275,9 +279,9 @@ pub enum MotionVerdict {
     },
     /// The motion collides.
     Hit {
-        /// Signed parameter of the first contact found (arc length in m, or angle in rad for
-        /// rotations; same sign as the primitive); at most `tolerance_m / V` after the true
-        /// first contact.
+        /// Signed parameter of the first evaluated pose found overlapping, or closer than
+        /// `tolerance_m` to, an obstacle or the bounds (arc length in m, or angle in rad for
+        /// rotations; same sign as the primitive).
         at: f64,
         /// The pose there (world frame, heading normalised).
         pose: Pose2,
@@ -466,6 +470,11 @@ pub struct CollisionChecker {
     polygons_local: Vec<Vec<[f64; 2]>>,
     /// Number of blocked grid cells (occupied, and unknown unless allowed).
     blocked_grid_cells: usize,
+    /// The world the checker answers for, and its blocked cells as row runs: the map as
+    /// loaded, for the independent feasibility checker (which shares nothing else with this
+    /// module).
+    world: World,
+    runs: Option<RowRuns>,
     pose_checks: AtomicU64,
     exact_pose_checks: AtomicU64,
     motion_checks: AtomicU64,
@@ -720,6 +729,8 @@ impl CollisionChecker {
             allow_unknown: world.allow_unknown,
         });
         Ok(CollisionChecker {
+            world: world.clone(),
+            runs: world.grid().map(|g| RowRuns::new(g, world.allow_unknown)),
             origin,
             size,
             field,
@@ -917,6 +928,20 @@ impl CollisionChecker {
             |c| c[3] >= ur0 && c[1] <= ur1 && c[0] <= uc1 && c[2] >= uc0,
             added,
         );
+        // The loaded map the independent checker reads: the region's cells and rows.
+        let cells: Vec<Cell> = (region.row0..region.row_end())
+            .flat_map(|r| (region.col0..region.col_end()).map(move |c| (c, r)))
+            .map(|(c, r)| grid.cell(c, r).unwrap_or(Cell::Free))
+            .collect();
+        // The world's grid was checked above to have this shape, so the region fits.
+        self.world
+            .set_cells(region, &cells)
+            .map_err(|e| CollisionError::Update {
+                reason: e.to_string(),
+            })?;
+        if let (Some(runs), Some(g)) = (self.runs.as_mut(), self.world.grid()) {
+            runs.update_rows(g, region.row0..region.row_end());
+        }
         Ok(out)
     }
 
@@ -947,6 +972,18 @@ impl CollisionChecker {
             && bits(&self.field) == bits(&other.field)
             && reject_same
             && self.obstacles.same_parts_as(&other.obstacles)
+    }
+
+    /// The world this checker answers for (as given to [`CollisionChecker::new`], with the
+    /// cells of every [`CollisionChecker::update_cells`] since).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The world's blocked grid cells as sorted runs per row (`None` without a grid): the
+    /// view of the map the independent feasibility checker decides collisions on.
+    pub fn row_runs(&self) -> Option<&RowRuns> {
+        self.runs.as_ref()
     }
 
     /// The options in use.
@@ -1264,7 +1301,7 @@ impl CollisionChecker {
             // Distance-field certificates: the circumscribed disk, or all disks of the cover.
             let circ_gap = self.lb(tf(p.x, p.y, c, s, self.fp.circ.c)) - self.fp.circ.r;
             if circ_gap > 0.0 {
-                let circ_step = step_of(circ_gap + tol, circ_speed);
+                let circ_step = step_of(circ_gap, circ_speed);
                 if u + circ_step >= total {
                     min_clear = min_clear.min(circ_gap);
                     break MotionVerdict::Free {
@@ -1277,9 +1314,9 @@ impl CollisionChecker {
             for (d, &v) in self.fp.cover.iter().zip(&disk_speeds) {
                 let gap = self.lb(tf(p.x, p.y, c, s, d.c)) - d.r;
                 cover_gap = cover_gap.min(gap);
-                cover_step = cover_step.min(step_of(gap + tol, v));
+                cover_step = cover_step.min(step_of(gap, v));
             }
-            let field_step = step_of(circ_gap + tol, circ_speed).max(cover_step);
+            let field_step = step_of(circ_gap, circ_speed).max(cover_step);
             let field_gap = circ_gap.max(cover_gap);
             if field_gap > 0.0 && (field_step * v_max >= switch_m || u + field_step >= total) {
                 min_clear = min_clear.min(field_gap);
@@ -1311,8 +1348,20 @@ impl CollisionChecker {
                 };
             }
             let d = q.distance_m.min(bd);
+            if d < tol {
+                // Closer than the tolerance: a hit (the motion never overlaps what it passes).
+                break MotionVerdict::Hit {
+                    at: sign * u,
+                    pose: self.global(p.x, p.y, p.theta),
+                    cause: if bd <= q.distance_m {
+                        HitCause::OutOfMap
+                    } else {
+                        q.nearest.map_or(HitCause::Obstacle, cause_of)
+                    },
+                };
+            }
             min_clear = min_clear.min(d);
-            let step = step_of(d + tol, v_max);
+            let step = step_of(d, v_max);
             if u + step >= total {
                 break MotionVerdict::Free {
                     min_clearance_m: min_clear,

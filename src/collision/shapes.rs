@@ -139,6 +139,8 @@ pub(crate) struct NearQuery {
     pub distance_m: f64,
     /// The first part found intersecting, if any.
     pub hit: Option<PartTag>,
+    /// The part nearest to the footprint found within the search radius, if any.
+    pub nearest: Option<PartTag>,
 }
 
 impl Obstacles {
@@ -230,6 +232,26 @@ impl Obstacles {
         fp.dyn_shape().compute_aabb(iso).loosened(margin)
     }
 
+    /// Distance between a part and the footprint placed at `iso` (0 when they intersect; a
+    /// non-finite or unsupported answer counts as contact, so it can never lengthen a step).
+    ///
+    /// Two cuboids go through the support-map (GJK) distance: parry2d-f64 0.25.3's dedicated
+    /// cuboid-cuboid distance is wrong when the boxes overlap along one axis (a 0.8 m x 0.4 m
+    /// box 12 mm beside a 5 cm cell, edges parallel, comes out 0.38 m away), which let the
+    /// swept check step through a cell.
+    #[inline]
+    fn distance(part: &Part, fp: &FootprintShape, iso: &Isometry<f64>) -> f64 {
+        let d = if let (PartShape::Cuboid(c), FootprintShape::Cuboid(f, _)) = (&part.shape, fp) {
+            let pos12 = part.iso.inv_mul(iso);
+            Ok(query::details::distance_support_map_support_map(
+                &pos12, c, f,
+            ))
+        } else {
+            query::distance(&part.iso, part.dyn_shape(), iso, fp.dyn_shape())
+        };
+        d.ok().filter(|d| d.is_finite()).unwrap_or(0.0)
+    }
+
     #[inline]
     fn intersects(part: &Part, fp: &FootprintShape, iso: &Isometry<f64>) -> bool {
         if let (PartShape::Cuboid(c), FootprintShape::Cuboid(f, _)) = (&part.shape, fp) {
@@ -283,6 +305,7 @@ impl Obstacles {
         let mut out = NearQuery {
             distance_m: radius_m,
             hit: None,
+            nearest: None,
         };
         let Some(bvh) = self.bvh.as_ref() else {
             return out;
@@ -306,11 +329,7 @@ impl Obstacles {
             }
             // parry's distance is 0 for intersecting shapes; a non-finite or unsupported
             // answer is treated as contact, so it can never lengthen a step.
-            let d = query::distance(&part.iso, part.dyn_shape(), &iso, fp.dyn_shape())
-                .ok()
-                .filter(|d| d.is_finite())
-                .unwrap_or(0.0)
-                .max(0.0);
+            let d = Self::distance(part, fp, &iso).max(0.0);
             if d <= 0.0 {
                 out.distance_m = 0.0;
                 if out.hit.is_none() || part.tag != PartTag::Unknown {
@@ -321,7 +340,10 @@ impl Obstacles {
                 }
                 continue;
             }
-            out.distance_m = out.distance_m.min(d);
+            if d < out.distance_m {
+                out.distance_m = d;
+                out.nearest = Some(part.tag);
+            }
         }
         out
     }

@@ -34,6 +34,7 @@ use crate::text::one_line;
 mod movingai;
 pub(crate) mod polygon;
 mod ros;
+pub mod runs;
 pub mod synthetic;
 mod tpcap;
 

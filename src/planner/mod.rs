@@ -252,6 +252,15 @@ pub enum PoseProblem {
     },
     /// The footprint overlaps unknown space, which is not allowed.
     UnknownSpace,
+    /// The footprint is free but closer to an obstacle or the map's edge than the collision
+    /// checker's tolerance ([`crate::collision::CollisionOptions::tolerance_m`]): no motion
+    /// can leave or reach it.
+    TooClose {
+        /// The footprint's clearance, metres.
+        clearance_m: f64,
+        /// The tolerance, metres.
+        tolerance_m: f64,
+    },
 }
 
 impl std::fmt::Display for PoseProblem {
@@ -268,6 +277,14 @@ impl std::fmt::Display for PoseProblem {
             PoseProblem::UnknownSpace => {
                 f.write_str("puts the footprint into unknown space (allow_unknown is off)")
             }
+            PoseProblem::TooClose {
+                clearance_m,
+                tolerance_m,
+            } => write!(
+                f,
+                "leaves the footprint only {clearance_m:.4} m from an obstacle or the map's edge, \
+                 less than the collision tolerance {tolerance_m} m that every motion keeps"
+            ),
         }
     }
 }
@@ -380,6 +397,7 @@ impl PlanError {
                 PoseProblem::OutOfMap { .. } => "out_of_map",
                 PoseProblem::InCollision { .. } => "in_collision",
                 PoseProblem::UnknownSpace => "in_unknown_space",
+                PoseProblem::TooClose { .. } => "too_close",
             };
             format!("{which}_{what}")
         };
@@ -692,7 +710,14 @@ impl Planner {
             return Some(PoseProblem::NotFinite);
         }
         match self.checker.check_pose(pose) {
-            PoseVerdict::Free => None,
+            PoseVerdict::Free => {
+                let tolerance_m = self.checker.options().tolerance_m;
+                let clearance_m = self.checker.clearance_m(pose);
+                (clearance_m < tolerance_m).then_some(PoseProblem::TooClose {
+                    clearance_m,
+                    tolerance_m,
+                })
+            }
             PoseVerdict::Collision {
                 cause,
                 polygon_index,

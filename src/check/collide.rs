@@ -1,0 +1,819 @@
+//! The checker's own collision verdict: a second method, written apart from the planner's
+//! swept check ([`crate::collision`]), that shares nothing with it but the loaded map.
+//!
+//! The planner decides motions by conservative advancement over a distance field and parry2d
+//! distances. This module decides them from the map's cells themselves (as sorted runs per
+//! grid row, [`RowRuns`]), the polygon obstacles and the bounds, with its own planar geometry:
+//!
+//! - **A pose** collides when the footprint (a convex polygon, a non-convex one split into
+//!   triangles by ear clipping, or a disk) overlaps a blocked cell, a polygon obstacle, or
+//!   leaves the bounds. Cells are tested exactly, row by row: the footprint's slice of a
+//!   grid row is a convex set whose x-extent is an interval, so it meets a cell of that row
+//!   iff the interval meets the cell's columns. Overlaps thinner than [`EPS_M`] count as
+//!   touching, which is free.
+//! - **A straight** of a convex part sweeps exactly the convex hull of the part at both ends.
+//! - **An arc or a rotation** between parameters `u0` and `u1`: every body point moves on a
+//!   circle about the instantaneous centre of rotation; its path lies within the sagitta
+//!   `R (1 - cos(dtheta / 2))` of its chord (R its distance to the centre, `dtheta <= pi`), and
+//!   the chords' points are convex combinations of the part's two end placements. So the swept
+//!   set lies in the hull of both placements grown by the largest sagitta (`R` largest at a
+//!   vertex).
+//!
+//! A motion is decided by bisection: an interval whose grown hull meets nothing is free; an
+//! interval that does is halved, until no footprint point moves more than the tolerance
+//! across it; then its end pose is tested exactly. Guarantees, for a tolerance `tol`:
+//! - *collision*: the reported pose truly overlaps (it was tested exactly), and it lies at
+//!   most `tol / V` after the first overlap found at that resolution (V: the fastest footprint
+//!   point per unit of the motion's parameter);
+//! - *free*: no pose of the motion has a footprint point deeper than `tol / 2` inside an
+//!   obstacle or outside the bounds (both end poses of every finest interval are free, and
+//!   between them no point moves farther than `tol / 2` from one of them).
+//!
+//! Everything is computed relative to the world's lower-left bounds corner, so coordinates of
+//! 1e9-1e10 m lose no more than the poses' own rounding.
+
+use crate::Footprint;
+use crate::map::World;
+use crate::map::runs::{RowRuns, RunTag};
+
+/// Overlaps thinner than this (metres) count as touching, which is free; far from the origin
+/// the scene widens it to four units in the last place of its largest coordinate (0.5 um at
+/// 1e9 m), the precision the poses themselves carry there.
+pub const EPS_M: f64 = 1e-9;
+
+/// What a pose overlaps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Contact {
+    /// It leaves the bounds.
+    OutOfMap,
+    /// An occupied cell, or polygon `Some(index)`.
+    Obstacle(Option<usize>),
+    /// An unknown cell, unknown space not being allowed.
+    Unknown,
+}
+
+/// The footprint as the checker sees it: convex parts (counter-clockwise) or a disk.
+#[derive(Debug, Clone)]
+pub(crate) struct Body {
+    parts: Vec<Vec<[f64; 2]>>,
+    disk_r: Option<f64>,
+}
+
+impl Body {
+    pub(crate) fn new(fp: &Footprint) -> Self {
+        match fp {
+            Footprint::Circle { radius_m } => Body {
+                parts: Vec::new(),
+                disk_r: Some(*radius_m),
+            },
+            Footprint::Polygon { vertices_m } => {
+                let parts = if is_convex_ccw(vertices_m) {
+                    vec![vertices_m.clone()]
+                } else {
+                    ear_clip(vertices_m)
+                };
+                Body {
+                    parts,
+                    disk_r: None,
+                }
+            }
+        }
+    }
+
+    /// The fastest speed of any footprint point per unit of the motion's parameter.
+    pub(crate) fn max_speed(&self, m: MotionShape) -> f64 {
+        let speed = |q: [f64; 2]| match m {
+            MotionShape::Straight => 1.0,
+            MotionShape::Arc { kappa } => (kappa * q[0]).hypot(1.0 - kappa * q[1]),
+            MotionShape::Rotate => q[0].hypot(q[1]),
+        };
+        match self.disk_r {
+            Some(r) => {
+                speed([0.0, 0.0])
+                    + r * match m {
+                        MotionShape::Straight => 0.0,
+                        MotionShape::Arc { kappa } => kappa.abs(),
+                        MotionShape::Rotate => 1.0,
+                    }
+            }
+            None => self
+                .parts
+                .iter()
+                .flatten()
+                .map(|&q| speed(q))
+                .fold(0.0, f64::max),
+        }
+    }
+}
+
+/// The shape of a motion: what moves the body per unit of its parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum MotionShape {
+    /// Along the heading; the parameter is the signed length.
+    Straight,
+    /// A circle of curvature `kappa` (positive: left when driving forward); the parameter
+    /// is the signed arc length of the reference point.
+    Arc {
+        /// Curvature, 1/m.
+        kappa: f64,
+    },
+    /// About the reference point; the parameter is the signed angle.
+    Rotate,
+}
+
+/// A motion from a world pose: its shape and signed extent (length or angle).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Motion {
+    pub shape: MotionShape,
+    pub extent: f64,
+}
+
+/// The verdict on one motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum SweepVerdict {
+    Free,
+    Hit {
+        /// Signed parameter of the pose found overlapping.
+        at: f64,
+        /// That pose, world frame `(x, y, theta)` (theta not normalised).
+        pose: [f64; 3],
+        contact: Contact,
+    },
+}
+
+struct LocalPolygon {
+    v: Vec<[f64; 2]>,
+    bb: [f64; 4],
+    index: usize,
+}
+
+struct GridView<'a> {
+    runs: &'a RowRuns,
+    /// Grid origin in the local frame.
+    g: [f64; 2],
+    h: f64,
+}
+
+/// The world in the checker's local frame.
+pub(crate) struct Scene<'a> {
+    /// Overlaps thinner than this count as touching (see [`EPS_M`]).
+    eps: f64,
+    origin: [f64; 2],
+    size: [f64; 2],
+    grid: Option<GridView<'a>>,
+    polygons: Vec<LocalPolygon>,
+}
+
+impl<'a> Scene<'a> {
+    /// The scene of `world`, with `runs` the row runs of its grid (built for its
+    /// unknown-space policy).
+    pub(crate) fn new(world: &World, runs: Option<&'a RowRuns>) -> Self {
+        let b = world.bounds_m();
+        let origin = [b[0], b[1]];
+        let grid = match (world.grid(), runs) {
+            (Some(g), Some(runs)) => Some(GridView {
+                runs,
+                g: [g.origin_m()[0] - origin[0], g.origin_m()[1] - origin[1]],
+                h: g.resolution_m(),
+            }),
+            _ => None,
+        };
+        let polygons = world
+            .polygons()
+            .iter()
+            .enumerate()
+            .map(|(index, p)| {
+                let v: Vec<[f64; 2]> = p
+                    .vertices_m()
+                    .iter()
+                    .map(|q| [q[0] - origin[0], q[1] - origin[1]])
+                    .collect();
+                let bb = bbox(&v);
+                LocalPolygon { v, bb, index }
+            })
+            .collect();
+        let largest = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let ulp = if largest > 0.0 {
+            2f64.powi(largest.log2().floor() as i32 - 52)
+        } else {
+            0.0
+        };
+        Scene {
+            eps: EPS_M.max(4.0 * ulp),
+            origin,
+            size: [b[2] - b[0], b[3] - b[1]],
+            grid,
+            polygons,
+        }
+    }
+
+    /// What the footprint at the world pose `(x, y, theta)` overlaps, if anything (out of the
+    /// map before obstacles, obstacles before unknown space). A non-finite pose is out of the
+    /// map.
+    pub(crate) fn pose_contact(&self, body: &Body, x: f64, y: f64, theta: f64) -> Option<Contact> {
+        if !(x.is_finite() && y.is_finite() && theta.is_finite()) {
+            return Some(Contact::OutOfMap);
+        }
+        let p = [x - self.origin[0], y - self.origin[1], theta];
+        self.local_contact(body, p)
+    }
+
+    fn local_contact(&self, body: &Body, p: [f64; 3]) -> Option<Contact> {
+        let mut found = Found::default();
+        match body.disk_r {
+            Some(r) => self.disk_contact([p[0], p[1]], r, &mut found),
+            None => {
+                let (s, c) = p[2].sin_cos();
+                let mut buf = Vec::new();
+                for part in &body.parts {
+                    place(part, p[0], p[1], c, s, &mut buf);
+                    self.convex_contact(&buf, 0.0, &mut found);
+                    if found.out {
+                        break;
+                    }
+                }
+            }
+        }
+        found.contact()
+    }
+
+    /// Sweeps `motion` from the world pose `start`; see the module docs.
+    pub(crate) fn sweep(
+        &self,
+        body: &Body,
+        start: [f64; 3],
+        motion: Motion,
+        tol_m: f64,
+    ) -> SweepVerdict {
+        let finite = start.iter().all(|v| v.is_finite())
+            && motion.extent.is_finite()
+            && match motion.shape {
+                MotionShape::Arc { kappa } => kappa.is_finite(),
+                _ => true,
+            };
+        if !finite {
+            return SweepVerdict::Hit {
+                at: 0.0,
+                pose: start,
+                contact: Contact::OutOfMap,
+            };
+        }
+        let local = [
+            start[0] - self.origin[0],
+            start[1] - self.origin[1],
+            start[2],
+        ];
+        let to_world = |q: [f64; 3]| [q[0] + self.origin[0], q[1] + self.origin[1], q[2]];
+        if let Some(contact) = self.local_contact(body, local) {
+            return SweepVerdict::Hit {
+                at: 0.0,
+                pose: start,
+                contact,
+            };
+        }
+        let sign = if motion.extent < 0.0 { -1.0 } else { 1.0 };
+        // The turn rate per unit parameter, and the period after which poses repeat.
+        let turn = match motion.shape {
+            MotionShape::Straight => 0.0,
+            MotionShape::Arc { kappa } => kappa.abs(),
+            MotionShape::Rotate => 1.0,
+        };
+        let total = if turn > 0.0 {
+            motion.extent.abs().min(std::f64::consts::TAU / turn)
+        } else {
+            motion.extent.abs()
+        };
+        let v_max = body.max_speed(motion.shape);
+        if !(v_max.is_finite() && total.is_finite()) {
+            return SweepVerdict::Hit {
+                at: 0.0,
+                pose: start,
+                contact: Contact::OutOfMap,
+            };
+        }
+        if total == 0.0 {
+            return SweepVerdict::Free;
+        }
+        let tol = tol_m.max(1e-9);
+        // The radius of the fastest point about the centre of rotation.
+        let radius = if turn > 0.0 { v_max / turn } else { 0.0 };
+        let at = |u: f64| pose_along(local, motion.shape, sign * u);
+        // First intervals turn by at most a quarter turn (the sagitta bound needs <= pi).
+        let chunks = if turn > 0.0 {
+            ((total * turn) / std::f64::consts::FRAC_PI_2)
+                .ceil()
+                .max(1.0) as usize
+        } else {
+            1
+        };
+        let mut stack: Vec<(f64, f64)> = (0..chunks)
+            .rev()
+            .map(|i| {
+                (
+                    total * i as f64 / chunks as f64,
+                    total * (i + 1) as f64 / chunks as f64,
+                )
+            })
+            .collect();
+        let mut a_buf = Vec::new();
+        let mut b_buf = Vec::new();
+        let mut hull_buf = Vec::new();
+        while let Some((u0, u1)) = stack.pop() {
+            let (pa, pb) = (at(u0), at(u1));
+            let half_turn = 0.5 * turn * (u1 - u0);
+            let grow = radius * (1.0 - half_turn.min(std::f64::consts::FRAC_PI_2).cos());
+            let clear = match body.disk_r {
+                Some(r) => self.capsule_clear([pa[0], pa[1]], [pb[0], pb[1]], r + grow),
+                None => body.parts.iter().all(|part| {
+                    let (sa, ca) = pa[2].sin_cos();
+                    let (sb, cb) = pb[2].sin_cos();
+                    place(part, pa[0], pa[1], ca, sa, &mut a_buf);
+                    place(part, pb[0], pb[1], cb, sb, &mut b_buf);
+                    hull_buf.clear();
+                    hull_buf.extend_from_slice(&a_buf);
+                    hull_buf.extend_from_slice(&b_buf);
+                    let hull = convex_hull(&mut hull_buf);
+                    let mut found = Found::default();
+                    self.convex_contact(&hull, grow, &mut found);
+                    found.contact().is_none()
+                }),
+            };
+            if clear {
+                continue;
+            }
+            if v_max * (u1 - u0) <= tol {
+                if let Some(contact) = self.local_contact(body, pb) {
+                    return SweepVerdict::Hit {
+                        at: sign * u1,
+                        pose: to_world(pb),
+                        contact,
+                    };
+                }
+                continue;
+            }
+            let mid = 0.5 * (u0 + u1);
+            stack.push((mid, u1));
+            stack.push((u0, mid));
+        }
+        SweepVerdict::Free
+    }
+
+    /// Collects what the convex polygon `pts` grown by `grow` meets. With `grow == 0` the
+    /// test is exact (overlaps thinner than [`EPS_M`] are touching); with `grow > 0` it may
+    /// report more than the grown polygon meets, never less.
+    fn convex_contact(&self, pts: &[[f64; 2]], grow: f64, found: &mut Found) {
+        if pts.is_empty() {
+            return;
+        }
+        let bb = bbox(pts);
+        let (lo, hi) = if grow > 0.0 {
+            (grow, -grow)
+        } else {
+            (-self.eps, self.eps)
+        };
+        if bb[0] < lo || bb[1] < lo || bb[2] > self.size[0] + hi || bb[3] > self.size[1] + hi {
+            found.out = true;
+            return;
+        }
+        if let Some(g) = &self.grid {
+            let rows = g.rows_of(bb[1] - grow, bb[3] + grow);
+            for row in rows {
+                let (b0, b1) = g.band(row);
+                let (y0, y1) = if grow > 0.0 {
+                    (b0 - grow, b1 + grow)
+                } else {
+                    (b0 + self.eps, b1 - self.eps)
+                };
+                let Some((a, b)) = slice_x(pts, y0, y1) else {
+                    continue;
+                };
+                g.collect(row, a - grow, b + grow, self.eps, found);
+                if found.blocked() {
+                    break;
+                }
+            }
+        }
+        if !found.obstacle {
+            for q in &self.polygons {
+                if q.bb[0] > bb[2] + grow
+                    || q.bb[2] < bb[0] - grow
+                    || q.bb[1] > bb[3] + grow
+                    || q.bb[3] < bb[1] - grow
+                {
+                    continue;
+                }
+                if convex_polygon_distance_le(pts, &q.v, grow) {
+                    found.polygon(q.index);
+                    break;
+                }
+            }
+        }
+    }
+
+    /// Exact contact of a disk at local `c`.
+    fn disk_contact(&self, c: [f64; 2], r: f64, found: &mut Found) {
+        if c[0] - r < -self.eps
+            || c[1] - r < -self.eps
+            || c[0] + r > self.size[0] + self.eps
+            || c[1] + r > self.size[1] + self.eps
+        {
+            found.out = true;
+            return;
+        }
+        if let Some(g) = &self.grid {
+            for row in g.rows_of(c[1] - r, c[1] + r) {
+                let (b0, b1) = g.band(row);
+                let dy = if c[1] < b0 {
+                    b0 - c[1]
+                } else if c[1] > b1 {
+                    c[1] - b1
+                } else {
+                    0.0
+                };
+                let r_in = r - self.eps;
+                if dy >= r_in {
+                    continue;
+                }
+                let half = (r_in * r_in - dy * dy).sqrt();
+                g.collect(row, c[0] - half, c[0] + half, self.eps, found);
+                if found.blocked() {
+                    break;
+                }
+            }
+        }
+        if !found.obstacle {
+            for q in &self.polygons {
+                if point_in_polygon(&q.v, c) || polygon_boundary_distance(&q.v, c) < r - self.eps {
+                    found.polygon(q.index);
+                    break;
+                }
+            }
+        }
+    }
+
+    /// True when the capsule of radius `r` around the segment `a`-`b` (local) provably meets
+    /// nothing.
+    fn capsule_clear(&self, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
+        let bb = [
+            a[0].min(b[0]) - r,
+            a[1].min(b[1]) - r,
+            a[0].max(b[0]) + r,
+            a[1].max(b[1]) + r,
+        ];
+        if bb[0] < 0.0 || bb[1] < 0.0 || bb[2] > self.size[0] || bb[3] > self.size[1] {
+            return false;
+        }
+        if let Some(g) = &self.grid {
+            let mut found = Found::default();
+            for row in g.rows_of(bb[1], bb[3]) {
+                let (b0, b1) = g.band(row);
+                let Some((x0, x1)) = slice_x(&[a, b], b0 - r, b1 + r) else {
+                    continue;
+                };
+                g.collect(row, x0 - r, x1 + r, self.eps, &mut found);
+                if found.blocked() {
+                    return false;
+                }
+            }
+        }
+        self.polygons.iter().all(|q| {
+            q.bb[0] > bb[2] || q.bb[2] < bb[0] || q.bb[1] > bb[3] || q.bb[3] < bb[1] || {
+                !point_in_polygon(&q.v, a)
+                    && (0..q.v.len())
+                        .all(|i| segment_distance(a, b, q.v[i], q.v[(i + 1) % q.v.len()]) > r)
+            }
+        })
+    }
+}
+
+impl GridView<'_> {
+    /// The grid rows whose band meets `[y0, y1]` (local).
+    fn rows_of(&self, y0: f64, y1: f64) -> std::ops::Range<usize> {
+        let h = self.runs.height();
+        let r0 = ((y0 - self.g[1]) / self.h).floor();
+        let r1 = ((y1 - self.g[1]) / self.h).floor() + 1.0;
+        let clamp = |v: f64| v.clamp(0.0, h as f64) as usize;
+        clamp(r0)..clamp(r1)
+    }
+
+    fn band(&self, row: usize) -> (f64, f64) {
+        (
+            self.g[1] + row as f64 * self.h,
+            self.g[1] + (row + 1) as f64 * self.h,
+        )
+    }
+
+    /// Records the runs of `row` whose cells overlap the open x-interval `(a, b)` by more than
+    /// [`EPS_M`].
+    fn collect(&self, row: usize, a: f64, b: f64, eps: f64, found: &mut Found) {
+        if a >= b {
+            return;
+        }
+        let w = self.runs.width() as f64;
+        let c0 = ((a - self.g[0]) / self.h).floor().clamp(0.0, w) as u32;
+        let c1 = (((b - self.g[0]) / self.h).floor() + 1.0).clamp(0.0, w) as u32;
+        for run in self.runs.runs_meeting(row, c0, c1) {
+            let x0 = self.g[0] + run.col0 as f64 * self.h;
+            let x1 = self.g[0] + run.col1 as f64 * self.h;
+            if b > x0 + eps && a < x1 - eps {
+                match run.tag {
+                    RunTag::Occupied => found.obstacle = true,
+                    RunTag::Unknown => found.unknown = true,
+                }
+                if found.obstacle {
+                    return;
+                }
+            }
+        }
+    }
+}
+
+#[derive(Default)]
+struct Found {
+    out: bool,
+    obstacle: bool,
+    polygon: Option<usize>,
+    unknown: bool,
+}
+
+impl Found {
+    fn polygon(&mut self, index: usize) {
+        self.obstacle = true;
+        self.polygon.get_or_insert(index);
+    }
+
+    /// Nothing more can change the reported contact.
+    fn blocked(&self) -> bool {
+        self.out || self.obstacle
+    }
+
+    fn contact(&self) -> Option<Contact> {
+        if self.out {
+            Some(Contact::OutOfMap)
+        } else if self.obstacle {
+            Some(Contact::Obstacle(self.polygon))
+        } else if self.unknown {
+            Some(Contact::Unknown)
+        } else {
+            None
+        }
+    }
+}
+
+/// The pose at signed parameter `s` along a motion from the local pose `p` (closed form; arcs
+/// through their chord: length `2 sin(k s / 2) / k` along the mean heading).
+fn pose_along(p: [f64; 3], shape: MotionShape, s: f64) -> [f64; 3] {
+    match shape {
+        MotionShape::Straight => {
+            let (sn, cs) = p[2].sin_cos();
+            [p[0] + s * cs, p[1] + s * sn, p[2]]
+        }
+        MotionShape::Rotate => [p[0], p[1], p[2] + s],
+        MotionShape::Arc { kappa } => {
+            let turn = kappa * s;
+            let chord = if turn.abs() < 1e-4 {
+                s * (1.0 - turn * turn / 24.0)
+            } else {
+                2.0 * (0.5 * turn).sin() / kappa
+            };
+            let (sn, cs) = (p[2] + 0.5 * turn).sin_cos();
+            [p[0] + chord * cs, p[1] + chord * sn, p[2] + turn]
+        }
+    }
+}
+
+/// Body-frame `part` placed at local `(x, y)` with heading cosine `c` and sine `s`, into `out`.
+fn place(part: &[[f64; 2]], x: f64, y: f64, c: f64, s: f64, out: &mut Vec<[f64; 2]>) {
+    out.clear();
+    out.extend(
+        part.iter()
+            .map(|q| [x + c * q[0] - s * q[1], y + s * q[0] + c * q[1]]),
+    );
+}
+
+fn bbox(v: &[[f64; 2]]) -> [f64; 4] {
+    v.iter().fold(
+        [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, p| {
+            [
+                b[0].min(p[0]),
+                b[1].min(p[1]),
+                b[2].max(p[0]),
+                b[3].max(p[1]),
+            ]
+        },
+    )
+}
+
+#[inline]
+fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// The convex hull, counter-clockwise (Andrew's monotone chain); sorts `pts` in place.
+fn convex_hull(pts: &mut [[f64; 2]]) -> Vec<[f64; 2]> {
+    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(pts.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    if hull.is_empty() && !pts.is_empty() {
+        hull.push(pts[0]);
+    }
+    hull
+}
+
+/// The x-extent of the convex polygon `pts` (any vertex order) inside the strip
+/// `y0 <= y <= y1`, or `None` when they do not meet.
+fn slice_x(pts: &[[f64; 2]], y0: f64, y1: f64) -> Option<(f64, f64)> {
+    if y0 > y1 {
+        return None;
+    }
+    let mut a = f64::INFINITY;
+    let mut b = f64::NEG_INFINITY;
+    let n = pts.len();
+    for i in 0..n {
+        let p = pts[i];
+        if p[1] >= y0 && p[1] <= y1 {
+            a = a.min(p[0]);
+            b = b.max(p[0]);
+        }
+        if n < 2 {
+            continue;
+        }
+        let q = pts[(i + 1) % n];
+        for y in [y0, y1] {
+            if (p[1] - y) * (q[1] - y) < 0.0 {
+                let x = p[0] + (y - p[1]) * (q[0] - p[0]) / (q[1] - p[1]);
+                a = a.min(x);
+                b = b.max(x);
+            }
+        }
+    }
+    (a <= b).then_some((a, b))
+}
+
+fn is_convex_ccw(v: &[[f64; 2]]) -> bool {
+    let n = v.len();
+    (0..n).all(|i| cross(v[i], v[(i + 1) % n], v[(i + 2) % n]) >= 0.0)
+}
+
+fn point_in_triangle(p: [f64; 2], a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> bool {
+    cross(a, b, p) >= 0.0 && cross(b, c, p) >= 0.0 && cross(c, a, p) >= 0.0
+}
+
+/// Triangles of a simple counter-clockwise polygon (ear clipping).
+fn ear_clip(v: &[[f64; 2]]) -> Vec<Vec<[f64; 2]>> {
+    let mut idx: Vec<usize> = (0..v.len()).collect();
+    let mut out = Vec::new();
+    while idx.len() > 3 {
+        let n = idx.len();
+        let ear = (0..n).find(|&i| {
+            let (a, b, c) = (v[idx[(i + n - 1) % n]], v[idx[i]], v[idx[(i + 1) % n]]);
+            cross(a, b, c) > 0.0
+                && idx.iter().all(|&j| {
+                    let p = v[j];
+                    p == a || p == b || p == c || !point_in_triangle(p, a, b, c)
+                })
+        });
+        // A simple polygon always has an ear; rounding may hide it: cut the sharpest corner.
+        let i = ear.unwrap_or(0);
+        out.push(vec![
+            v[idx[(i + n - 1) % n]],
+            v[idx[i]],
+            v[idx[(i + 1) % n]],
+        ]);
+        idx.remove(i);
+    }
+    out.push(idx.iter().map(|&i| v[i]).collect());
+    out
+}
+
+/// Crossing-number test; points on the boundary count as inside.
+fn point_in_polygon(v: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let n = v.len();
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (v[i], v[(i + 1) % n]);
+        if point_segment_distance(p, a, b) == 0.0 {
+            return true;
+        }
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+            if p[0] < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let len2 = d[0] * d[0] + d[1] * d[1];
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p[0] - a[0] - t * d[0]).hypot(p[1] - a[1] - t * d[1])
+}
+
+fn polygon_boundary_distance(v: &[[f64; 2]], p: [f64; 2]) -> f64 {
+    (0..v.len())
+        .map(|i| point_segment_distance(p, v[i], v[(i + 1) % v.len()]))
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
+    let (d1, d2) = (cross(a, b, c), cross(a, b, d));
+    let (d3, d4) = (cross(c, d, a), cross(c, d, b));
+    ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+}
+
+fn segment_distance(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
+    if segments_cross(a, b, c, d) {
+        return 0.0;
+    }
+    point_segment_distance(a, c, d)
+        .min(point_segment_distance(b, c, d))
+        .min(point_segment_distance(c, a, b))
+        .min(point_segment_distance(d, a, b))
+}
+
+/// True when the convex polygon `p` and the simple polygon `q` come within `grow` of each
+/// other (they overlap, or an edge of one passes within `grow` of the other).
+fn convex_polygon_distance_le(p: &[[f64; 2]], q: &[[f64; 2]], grow: f64) -> bool {
+    if point_in_polygon(q, p[0]) || point_in_polygon(p, q[0]) {
+        return true;
+    }
+    let (n, m) = (p.len(), q.len());
+    (0..n).any(|i| {
+        let (a, b) = (p[i], p[(i + 1) % n]);
+        (0..m).any(|j| segment_distance(a, b, q[j], q[(j + 1) % m]) <= grow)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hull_and_slices() {
+        let mut pts = vec![[0.0, 0.0], [2.0, 0.0], [1.0, 1.0], [2.0, 2.0], [0.0, 2.0]];
+        let h = convex_hull(&mut pts);
+        assert_eq!(h.len(), 4);
+        assert_eq!(slice_x(&h, 0.5, 1.0), Some((0.0, 2.0)));
+        assert_eq!(slice_x(&h, 3.0, 4.0), None);
+        let tri = [[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]];
+        assert_eq!(slice_x(&tri, 1.0, 1.5), Some((0.0, 1.0)));
+    }
+
+    #[test]
+    fn ear_clipping_covers_an_l_shape() {
+        let l = [
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+        ];
+        assert!(!is_convex_ccw(&l));
+        let tris = ear_clip(&l);
+        assert_eq!(tris.len(), 4);
+        let area: f64 = tris.iter().map(|t| 0.5 * cross(t[0], t[1], t[2])).sum();
+        assert!((area - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn arc_poses_stay_on_the_circle() {
+        let p = [1.0, 2.0, 0.3];
+        for s in [1e-7, 0.01, 1.0, -2.5] {
+            let q = pose_along(p, MotionShape::Arc { kappa: 0.5 }, s);
+            let (cx, cy) = (p[0] - 2.0 * p[2].sin(), p[1] + 2.0 * p[2].cos());
+            assert!(((q[0] - cx).hypot(q[1] - cy) - 2.0).abs() < 1e-12, "{s}");
+            assert!((q[2] - (0.3 + 0.5 * s)).abs() < 1e-15);
+        }
+    }
+}
