@@ -21,9 +21,148 @@ use serde::{Deserialize, Serialize};
 
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 
-/// Positions closer than this (metres) count as the same point: the motion between them is a
-/// rotation in place (or nothing).
-pub const SAME_POSITION_M: f64 = 1e-9;
+/// Positions closer than this (metres) are read as the same point by default (see
+/// [`ReadingOptions`]): the motion between them is a rotation in place, or nothing.
+pub const DEFAULT_POSITION_TOLERANCE_M: f64 = 1e-6;
+
+/// Heading changes up to this (radians) are read as no change by default (poses written with
+/// 5 or more decimals, float32 quaternions).
+pub const DEFAULT_HEADING_NOISE_RAD: f64 = 1e-5;
+
+/// How two consecutive poses are read as a motion: the one reading that [`Path::from_poses`]
+/// (and so the velocity profile) and the feasibility checker both use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReadingOptions {
+    /// Positions closer than this are the same point, metres.
+    /// Default [`DEFAULT_POSITION_TOLERANCE_M`].
+    pub position_tolerance_m: f64,
+    /// At the same point, heading changes up to this are no motion, radians; on translations
+    /// they decide whether the long reading is considered. Default
+    /// [`DEFAULT_HEADING_NOISE_RAD`].
+    pub heading_noise_rad: f64,
+    /// The gear the robot must keep, if any: `Some(Motion::Forward)` for a forward-only robot.
+    /// Default `None`.
+    pub gear: Option<Motion>,
+    /// With a gear to keep: a step that looks like the other gear is read as the rest of its
+    /// circle in the kept gear when that circle's radius is at most this, metres, or the
+    /// heading turns by more than 90 degrees. Default 0 (only the 90-degree rule).
+    pub loop_radius_m: f64,
+}
+
+impl Default for ReadingOptions {
+    fn default() -> Self {
+        ReadingOptions {
+            position_tolerance_m: DEFAULT_POSITION_TOLERANCE_M,
+            heading_noise_rad: DEFAULT_HEADING_NOISE_RAD,
+            gear: None,
+            loop_radius_m: 0.0,
+        }
+    }
+}
+
+/// One motion read from two consecutive poses (see [`read_step`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepReading {
+    /// No motion.
+    Still,
+    /// Rotation in place by a signed angle.
+    Rotate {
+        /// The angle, radians (positive counter-clockwise).
+        angle_rad: f64,
+    },
+    /// A translation along an arc (or a straight, curvature 0).
+    Drive {
+        /// +1 forward, -1 reverse.
+        sigma: f64,
+        /// Travelled length (positive), metres.
+        length_m: f64,
+        /// Curvature (the sign convention of [`PathSample::kappa_per_m`]), 1/m.
+        kappa_per_m: f64,
+        /// Heading change of the reading used, radians (may exceed pi in magnitude).
+        dtheta_rad: f64,
+        /// Displacement across the mean heading, metres: 0 for poses on an exact arc.
+        lateral_m: f64,
+        /// Displacement along the mean heading (absolute), metres.
+        along_m: f64,
+        /// Chord length, metres.
+        chord_m: f64,
+    },
+}
+
+impl StepReading {
+    /// The travelled length, metres (0 unless driving).
+    pub fn length_m(&self) -> f64 {
+        match *self {
+            StepReading::Drive { length_m, .. } => length_m,
+            _ => 0.0,
+        }
+    }
+}
+
+/// Reads the motion from `a` to `b` (`dtheta` = the shortest signed heading change):
+/// - positions closer than [`ReadingOptions::position_tolerance_m`]: a rotation in place by
+///   `dtheta`, or no motion when `|dtheta| <=` [`ReadingOptions::heading_noise_rad`];
+/// - otherwise the constant-curvature arc whose chord points along the *mean* heading
+///   `theta_a + dtheta / 2`: the gear is the sign of the displacement along it, the length
+///   `chord * (dtheta/2) / sin(dtheta/2)`, the curvature `dtheta / (signed length)`; the
+///   displacement across the mean heading is the lateral offset (none on an exact arc).
+///
+/// From two poses alone, an arc turning by `dtheta` in one gear and the rest of the same
+/// circle (turning by `dtheta -+ 2 pi`) in the other gear are both possible. The short reading
+/// is used, except when the robot must keep a gear ([`ReadingOptions::gear`]), the short
+/// reading has the other gear, and the step turns by more than 90 degrees or lies on a circle
+/// of radius at most [`ReadingOptions::loop_radius_m`]: then the long reading in the kept gear.
+pub fn read_step(a: &Pose2, b: &Pose2, o: &ReadingOptions) -> StepReading {
+    let r = a.relative(b);
+    let chord = r.x.hypot(r.y);
+    let dth = angle_diff(b.theta, a.theta);
+    if chord <= o.position_tolerance_m {
+        return if dth.abs() <= o.heading_noise_rad {
+            StepReading::Still
+        } else {
+            StepReading::Rotate { angle_rad: dth }
+        };
+    }
+    let reading = |dth: f64| {
+        let half = 0.5 * dth;
+        let (s, c) = half.sin_cos();
+        let along = r.x * c + r.y * s;
+        let lateral = -r.x * s + r.y * c;
+        let sigma = if along >= 0.0 { 1.0 } else { -1.0 };
+        let ratio = if half.abs() < 1e-6 {
+            1.0 + half * half / 6.0
+        } else {
+            (half / s).abs()
+        };
+        let length = chord * ratio;
+        StepReading::Drive {
+            sigma,
+            length_m: length,
+            kappa_per_m: sigma * dth / length,
+            dtheta_rad: dth,
+            lateral_m: lateral,
+            along_m: along.abs(),
+            chord_m: chord,
+        }
+    };
+    let short = reading(dth);
+    if let (StepReading::Drive { sigma, .. }, Some(gear)) = (short, o.gear) {
+        let gear_sign = gear.sign();
+        if gear_sign != 0.0 && sigma != gear_sign && dth.abs() > o.heading_noise_rad {
+            let long = reading(dth - std::f64::consts::TAU * dth.signum());
+            let loop_ok = match long {
+                StepReading::Drive { kappa_per_m, .. } => {
+                    kappa_per_m.abs() * o.loop_radius_m >= 1.0
+                }
+                _ => false,
+            };
+            if dth.abs() > std::f64::consts::FRAC_PI_2 || loop_ok {
+                return long;
+            }
+        }
+    }
+    short
+}
 
 /// How the robot moves from one sample to the next.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
@@ -227,15 +366,19 @@ impl Path {
         Ok(Path { samples })
     }
 
-    /// Reconstructs the motion between consecutive poses. Poses at the same position
-    /// (within [`SAME_POSITION_M`]) are joined by a rotation in place by the shortest angle
-    /// (repeated identical poses are dropped); otherwise by the constant-curvature arc through
-    /// both poses that is tangent to the first heading: `|kappa| = 2 |sin(dtheta/2)| / chord`,
-    /// gear from the sign of the chord's projection on the first heading.
+    /// Reconstructs the motion between consecutive poses with [`read_step`] and the default
+    /// [`ReadingOptions`] (the reading the feasibility checker uses): rotations in place at
+    /// the same position, arcs whose chord follows the mean heading otherwise; steps read as no
+    /// motion are dropped. See [`Path::from_poses_with`] for a robot that must keep its gear.
     ///
-    /// This does not check that the second heading agrees with the arc (a lateral jump);
-    /// the feasibility checker does that.
+    /// This does not check that the poses lie on the arcs (a lateral jump); the feasibility
+    /// checker does that.
     pub fn from_poses(poses: &[Pose2]) -> Result<Path, PathError> {
+        Self::from_poses_with(poses, &ReadingOptions::default())
+    }
+
+    /// [`Path::from_poses`] with the given reading options.
+    pub fn from_poses_with(poses: &[Pose2], options: &ReadingOptions) -> Result<Path, PathError> {
         for (i, p) in poses.iter().enumerate() {
             for (field, v) in [("x_m", p.x), ("y_m", p.y), ("theta_rad", p.theta)] {
                 if !v.is_finite() {
@@ -251,9 +394,7 @@ impl Path {
         for p in poses {
             let p = p.normalized();
             match kept.last() {
-                Some(q)
-                    if q.distance_m(&p) <= SAME_POSITION_M
-                        && angle_diff(p.theta, q.theta).abs() <= 1e-12 => {}
+                Some(q) if read_step(q, &p, options) == StepReading::Still => {}
                 _ => kept.push(p),
             }
         }
@@ -264,14 +405,27 @@ impl Path {
         let mut s_m = 0.0;
         for pair in kept.windows(2) {
             let (a, b) = (pair[0], pair[1]);
-            let (motion, kappa, length) = arc_between(&a, &b);
+            let step = read_step(&a, &b, options);
+            let (motion, kappa) = match step {
+                StepReading::Drive {
+                    sigma, kappa_per_m, ..
+                } => (
+                    if sigma > 0.0 {
+                        Motion::Forward
+                    } else {
+                        Motion::Reverse
+                    },
+                    Some(kappa_per_m),
+                ),
+                _ => (Motion::Rotate, None),
+            };
             samples.push(PathSample {
                 pose: a,
                 s_m,
                 kappa_per_m: kappa,
                 motion,
             });
-            s_m += length;
+            s_m += step.length_m();
         }
         let last = samples[samples.len() - 1];
         samples.push(PathSample {
@@ -328,33 +482,6 @@ impl Path {
             .filter_map(|s| s.kappa_per_m)
             .fold(0.0, |m, k| m.max(k.abs()))
     }
-}
-
-/// The motion from `a` to `b`: (kind, curvature, travelled length). See [`Path::from_poses`].
-fn arc_between(a: &Pose2, b: &Pose2) -> (Motion, Option<f64>, f64) {
-    let dx = b.x - a.x;
-    let dy = b.y - a.y;
-    let chord = dx.hypot(dy);
-    let dtheta = angle_diff(b.theta, a.theta);
-    if chord <= SAME_POSITION_M {
-        return (Motion::Rotate, None, 0.0);
-    }
-    let along = dx * a.theta.cos() + dy * a.theta.sin();
-    let (motion, sigma) = if along >= 0.0 {
-        (Motion::Forward, 1.0)
-    } else {
-        (Motion::Reverse, -1.0)
-    };
-    let half = 0.5 * dtheta;
-    // Arc length = chord * (half / sin(half)); kappa = dtheta / (sigma * length).
-    let ratio = if half.abs() < 1e-6 {
-        1.0 + half * half / 6.0
-    } else {
-        half / half.sin()
-    };
-    let length = chord * ratio;
-    let kappa = sigma * dtheta / length;
-    (motion, Some(kappa), length)
 }
 
 const KNOWN_KEYS: [&str; 7] = [
@@ -529,13 +656,47 @@ mod tests {
         // Quarter circle of radius 2 to the left, forward.
         let a = Pose2::new(0.0, 0.0, 0.0);
         let b = Pose2::new(2.0, 2.0, std::f64::consts::FRAC_PI_2);
-        let (m, k, len) = arc_between(&a, &b);
-        assert_eq!(m, Motion::Forward);
-        assert!((k.unwrap() - 0.5).abs() < 1e-12);
-        assert!((len - std::f64::consts::PI).abs() < 1e-12);
+        let o = ReadingOptions::default();
+        let StepReading::Drive {
+            sigma,
+            kappa_per_m,
+            length_m,
+            lateral_m,
+            ..
+        } = read_step(&a, &b, &o)
+        else {
+            panic!("a drive")
+        };
+        assert_eq!(sigma, 1.0);
+        assert!((kappa_per_m - 0.5).abs() < 1e-12);
+        assert!((length_m - std::f64::consts::PI).abs() < 1e-12);
+        assert!(lateral_m.abs() < 1e-12);
         // The same arc driven backwards from b to a: reverse, steering still to the left.
-        let (m, k, _) = arc_between(&b, &a);
-        assert_eq!(m, Motion::Reverse);
-        assert!((k.unwrap() - 0.5).abs() < 1e-12);
+        let StepReading::Drive {
+            sigma, kappa_per_m, ..
+        } = read_step(&b, &a, &o)
+        else {
+            panic!("a drive")
+        };
+        assert_eq!(sigma, -1.0);
+        assert!((kappa_per_m - 0.5).abs() < 1e-12);
+        // A forward-only robot reads it as the other three quarters, forward.
+        let forward = ReadingOptions {
+            gear: Some(Motion::Forward),
+            loop_radius_m: 10.0,
+            ..o
+        };
+        let StepReading::Drive {
+            sigma,
+            length_m,
+            kappa_per_m,
+            ..
+        } = read_step(&b, &a, &forward)
+        else {
+            panic!("a drive")
+        };
+        assert_eq!(sigma, 1.0);
+        assert!((length_m - 3.0 * std::f64::consts::PI).abs() < 1e-9);
+        assert!((kappa_per_m - 0.5).abs() < 1e-12);
     }
 }

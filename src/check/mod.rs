@@ -48,7 +48,10 @@
 //! ```
 //!
 //! # What is reconstructed
-//! The checker knows nothing of the planner: it rebuilds the motion from the poses alone.
+//! The checker knows nothing of the planner: it rebuilds the motion from the poses alone, with
+//! the one reading of a pose pair in the crate, [`crate::path::read_step`] (which
+//! [`crate::path::Path::from_poses`], and so the velocity profile, uses too; [`reading_for`]
+//! gives the options for a robot).
 //! Between consecutive poses `a` and `b` (`dtheta` = the shortest signed heading change):
 //! - positions closer than [`CheckOptions::position_tolerance_m`]: a rotation in place by
 //!   `dtheta` (or no motion when `|dtheta| <=` [`CheckOptions::heading_noise_rad`]);
@@ -135,7 +138,7 @@ use serde::Serialize;
 use crate::collision::{CollisionChecker, CollisionError, CollisionOptions, Primitive};
 use crate::geom::{Pose2, angle_diff};
 use crate::map::World;
-use crate::path::{Motion, TimedPose};
+use crate::path::{Motion, ReadingOptions, StepReading as Step, TimedPose, read_step};
 use crate::profile::Trajectory;
 use crate::robot::{Platform, Robot};
 use crate::scenario::GoalTolerance;
@@ -188,8 +191,8 @@ impl Default for CheckOptions {
             lateral_tolerance_m: 0.002,
             angle_tolerance_rad: 0.005,
             curvature_tolerance: 0.01,
-            heading_noise_rad: 1e-5,
-            position_tolerance_m: 1e-6,
+            heading_noise_rad: crate::path::DEFAULT_HEADING_NOISE_RAD,
+            position_tolerance_m: crate::path::DEFAULT_POSITION_TOLERANCE_M,
             max_step_m: 0.5,
             limit_tolerance: 1e-6,
             command_tolerance: 0.01,
@@ -572,67 +575,49 @@ impl FeasibilityReport {
     }
 }
 
-/// One reconstructed motion between two consecutive poses.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Step {
-    /// No motion.
-    Still,
-    /// Rotation in place by a signed angle.
-    Rotate { angle_rad: f64 },
-    /// A translation along an arc.
-    Drive {
-        /// +1 forward, -1 reverse.
-        sigma: f64,
-        /// Travelled length (positive), metres.
-        length_m: f64,
-        /// Curvature (path convention), 1/m.
-        kappa_per_m: f64,
-        /// Heading change of the reading used, radians (may exceed pi in magnitude).
-        dtheta_rad: f64,
-        /// Lateral offset, metres.
-        lateral_m: f64,
-        /// Displacement along the mean heading (absolute), metres.
-        along_m: f64,
-        /// Chord length, metres.
-        chord_m: f64,
-    },
-}
-
-impl Step {
-    fn primitive(&self) -> Option<Primitive> {
-        match *self {
-            Step::Still => None,
-            Step::Rotate { angle_rad } => Some(Primitive::Rotate { angle_rad }),
-            Step::Drive {
-                sigma,
-                length_m,
-                kappa_per_m,
-                ..
-            } => Some(if kappa_per_m == 0.0 {
-                Primitive::Straight {
-                    length_m: sigma * length_m,
-                }
-            } else {
-                Primitive::Arc {
-                    curvature_per_m: kappa_per_m,
-                    length_m: sigma * length_m,
-                }
-            }),
-        }
-    }
-
-    fn length(&self) -> f64 {
-        match *self {
-            Step::Drive { length_m, .. } => length_m,
-            _ => 0.0,
-        }
+/// The checker's primitive for a reconstructed motion.
+fn primitive_of(step: &Step) -> Option<Primitive> {
+    match *step {
+        Step::Still => None,
+        Step::Rotate { angle_rad } => Some(Primitive::Rotate { angle_rad }),
+        Step::Drive {
+            sigma,
+            length_m,
+            kappa_per_m,
+            ..
+        } => Some(if kappa_per_m == 0.0 {
+            Primitive::Straight {
+                length_m: sigma * length_m,
+            }
+        } else {
+            Primitive::Arc {
+                curvature_per_m: kappa_per_m,
+                length_m: sigma * length_m,
+            }
+        }),
     }
 }
 
-/// Reconstructs the motion from `a` to `b`; `hint` is the gear the robot must keep, if any.
-/// `loop_radius_m`: for a forward-only robot, a backward-looking step is read as a forward
-/// arc around the rest of the circle when that circle's radius is at most this (0 = never,
-/// unless the heading turns by more than 90 degrees).
+/// The reading options the checker uses for `robot`: the tolerances of `options`, and for a
+/// forward-only robot the forward gear with loops up to [`LOOP_RADIUS_FACTOR`] `R_min`. Pass
+/// them to [`crate::path::Path::from_poses_with`] to profile a path as the checker reads it.
+pub fn reading_for(robot: &Robot, options: &CheckOptions) -> ReadingOptions {
+    let forward_only = !robot.platform.allows_reverse();
+    ReadingOptions {
+        position_tolerance_m: options.position_tolerance_m,
+        heading_noise_rad: options.heading_noise_rad,
+        gear: forward_only.then_some(Motion::Forward),
+        loop_radius_m: if forward_only {
+            LOOP_RADIUS_FACTOR * robot.min_turn_radius_m()
+        } else {
+            0.0
+        },
+    }
+}
+
+#[cfg(test)]
+/// Reconstructs the motion from `a` to `b` with the one reading of [`crate::path::read_step`];
+/// `hint` is the gear the robot must keep, if any (see [`LOOP_RADIUS_FACTOR`]).
 fn reconstruct(
     a: &Pose2,
     b: &Pose2,
@@ -640,53 +625,16 @@ fn reconstruct(
     loop_radius_m: f64,
     o: &CheckOptions,
 ) -> Step {
-    let r = a.relative(b);
-    let chord = r.x.hypot(r.y);
-    let dth = angle_diff(b.theta, a.theta);
-    if chord <= o.position_tolerance_m {
-        return if dth.abs() <= o.heading_noise_rad {
-            Step::Still
-        } else {
-            Step::Rotate { angle_rad: dth }
-        };
-    }
-    let reading = |dth: f64| {
-        let half = 0.5 * dth;
-        let (s, c) = half.sin_cos();
-        let along = r.x * c + r.y * s;
-        let lateral = -r.x * s + r.y * c;
-        let sigma = if along >= 0.0 { 1.0 } else { -1.0 };
-        let ratio = if half.abs() < 1e-6 {
-            1.0 + half * half / 6.0
-        } else {
-            (half / s).abs()
-        };
-        let length = chord * ratio;
-        Step::Drive {
-            sigma,
-            length_m: length,
-            kappa_per_m: sigma * dth / length,
-            dtheta_rad: dth,
-            lateral_m: lateral,
-            along_m: along.abs(),
-            chord_m: chord,
-        }
-    };
-    let short = reading(dth);
-    if let (Step::Drive { sigma, .. }, Some(gear)) = (short, hint) {
-        let gear_sign = gear.sign();
-        if gear_sign != 0.0 && sigma != gear_sign && dth.abs() > o.heading_noise_rad {
-            let long = reading(dth - std::f64::consts::TAU * dth.signum());
-            let loop_ok = match long {
-                Step::Drive { kappa_per_m, .. } => kappa_per_m.abs() * loop_radius_m >= 1.0,
-                _ => false,
-            };
-            if dth.abs() > std::f64::consts::FRAC_PI_2 || loop_ok {
-                return long;
-            }
-        }
-    }
-    short
+    read_step(
+        a,
+        b,
+        &ReadingOptions {
+            position_tolerance_m: o.position_tolerance_m,
+            heading_noise_rad: o.heading_noise_rad,
+            gear: hint,
+            loop_radius_m,
+        },
+    )
 }
 
 /// A forward-only robot's backward-looking step is read as a forward arc around the rest of
@@ -1157,20 +1105,11 @@ impl<'a> Context<'a> {
         let mut steps = Vec::with_capacity(poses.len().saturating_sub(1));
         let mut s = Vec::with_capacity(poses.len());
         s.push(0.0);
-        let loop_radius_m = if robot.platform.allows_reverse() {
-            0.0
-        } else {
-            LOOP_RADIUS_FACTOR * robot.min_turn_radius_m()
-        };
-        let hint = if robot.platform.allows_reverse() {
-            None
-        } else {
-            Some(Motion::Forward)
-        };
+        let reading = reading_for(robot, o);
         for w in poses.windows(2) {
-            let step = reconstruct(&w[0].pose, &w[1].pose, hint, loop_radius_m, o);
+            let step = read_step(&w[0].pose, &w[1].pose, &reading);
             let last = s[s.len() - 1];
-            s.push(last + step.length());
+            s.push(last + step.length_m());
             steps.push(step);
         }
         Ok(Context {
@@ -1329,7 +1268,7 @@ impl<'a> Context<'a> {
         let mut heap = BinaryHeap::new();
         let mut motions = Vec::new();
         for (i, step) in self.steps.iter().enumerate() {
-            let Some(p) = step.primitive() else {
+            let Some(p) = primitive_of(step) else {
                 continue;
             };
             let inconsistent = matches!(step, Step::Drive { lateral_m, along_m, .. }
@@ -1512,7 +1451,7 @@ impl<'a> Context<'a> {
                         }
                     }
                     if consistent || chord_m <= o.max_step_m {
-                        if let Some(p) = step.primitive() {
+                        if let Some(p) = primitive_of(&step) {
                             self.sweep(i, &p);
                         }
                         if !consistent {

@@ -60,7 +60,10 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let robot = load_robot(&args.robot)?;
     let timed = load_path(&args.path)?;
     let poses: Vec<_> = timed.iter().map(|p| p.pose).collect();
-    let path = Path::from_poses(&poses).map_err(|e| cli_err!("{}: {e}", args.path.display()))?;
+    // The path as the feasibility checker reads it (a forward-only robot keeps its gear).
+    let reading = kinoplan::check::reading_for(&robot, &kinoplan::check::CheckOptions::default());
+    let path = Path::from_poses_with(&poses, &reading)
+        .map_err(|e| cli_err!("{}: {e}", args.path.display()))?;
     let defaults = ProfileOptions::default();
     let options = ProfileOptions {
         jerk_weight: args.jerk_weight.unwrap_or(defaults.jerk_weight),
