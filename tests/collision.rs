@@ -276,9 +276,10 @@ fn sweep_against_dense_reference(world: &World, fp: &Footprint, n: usize, seed: 
             }
             MotionVerdict::Hit { at, pose, cause } => {
                 assert_ne!(cause, HitCause::Unknown);
-                // A reported hit is a real contact at the reported pose.
+                // A reported hit is a pose closer than the tolerance to an obstacle (a real
+                // contact, or a near miss).
                 assert!(
-                    !cc.is_pose_free_exact(&pose),
+                    cc.clearance_m(&pose) < CollisionOptions::default().tolerance_m,
                     "false hit {start:?} {prim:?} at {at}"
                 );
                 assert!(at.abs() <= prim.signed_extent().abs() + 1e-12);
@@ -362,7 +363,7 @@ fn long_car_rotating_past_a_corner_is_hit_although_both_ends_are_free() {
     match cc.check_motion(&pivot, &prim) {
         MotionVerdict::Hit { at, pose, cause } => {
             assert_eq!(cause, HitCause::Obstacle);
-            assert!(!cc.is_pose_free_exact(&pose));
+            assert!(cc.clearance_m(&pose) < CollisionOptions::default().tolerance_m);
             assert!(at > 0.45 && at < 0.62, "first contact at {at} rad");
         }
         v => panic!("corner missed: {v:?}"),

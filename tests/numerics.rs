@@ -459,14 +459,28 @@ fn edge_semantics(checker: &CollisionChecker, o: [f64; 2], size: [f64; 2], eps: 
             let towards = |len: f64| Primitive::Straight {
                 length_m: dir[0] * len,
             };
-            assert!(checker.check_motion(&start, &towards(back)).is_free());
+            // A motion keeps the collision tolerance from the edge: stopping 2 tolerances short
+            // of it is free, reaching it is a near miss (a hit), going past it too.
             let tol = checker.options().tolerance_m;
+            assert!(
+                checker
+                    .check_motion(&start, &towards(back - 2.0 * tol))
+                    .is_free()
+            );
+            match checker.check_motion(&start, &towards(back)) {
+                MotionVerdict::Hit {
+                    cause: HitCause::OutOfMap,
+                    at,
+                    ..
+                } => assert!(at.abs() >= back - tol - 1e-9 && at.abs() <= back),
+                v => panic!("motion to the edge from {start:?}: {v:?}"),
+            }
             match checker.check_motion(&start, &towards(back + 2.0 * tol)) {
                 MotionVerdict::Hit {
                     cause: HitCause::OutOfMap,
                     at,
                     ..
-                } => assert!(at.abs() >= back - 1e-9 && at.abs() <= back + 2.0 * tol),
+                } => assert!(at.abs() >= back - tol - 1e-9 && at.abs() <= back + 2.0 * tol),
                 v => panic!("motion past the edge from {start:?}: {v:?}"),
             }
         }

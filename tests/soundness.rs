@@ -143,9 +143,39 @@ fn campaign_on_the_one_cell_map() {
 
 #[test]
 fn campaign_on_a_structured_map() {
-    let world = World::from_grid(structured_map(7));
+    // With a band of unknown cells, which block (allow_unknown is off).
+    let mut grid = structured_map(7);
+    grid.fill_rect_m(8.0, 2.0, 9.0, 18.0, kinoplan::map::Cell::Unknown);
+    let world = World::from_grid(grid);
     let c = campaign_on(&world, 300, 15);
     println!("{}", c.line("structured map"));
     assert!(c.failures.is_empty(), "{:#?}", c.failures);
     assert!(c.both_hit > 0 && c.both_free > 0);
+}
+
+/// A disk driving into unknown cells (found while replacing the checker's method: the
+/// capsule test counted only occupied cells as blocking).
+#[test]
+fn regression_a_disk_sweep_into_unknown_space_is_caught() {
+    let fp = kinoplan::Footprint::circle(0.105).unwrap();
+    let mut g =
+        kinoplan::map::OccupancyGrid::new(100, 40, 0.05, [0.0, 0.0], kinoplan::map::Cell::Free)
+            .unwrap();
+    g.fill_rect_m(3.0, 0.0, 3.5, 2.0, kinoplan::map::Cell::Unknown);
+    let world = World::from_grid(g);
+    let c = CollisionChecker::new(&world, &fp, CollisionOptions::default()).unwrap();
+    let v = check_motion_independent(
+        &c,
+        &fp,
+        &Pose2::new(2.85, 1.0, 0.0),
+        &Primitive::Straight { length_m: 0.05 },
+        1e-3,
+    );
+    assert!(matches!(
+        v,
+        IndependentVerdict::Collides {
+            kind: ViolationKind::UnknownSpace,
+            ..
+        }
+    ));
 }

@@ -471,7 +471,7 @@ impl<'a> Scene<'a> {
                     continue;
                 };
                 g.collect(row, x0 - r, x1 + r, self.eps, &mut found);
-                if found.blocked() {
+                if found.contact().is_some() {
                     return false;
                 }
             }

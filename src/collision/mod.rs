@@ -36,14 +36,14 @@
 //! footprint point moves faster than V per unit parameter, the motion is free on `[u, u + d/V]`.
 //! Far from obstacles, disks of the cover (each needs only its centre's speed, since a disk is
 //! rotation-invariant) give long steps from the distance field. Near obstacles, the exact
-//! distance from parry gives the step. From a pose with clearance d the step is `d / V`, so no
-//! point reaches an obstacle before the next pose; a pose closer than
-//! [`CollisionOptions::tolerance_m`] to an obstacle (or to the bounds) ends the check as a
-//! hit, so every step is at least `tolerance_m / V` and the loop ends after at most
-//! `length x V / tolerance_m` steps. Soundness: a motion reported free never overlaps an
-//! obstacle or leaves the bounds at any pose of the continuous motion; a motion that comes
-//! within `tolerance_m` of one at an evaluated pose is reported as a hit there (a near miss
-//! closer than the tolerance counts as a collision). The feasibility checker
+//! distance from parry gives the step. Every certificate keeps [`CollisionOptions::tolerance_m`]
+//! in reserve: from a pose with clearance d the step is `(d - tolerance_m) / V` (at least
+//! `tolerance_m / V`, so the loop ends after at most `length x V / tolerance_m` steps), and a
+//! pose closer than the tolerance to an obstacle or the bounds ends the check as a hit; the end
+//! pose is evaluated too. Soundness: a motion reported free never overlaps an obstacle or
+//! leaves the bounds at any pose of the continuous motion, and keeps the tolerance at every pose
+//! it evaluated, the end included; a hit is a pose closer than the tolerance (a near miss
+//! counts as a collision). The feasibility checker
 //! ([`crate::check`]) re-decides every motion by a second, independent method.
 //!
 //! # Local updates
@@ -1298,12 +1298,13 @@ impl CollisionChecker {
                     cause: HitCause::OutOfMap,
                 };
             }
-            // Distance-field certificates: the circumscribed disk, or all disks of the cover.
-            let circ_gap = self.lb(tf(p.x, p.y, c, s, self.fp.circ.c)) - self.fp.circ.r;
+            // Distance-field certificates (the circumscribed disk, or all disks of the cover)
+            // that the footprint keeps the tolerance over the step.
+            let circ_gap = self.lb(tf(p.x, p.y, c, s, self.fp.circ.c)) - self.fp.circ.r - tol;
             if circ_gap > 0.0 {
                 let circ_step = step_of(circ_gap, circ_speed);
                 if u + circ_step >= total {
-                    min_clear = min_clear.min(circ_gap);
+                    min_clear = min_clear.min(circ_gap + tol);
                     break MotionVerdict::Free {
                         min_clearance_m: min_clear,
                     };
@@ -1312,14 +1313,14 @@ impl CollisionChecker {
             let mut cover_gap = f64::INFINITY;
             let mut cover_step = f64::INFINITY;
             for (d, &v) in self.fp.cover.iter().zip(&disk_speeds) {
-                let gap = self.lb(tf(p.x, p.y, c, s, d.c)) - d.r;
+                let gap = self.lb(tf(p.x, p.y, c, s, d.c)) - d.r - tol;
                 cover_gap = cover_gap.min(gap);
                 cover_step = cover_step.min(step_of(gap, v));
             }
             let field_step = step_of(circ_gap, circ_speed).max(cover_step);
             let field_gap = circ_gap.max(cover_gap);
             if field_gap > 0.0 && (field_step * v_max >= switch_m || u + field_step >= total) {
-                min_clear = min_clear.min(field_gap);
+                min_clear = min_clear.min(field_gap + tol);
                 if u + field_step >= total {
                     break MotionVerdict::Free {
                         min_clearance_m: min_clear,
@@ -1361,13 +1362,21 @@ impl CollisionChecker {
                 };
             }
             min_clear = min_clear.min(d);
-            let step = step_of(d, v_max);
-            if u + step >= total {
+            if u >= total {
                 break MotionVerdict::Free {
                     min_clearance_m: min_clear,
                 };
             }
-            u += step;
+            // Over `keep / V` the footprint keeps the tolerance; a step of at least
+            // `tol / V` (clearance `d - tol >= 0` kept) ends the loop, and the end pose itself
+            // is evaluated unless the tolerance is kept up to it.
+            let keep = d - tol;
+            if keep > 0.0 && u + step_of(keep, v_max) >= total {
+                break MotionVerdict::Free {
+                    min_clearance_m: min_clear,
+                };
+            }
+            u = (u + step_of(keep.max(tol), v_max)).min(total);
         };
         self.motion_steps.fetch_add(steps, Ordering::Relaxed);
         self.exact_motion_steps
