@@ -401,3 +401,31 @@ fn grids_reject_bad_sizes_and_keep_far_origins_exact() {
     let c = g.cell_center_m(37, 81);
     assert!((c[0] - p[0] - 0.0225).abs() < 1e-6 && (c[1] - p[1] - 0.0225).abs() < 1e-6);
 }
+
+#[test]
+fn tpcap_polygons_with_repeated_vertices_load_and_degenerate_ones_are_refused() {
+    // Issue 14, hole 3: real TPCAP cases repeat vertices (one has 353 vertices, 163 distinct).
+    // Obstacle 1: a 2 x 1 rectangle given with two repeats and a closing vertex (7 vertices,
+    // 4 distinct); obstacle 2: a triangle whose closing repeat is itself repeated.
+    let d = tmp_dir("tpcap-repeats");
+    let case = write(
+        &d,
+        "Case7.csv",
+        b"0,0,0,6,0,0,2,7,5,\
+          2,2,4,2,4,2,4,3,2,3,2,3,2,2,\
+          8,8,9,8,8,9,8,8,8,8\n",
+    );
+    let c = kinoplan::map::load_tpcap_case(&case).expect("repeats are dropped, not refused");
+    assert_eq!(c.obstacles[0].vertices_m().len(), 4);
+    assert_eq!(c.obstacles[1].vertices_m().len(), 3);
+    // After dropping repeats only two distinct vertices remain: still refused, naming the file
+    // and the obstacle.
+    let bad = write(&d, "Case8.csv", b"0,0,0,6,0,0,1,5,2,2,2,2,4,2,4,2,2,2\n");
+    let e = kinoplan::map::load_tpcap_case(&bad)
+        .expect_err("degenerate after dropping repeats")
+        .to_string();
+    assert!(e.contains("Case8.csv") && e.contains("obstacle 1"), "{e}");
+    assert!(e.contains("2 distinct vertices"), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}

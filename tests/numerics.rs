@@ -491,3 +491,162 @@ fn footprint_exactly_on_the_map_edge_is_inside_and_a_hair_beyond_is_out() {
     let c = CollisionChecker::new(&World::from_grid(far), fp, opts()).unwrap();
     edge_semantics(&c, [1e9, -1e9], [10.0, 6.0], 8.0 * ULP_1E9);
 }
+
+// ---- Polygon obstacles far from the origin (issue 14, hole 2) --------------------------------
+
+/// Shifts applied to both coordinates of a polygon scene: near 0, 1e9 m, the x of the TPCAP-like
+/// case of issue 14 (4484378810 m) and 1e10 m. All are integers, so `shift + local` is exact for
+/// the multiples of 1/8 m the scenes use (one ulp at 1e10 is 2^-19 m).
+const POLYGON_SHIFTS_M: [f64; 4] = [0.0, 1e9, 4_484_378_810.0, 1e10];
+
+/// One ulp of f64 at `x` (x > 0).
+fn ulp_at(x: f64) -> f64 {
+    if x < 1.0 {
+        f64::EPSILON
+    } else {
+        (x.log2().floor() - 52.0).exp2()
+    }
+}
+
+/// Twice the signed area of `v` computed relative to its first vertex (exact for the small
+/// multiples of 1/8 m the tests use, at any shift).
+fn local_signed_area_m2(v: &[[f64; 2]]) -> f64 {
+    let o = v[0];
+    let n = v.len();
+    (0..n)
+        .map(|i| {
+            let a = [v[i][0] - o[0], v[i][1] - o[1]];
+            let b = [v[(i + 1) % n][0] - o[0], v[(i + 1) % n][1] - o[1]];
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+fn shifted_polygon(shift: f64, local: &[[f64; 2]]) -> kinoplan::map::PolygonObstacle {
+    let v: Vec<[f64; 2]> = local.iter().map(|p| [p[0] + shift, p[1] + shift]).collect();
+    kinoplan::map::PolygonObstacle::new(v, "far.toml", "obstacles[0].polygon_m")
+        .unwrap_or_else(|e| panic!("shift {shift}: {e}"))
+}
+
+/// The 2 m x 12 m wall between start and goal of [`far_polygon_scene`], counter-clockwise.
+const WALL_M: [[f64; 2]; 4] = [[19.0, 6.0], [21.0, 6.0], [21.0, 18.0], [19.0, 18.0]];
+
+#[test]
+fn far_wall_polygon_keeps_its_area_and_winding() {
+    // Issue 14: near x = 4.5e9 m the raw shoelace terms (~2e19 m^2, ulp 4096 m^2) cancel and a
+    // real 24-71 m^2 obstacle came out with area 0 (refused) or the wrong winding.
+    let clockwise: Vec<[f64; 2]> = WALL_M.iter().rev().copied().collect();
+    // An L-shaped 71 m^2 outline (concave), clockwise.
+    let l_shape = [
+        [0.0, 0.0],
+        [0.0, 9.0],
+        [3.0, 9.0],
+        [3.0, 2.0],
+        [10.125, 2.0],
+        [10.125, 0.0],
+    ];
+    for shift in POLYGON_SHIFTS_M {
+        for (name, local, area, convex) in [
+            ("wall ccw", &WALL_M[..], 24.0, true),
+            ("wall cw", &clockwise[..], 24.0, true),
+            ("L cw", &l_shape[..], 41.25, false),
+        ] {
+            let p = shifted_polygon(shift, local);
+            let v = p.vertices_m();
+            assert_eq!(v.len(), local.len(), "{name} at {shift}");
+            let a = local_signed_area_m2(v);
+            assert_eq!(a, area, "{name} at {shift}: stored winding/area {a} m^2");
+            assert_eq!(p.is_convex(), convex, "{name} at {shift}");
+            let inside = if name.starts_with('L') {
+                [shift + 1.0, shift + 1.0]
+            } else {
+                [shift + 20.0, shift + 12.0]
+            };
+            assert!(p.contains_point(inside), "{name} at {shift}");
+            assert_eq!(p.distance_to_point_m(inside), 0.0);
+            let outside = [shift + 25.0, shift + 12.0];
+            assert!(!p.contains_point(outside), "{name} at {shift}");
+            let d = p.distance_to_point_m(outside);
+            let want = if name.starts_with('L') {
+                ((25.0f64 - 10.125).powi(2) + 100.0).sqrt()
+            } else {
+                4.0
+            };
+            assert!((d - want).abs() <= 4.0 * ulp_at(shift), "{name} at {shift}: {d}");
+        }
+    }
+}
+
+/// A 40 m x 24 m polygon-only world with its lower-left corner at `(shift, shift)` and the
+/// 2 m x 12 m wall across the straight line from start `(5, 12, 0)` to goal `(35, 12, 0)`.
+fn far_polygon_scene(shift: f64) -> (World, Pose2, Pose2) {
+    let world = World::from_polygons(
+        [shift, shift, shift + 40.0, shift + 24.0],
+        vec![shifted_polygon(shift, &WALL_M)],
+    )
+    .unwrap();
+    (
+        world,
+        Pose2::new(shift + 5.0, shift + 12.0, 0.0),
+        Pose2::new(shift + 35.0, shift + 12.0, 0.0),
+    )
+}
+
+#[test]
+fn far_polygon_scene_plans_around_the_wall_and_the_checker_sees_it() {
+    let robot = robot("tpcap-car");
+    let mut lengths = Vec::new();
+    for shift in POLYGON_SHIFTS_M {
+        let (world, s, g) = far_polygon_scene(shift);
+        // A straight drive through the wall is a collision at every shift.
+        let straight: Vec<Pose2> = (0..=120)
+            .map(|i| Pose2::new(s.x + 0.25 * i as f64, s.y, 0.0))
+            .collect();
+        let r = check_path_in_world(
+            &robot,
+            &world,
+            &to_timed(&straight),
+            None,
+            &CheckOptions::default(),
+        )
+        .unwrap();
+        assert!(
+            r.has(ViolationKind::Collision),
+            "shift {shift}: straight path through the wall: {}",
+            r.summary()
+        );
+        // The planner goes around it.
+        let plan = Planner::new(robot.clone(), world.clone(), PlannerConfig::default())
+            .unwrap()
+            .plan(s, g, tol(), &Budget::default())
+            .unwrap_or_else(|e| panic!("shift {shift}: {e}"));
+        let around = plan
+            .path
+            .samples
+            .iter()
+            .any(|p| p.pose.y - shift < 6.0 || p.pose.y - shift > 18.0);
+        assert!(around, "shift {shift}: the plan does not leave the wall's rows");
+        let r = check_path_in_world(
+            &robot,
+            &world,
+            &to_timed(&plan.path.poses()),
+            None,
+            &CheckOptions::default(),
+        )
+        .unwrap();
+        assert!(r.feasible, "shift {shift}: {}", r.summary());
+        let n = plan.path.samples.len() as f64;
+        lengths.push((shift, plan.path.length_m(), n));
+    }
+    let (_, l0, _) = lengths[0];
+    for &(shift, l, n) in &lengths {
+        // Each sample position is exact to an ulp at `shift`; s_m sums ~2 ulps per step.
+        let tol_m = 2.0 * ulp_at(shift) * n + 1e-9;
+        eprintln!("shift {shift:e} m: length {l} m, differs by {:e} m", (l - l0).abs());
+        assert!(
+            (l - l0).abs() <= tol_m,
+            "shift {shift}: length {l} m vs {l0} m near 0 (tolerance {tol_m:e} m)"
+        );
+    }
+}
