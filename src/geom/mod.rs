@@ -6,6 +6,8 @@
 //! counter-clockwise from +x, normalised to (-pi, pi]. This module depends on `std` and
 //! nalgebra only.
 
+pub(crate) mod polygon;
+
 use std::f64::consts::{PI, TAU};
 
 use nalgebra::{Isometry2, Point2, Vector2};
