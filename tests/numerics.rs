@@ -573,7 +573,10 @@ fn far_wall_polygon_keeps_its_area_and_winding() {
             } else {
                 4.0
             };
-            assert!((d - want).abs() <= 4.0 * ulp_at(shift), "{name} at {shift}: {d}");
+            assert!(
+                (d - want).abs() <= 4.0 * ulp_at(shift),
+                "{name} at {shift}: {d}"
+            );
         }
     }
 }
@@ -626,7 +629,10 @@ fn far_polygon_scene_plans_around_the_wall_and_the_checker_sees_it() {
             .samples
             .iter()
             .any(|p| p.pose.y - shift < 6.0 || p.pose.y - shift > 18.0);
-        assert!(around, "shift {shift}: the plan does not leave the wall's rows");
+        assert!(
+            around,
+            "shift {shift}: the plan does not leave the wall's rows"
+        );
         let r = check_path_in_world(
             &robot,
             &world,
@@ -643,7 +649,10 @@ fn far_polygon_scene_plans_around_the_wall_and_the_checker_sees_it() {
     for &(shift, l, n) in &lengths {
         // Each sample position is exact to an ulp at `shift`; s_m sums ~2 ulps per step.
         let tol_m = 2.0 * ulp_at(shift) * n + 1e-9;
-        eprintln!("shift {shift:e} m: length {l} m, differs by {:e} m", (l - l0).abs());
+        eprintln!(
+            "shift {shift:e} m: length {l} m, differs by {:e} m",
+            (l - l0).abs()
+        );
         assert!(
             (l - l0).abs() <= tol_m,
             "shift {shift}: length {l} m vs {l0} m near 0 (tolerance {tol_m:e} m)"

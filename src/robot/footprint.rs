@@ -3,6 +3,10 @@
 use serde::Serialize;
 
 use super::RobotError;
+use crate::geom::polygon::{
+    PolygonDefect, bounds_of, contains_point, is_convex, point_segment_distance, signed_area,
+    simple_polygon, to_local,
+};
 
 /// The footprint of a robot in its base frame (x forward, y left), metres.
 ///
@@ -25,65 +29,52 @@ pub enum Footprint {
 
 impl Footprint {
     /// A validated polygon footprint. The vertex order may be clockwise or counter-clockwise
-    /// (it is stored counter-clockwise); a repeated closing vertex is dropped.
+    /// (it is stored counter-clockwise); exact repeats of the previous vertex (the closing one
+    /// included) are dropped, as for obstacle polygons.
     ///
-    /// Errors when there are fewer than three distinct vertices, a coordinate is not finite,
-    /// the area is zero, or two edges cross (the polygon is not simple).
+    /// Errors when a coordinate is not finite, fewer than three distinct vertices remain, the
+    /// area is zero (or below 1e-12 of the squared extent), or two edges cross (the polygon
+    /// is not simple). The tests run relative to the polygon's lower-left corner.
     pub fn polygon(vertices_m: Vec<[f64; 2]>) -> Result<Self, RobotError> {
         let key = "footprint_m";
-        let mut v = vertices_m;
-        if v.len() >= 2 && v.first() == v.last() {
-            v.pop();
-        }
-        if v.len() < 3 {
-            return Err(RobotError::invalid(
+        let p = simple_polygon(vertices_m).map_err(|d| match d {
+            PolygonDefect::TooFew { distinct, dropped } => RobotError::invalid(
                 key,
-                format!("{} vertices", v.len()),
-                "a polygon needs at least 3 vertices",
-            ));
-        }
-        for (i, p) in v.iter().enumerate() {
-            if !(p[0].is_finite() && p[1].is_finite()) {
-                return Err(RobotError::invalid(
-                    &format!("{key}[{i}]"),
-                    format!("[{}, {}]", p[0], p[1]),
-                    "vertex coordinates must be finite",
-                ));
-            }
-        }
-        for i in 0..v.len() {
-            let j = (i + 1) % v.len();
-            if v[i] == v[j] {
-                return Err(RobotError::invalid(
-                    &format!("{key}[{j}]"),
-                    format!("[{}, {}]", v[j][0], v[j][1]),
-                    "repeats the previous vertex",
-                ));
-            }
-        }
-        if let Some((a, b)) = first_crossing(&v) {
-            return Err(RobotError::invalid(
+                if dropped > 0 {
+                    format!("{distinct} distinct vertices after dropping {dropped} repeated")
+                } else {
+                    format!("{distinct} vertices")
+                },
+                "a polygon needs at least 3 distinct vertices",
+            ),
+            PolygonDefect::NonFinite { index, vertex: p } => RobotError::invalid(
+                &format!("{key}[{index}]"),
+                format!("[{}, {}]", p[0], p[1]),
+                "vertex coordinates must be finite",
+            ),
+            PolygonDefect::Crossing(a, b) => RobotError::invalid(
                 key,
                 format!("edges {a} and {b} cross"),
                 "the footprint polygon intersects itself",
-            ));
-        }
-        let area = signed_area(&v);
-        let scale = v
-            .iter()
-            .map(|p| p[0].abs().max(p[1].abs()))
-            .fold(0.0, f64::max);
-        if area.abs() <= 1e-12 * scale * scale || area.abs() == 0.0 {
-            return Err(RobotError::invalid(
+            ),
+            PolygonDefect::ZeroArea(area) => RobotError::invalid(
                 key,
                 format!("area {area:e} m^2"),
                 "the polygon has zero area",
+            ),
+        })?;
+        let b = bounds_of(&p.vertices);
+        let extent = (b[2] - b[0]).max(b[3] - b[1]);
+        if p.area <= 1e-12 * extent * extent {
+            return Err(RobotError::invalid(
+                key,
+                format!("area {:e} m^2", p.area),
+                "the polygon has zero area",
             ));
         }
-        if area < 0.0 {
-            v.reverse();
-        }
-        Ok(Footprint::Polygon { vertices_m: v })
+        Ok(Footprint::Polygon {
+            vertices_m: p.vertices,
+        })
     }
 
     /// A validated circular footprint centred on the reference point.
@@ -146,12 +137,7 @@ impl Footprint {
     pub fn is_convex(&self) -> bool {
         match self {
             Footprint::Circle { .. } => true,
-            Footprint::Polygon { vertices_m: v } => (0..v.len()).all(|i| {
-                let a = v[i];
-                let b = v[(i + 1) % v.len()];
-                let c = v[(i + 2) % v.len()];
-                cross(sub(b, a), sub(c, b)) >= 0.0
-            }),
+            Footprint::Polygon { vertices_m: v } => is_convex(&to_local(v)),
         }
     }
 
@@ -167,24 +153,7 @@ impl Footprint {
     pub fn contains_point(&self, p: [f64; 2]) -> bool {
         match self {
             Footprint::Circle { radius_m } => p[0].hypot(p[1]) <= *radius_m,
-            Footprint::Polygon { vertices_m: v } => {
-                let mut inside = false;
-                let n = v.len();
-                for i in 0..n {
-                    let a = v[i];
-                    let b = v[(i + 1) % n];
-                    if point_segment_distance(p, a, b) == 0.0 {
-                        return true;
-                    }
-                    if (a[1] > p[1]) != (b[1] > p[1]) {
-                        let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-                        if p[0] < x {
-                            inside = !inside;
-                        }
-                    }
-                }
-                inside
-            }
+            Footprint::Polygon { vertices_m: v } => contains_point(v, p),
         }
     }
 
@@ -192,95 +161,9 @@ impl Footprint {
     pub fn bounds_m(&self) -> [f64; 4] {
         match self {
             Footprint::Circle { radius_m: r } => [-r, -r, *r, *r],
-            Footprint::Polygon { vertices_m } => vertices_m.iter().fold(
-                [
-                    f64::INFINITY,
-                    f64::INFINITY,
-                    f64::NEG_INFINITY,
-                    f64::NEG_INFINITY,
-                ],
-                |b, p| {
-                    [
-                        b[0].min(p[0]),
-                        b[1].min(p[1]),
-                        b[2].max(p[0]),
-                        b[3].max(p[1]),
-                    ]
-                },
-            ),
+            Footprint::Polygon { vertices_m } => bounds_of(vertices_m),
         }
     }
-}
-
-fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
-    a[0] * b[1] - a[1] * b[0]
-}
-
-fn signed_area(v: &[[f64; 2]]) -> f64 {
-    let n = v.len();
-    0.5 * (0..n).map(|i| cross(v[i], v[(i + 1) % n])).sum::<f64>()
-}
-
-/// Distance from point `p` to segment `ab`.
-fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let ab = sub(b, a);
-    let ap = sub(p, a);
-    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if len2 > 0.0 {
-        ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let q = [a[0] + t * ab[0] - p[0], a[1] + t * ab[1] - p[1]];
-    q[0].hypot(q[1])
-}
-
-fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    cross(sub(b, a), sub(c, a))
-}
-
-fn on_segment(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
-    p[0] >= a[0].min(b[0])
-        && p[0] <= a[0].max(b[0])
-        && p[1] >= a[1].min(b[1])
-        && p[1] <= a[1].max(b[1])
-}
-
-fn segments_intersect(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
-    let d1 = orient(c, d, a);
-    let d2 = orient(c, d, b);
-    let d3 = orient(a, b, c);
-    let d4 = orient(a, b, d);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
-        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
-    {
-        return true;
-    }
-    (d1 == 0.0 && on_segment(c, d, a))
-        || (d2 == 0.0 && on_segment(c, d, b))
-        || (d3 == 0.0 && on_segment(a, b, c))
-        || (d4 == 0.0 && on_segment(a, b, d))
-}
-
-/// The first pair of non-adjacent edges that touch or cross, if any.
-fn first_crossing(v: &[[f64; 2]]) -> Option<(usize, usize)> {
-    let n = v.len();
-    for i in 0..n {
-        for j in (i + 1)..n {
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            if adjacent {
-                continue;
-            }
-            if segments_intersect(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]) {
-                return Some((i, j));
-            }
-        }
-    }
-    None
 }
 
 #[cfg(test)]
@@ -325,6 +208,29 @@ mod tests {
         assert!((car.inscribed_radius_m() - 0.85).abs() < 1e-12);
         let behind = Footprint::rectangle(-1.0, 3.0, 1.0, 1.0).unwrap();
         assert_eq!(behind.inscribed_radius_m(), 0.0);
+    }
+
+    #[test]
+    fn repeated_vertices_are_dropped_and_degenerate_remainders_refused() {
+        let f = Footprint::polygon(vec![
+            [0.0, 0.0],
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [2.0, 1.0],
+            [0.0, 1.0],
+            [0.0, 0.0],
+        ])
+        .unwrap();
+        assert_eq!(f.bounds_m(), [0.0, 0.0, 2.0, 1.0]);
+        assert!((f.area_m2() - 2.0).abs() < 1e-12);
+        let e = Footprint::polygon(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 0.0]])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("footprint_m") && e.contains("2 distinct vertices"),
+            "{e}"
+        );
     }
 
     #[test]
