@@ -64,8 +64,12 @@ pub struct MapInputs {
     pub origin: Option<[f64; 3]>,
     /// World bounds `[min_x, min_y, max_x, max_y]`, metres.
     pub bounds_m: [f64; 4],
-    /// Extra polygon obstacles (vertices in metres).
+    /// Extra polygon obstacles (vertices in metres), as used: counter-clockwise, exact repeats
+    /// of the previous vertex dropped.
     pub obstacles_m: Vec<Vec<[f64; 2]>>,
+    /// How many repeated consecutive vertices (closing ones included) were dropped from the
+    /// polygon obstacles as given, summed over all of them.
+    pub polygon_vertices_dropped: usize,
     /// Whether unknown cells count as free.
     pub allow_unknown: bool,
 }
@@ -217,6 +221,11 @@ fn map_inputs(world: &World, map_path: Option<String>) -> MapInputs {
             .iter()
             .map(|p| p.vertices_m().to_vec())
             .collect(),
+        polygon_vertices_dropped: world
+            .polygons()
+            .iter()
+            .map(|p| p.repeated_vertices_dropped())
+            .sum(),
         allow_unknown: world.allow_unknown,
     }
 }

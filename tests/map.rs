@@ -418,6 +418,35 @@ fn tpcap_polygons_with_repeated_vertices_load_and_degenerate_ones_are_refused() 
     let c = kinoplan::map::load_tpcap_case(&case).expect("repeats are dropped, not refused");
     assert_eq!(c.obstacles[0].vertices_m().len(), 4);
     assert_eq!(c.obstacles[1].vertices_m().len(), 3);
+    assert_eq!(c.obstacles[0].repeated_vertices_dropped(), 3);
+    assert_eq!(c.obstacles[1].repeated_vertices_dropped(), 2);
+    assert_eq!(c.obstacles[0].area_m2(), 2.0);
+    // The plan record reports the total.
+    let tp = concat!(env!("CARGO_MANIFEST_DIR"), "/maps/robots/tpcap-car.toml");
+    let s = Scenario::from_tpcap(&case, Path::new(tp)).expect("tpcap scenario");
+    let planner = kinoplan::planner::Planner::new(
+        s.robot.clone(),
+        s.world.clone(),
+        kinoplan::planner::PlannerConfig::default(),
+    )
+    .expect("planner");
+    let record = kinoplan::evidence::plan_and_record(
+        &planner,
+        &kinoplan::evidence::Sources::default(),
+        s.start,
+        s.goal,
+        s.goal_tolerance,
+        &kinoplan::planner::Budget::default(),
+    );
+    assert_eq!(record.inputs.map.polygon_vertices_dropped, 5);
+    let json = serde_json::to_value(&record).expect("json");
+    assert_eq!(json["inputs"]["map"]["polygon_vertices_dropped"], 5);
+    assert_eq!(
+        json["inputs"]["map"]["obstacles_m"][0]
+            .as_array()
+            .map(Vec::len),
+        Some(4)
+    );
     // After dropping repeats only two distinct vertices remain: still refused, naming the file
     // and the obstacle.
     let bad = write(&d, "Case8.csv", b"0,0,0,6,0,0,1,5,2,2,2,2,4,2,4,2,2,2\n");
