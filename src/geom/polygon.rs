@@ -83,7 +83,8 @@ pub(crate) fn simple_polygon(v: Vec<[f64; 2]>) -> Result<SimplePolygon, PolygonD
         return Err(PolygonDefect::Crossing(i, j));
     }
     let (area, bound) = signed_area_and_bound(&local);
-    if !(area.abs() > bound) {
+    // Coordinates so far apart that their differences overflow are refused too.
+    if !(area.is_finite() && bound.is_finite()) || area.abs() <= bound {
         return Err(PolygonDefect::ZeroArea(area));
     }
     if area < 0.0 {
@@ -360,6 +361,8 @@ mod tests {
             simple_polygon(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]),
             Err(PolygonDefect::Crossing(0, 2))
         ));
+        // Differences that overflow to infinity are refused, not trusted.
+        assert!(simple_polygon(vec![[-1e308, 0.0], [1e308, 0.0], [0.0, 1e308]]).is_err());
         assert!(matches!(
             simple_polygon(vec![[0.0, 0.0], [f64::NAN, 0.0], [1.0, 1.0]]),
             Err(PolygonDefect::NonFinite { index: 1, .. })
