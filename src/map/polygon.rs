@@ -1,79 +1,79 @@
 //! Solid polygon obstacles (convex or not) and the small planar geometry they need.
 
 use super::MapError;
+use crate::geom::polygon::{PolygonDefect, local_origin, simple_polygon, to_local};
+pub(crate) use crate::geom::polygon::{
+    boundary_distance, bounds_of, contains_point, is_convex, triangulate,
+};
 
 /// A solid simple polygon obstacle in the world frame, vertices stored counter-clockwise.
+///
+/// Its predicates ([`PolygonObstacle::contains_point`], [`PolygonObstacle::distance_to_point_m`],
+/// convexity, area) are computed relative to a local origin, the lower-left corner of its
+/// bounds, so that coordinates of 1e9-1e10 m give the same answers as the same polygon near 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolygonObstacle {
     vertices_m: Vec<[f64; 2]>,
+    origin_m: [f64; 2],
+    local_m: Vec<[f64; 2]>,
+    area_m2: f64,
+    repeated_vertices_dropped: usize,
 }
 
 impl PolygonObstacle {
-    /// A validated polygon. Accepts either orientation (stored counter-clockwise) and drops a
-    /// repeated closing vertex. `field` names it in errors (e.g. `obstacles[2].polygon_m`).
+    /// A validated polygon. Accepts either orientation (stored counter-clockwise) and drops
+    /// exact repeats of the previous vertex, the closing one included (see
+    /// [`PolygonObstacle::repeated_vertices_dropped`]). `field` names it in errors (e.g.
+    /// `obstacles[2].polygon_m`).
     ///
-    /// Errors when there are fewer than 3 vertices, a coordinate is not finite, two
-    /// consecutive vertices repeat, two edges cross, or the area is zero.
+    /// Errors when a coordinate is not finite, fewer than 3 distinct vertices remain, two
+    /// non-adjacent edges touch or cross, or the area is zero (too small for its sign to be
+    /// known), all decided relative to the polygon's own lower-left corner.
     pub fn new(vertices_m: Vec<[f64; 2]>, file: &str, field: &str) -> Result<Self, MapError> {
-        let mut v = vertices_m;
-        if v.len() >= 2 && v.first() == v.last() {
-            v.pop();
-        }
-        if v.len() < 3 {
-            return Err(MapError::invalid(
-                file,
-                field,
-                format!("{} vertices", v.len()),
-                "a polygon needs at least 3 vertices",
-            ));
-        }
-        if let Some(p) = v.iter().find(|p| !(p[0].is_finite() && p[1].is_finite())) {
-            return Err(MapError::invalid(
-                file,
-                field,
-                format!("[{}, {}]", p[0], p[1]),
-                "vertex coordinates must be finite",
-            ));
-        }
-        let n = v.len();
-        for i in 0..n {
-            if v[i] == v[(i + 1) % n] {
-                return Err(MapError::invalid(
-                    file,
-                    field,
-                    format!("[{}, {}]", v[i][0], v[i][1]),
-                    "a vertex repeats the previous one",
-                ));
-            }
-        }
-        for i in 0..n {
-            for j in i + 1..n {
-                if (j + 1) % n == i || i + 1 == j {
-                    continue;
+        let p = simple_polygon(vertices_m).map_err(|d| {
+            let (value, reason) = match d {
+                PolygonDefect::TooFew { distinct, dropped } => (
+                    if dropped > 0 {
+                        format!("{distinct} distinct vertices after dropping {dropped} repeated")
+                    } else {
+                        format!("{distinct} vertices")
+                    },
+                    "a polygon needs at least 3 distinct vertices",
+                ),
+                PolygonDefect::NonFinite { vertex: p, .. } => (
+                    format!("[{}, {}]", p[0], p[1]),
+                    "vertex coordinates must be finite",
+                ),
+                PolygonDefect::Crossing(i, j) => (
+                    format!("edges {i} and {j}"),
+                    "the polygon intersects itself",
+                ),
+                PolygonDefect::ZeroArea(a) => {
+                    (format!("area {a} m^2"), "the polygon has zero area")
                 }
-                if segments_intersect(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]) {
-                    return Err(MapError::invalid(
-                        file,
-                        field,
-                        format!("edges {i} and {j}"),
-                        "the polygon intersects itself",
-                    ));
-                }
-            }
-        }
-        let area = signed_area(&v);
-        if area == 0.0 || !area.is_finite() {
-            return Err(MapError::invalid(
-                file,
-                field,
-                format!("area {area}"),
-                "the polygon has zero area",
-            ));
-        }
-        if area < 0.0 {
-            v.reverse();
-        }
-        Ok(PolygonObstacle { vertices_m: v })
+            };
+            MapError::invalid(file, field, value, reason)
+        })?;
+        let origin_m = local_origin(&p.vertices);
+        let local_m = to_local(&p.vertices);
+        Ok(PolygonObstacle {
+            vertices_m: p.vertices,
+            origin_m,
+            local_m,
+            area_m2: p.area,
+            repeated_vertices_dropped: p.dropped,
+        })
+    }
+
+    /// How many exact repeats of the previous vertex (the closing vertex included) were dropped
+    /// from the input.
+    pub fn repeated_vertices_dropped(&self) -> usize {
+        self.repeated_vertices_dropped
+    }
+
+    /// The area, square metres (computed relative to the local origin).
+    pub fn area_m2(&self) -> f64 {
+        self.area_m2
     }
 
     /// The vertices, counter-clockwise.
@@ -88,21 +88,26 @@ impl PolygonObstacle {
 
     /// True when the polygon is convex.
     pub fn is_convex(&self) -> bool {
-        is_convex(&self.vertices_m)
+        is_convex(&self.local_m)
     }
 
     /// True when the point lies inside or on the polygon.
     pub fn contains_point(&self, p: [f64; 2]) -> bool {
-        contains_point(&self.vertices_m, p)
+        contains_point(&self.local_m, self.to_local(p))
     }
 
     /// Distance from the point to the polygon (0 inside).
     pub fn distance_to_point_m(&self, p: [f64; 2]) -> f64 {
-        if self.contains_point(p) {
+        let q = self.to_local(p);
+        if contains_point(&self.local_m, q) {
             0.0
         } else {
-            boundary_distance(&self.vertices_m, p)
+            boundary_distance(&self.local_m, q)
         }
+    }
+
+    fn to_local(&self, p: [f64; 2]) -> [f64; 2] {
+        [p[0] - self.origin_m[0], p[1] - self.origin_m[1]]
     }
 
     /// The polygon translated by `-origin` (into a local frame).
@@ -114,178 +119,9 @@ impl PolygonObstacle {
     }
 }
 
-pub(crate) fn bounds_of(v: &[[f64; 2]]) -> [f64; 4] {
-    let mut b = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    for p in v {
-        b[0] = b[0].min(p[0]);
-        b[1] = b[1].min(p[1]);
-        b[2] = b[2].max(p[0]);
-        b[3] = b[3].max(p[1]);
-    }
-    b
-}
-
-pub(crate) fn signed_area(v: &[[f64; 2]]) -> f64 {
-    let n = v.len();
-    (0..n)
-        .map(|i| {
-            let a = v[i];
-            let b = v[(i + 1) % n];
-            a[0] * b[1] - b[0] * a[1]
-        })
-        .sum::<f64>()
-        / 2.0
-}
-
-fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-}
-
-fn on_segment(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
-    p[0] >= a[0].min(b[0])
-        && p[0] <= a[0].max(b[0])
-        && p[1] >= a[1].min(b[1])
-        && p[1] <= a[1].max(b[1])
-}
-
-pub(crate) fn segments_intersect(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
-    let d1 = orient(c, d, a);
-    let d2 = orient(c, d, b);
-    let d3 = orient(a, b, c);
-    let d4 = orient(a, b, d);
-    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
-        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
-    {
-        return true;
-    }
-    (d1 == 0.0 && on_segment(c, d, a))
-        || (d2 == 0.0 && on_segment(c, d, b))
-        || (d3 == 0.0 && on_segment(a, b, c))
-        || (d4 == 0.0 && on_segment(a, b, d))
-}
-
-pub(crate) fn is_convex(v: &[[f64; 2]]) -> bool {
-    let n = v.len();
-    (0..n).all(|i| orient(v[i], v[(i + 1) % n], v[(i + 2) % n]) >= 0.0)
-}
-
-pub(crate) fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let ab = [b[0] - a[0], b[1] - a[1]];
-    let ap = [p[0] - a[0], p[1] - a[1]];
-    let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if len2 > 0.0 {
-        ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1])
-}
-
-pub(crate) fn boundary_distance(v: &[[f64; 2]], p: [f64; 2]) -> f64 {
-    let n = v.len();
-    (0..n)
-        .map(|i| point_segment_distance(p, v[i], v[(i + 1) % n]))
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// Point in polygon (boundary counts as inside).
-pub(crate) fn contains_point(v: &[[f64; 2]], p: [f64; 2]) -> bool {
-    let n = v.len();
-    let mut inside = false;
-    for i in 0..n {
-        let a = v[i];
-        let b = v[(i + 1) % n];
-        if orient(a, b, p) == 0.0 && on_segment(a, b, p) {
-            return true;
-        }
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
-            if p[0] < x {
-                inside = !inside;
-            }
-        }
-    }
-    inside
-}
-
-/// Ear-clipping triangulation of a simple counter-clockwise polygon (Meisters' two-ears
-/// theorem). Returns triangles as vertex triples, counter-clockwise. O(n^3) worst case,
-/// which is fine for footprints and obstacle outlines of tens of vertices.
-pub(crate) fn triangulate(v: &[[f64; 2]]) -> Vec<[[f64; 2]; 3]> {
-    let mut idx: Vec<usize> = (0..v.len()).collect();
-    let mut out = Vec::new();
-    let mut guard = 0;
-    while idx.len() > 3 && guard < 10 * v.len() * v.len() + 10 {
-        guard += 1;
-        let m = idx.len();
-        let mut clipped = false;
-        for k in 0..m {
-            let ia = idx[(k + m - 1) % m];
-            let ib = idx[k];
-            let ic = idx[(k + 1) % m];
-            let (a, b, c) = (v[ia], v[ib], v[ic]);
-            if orient(a, b, c) <= 0.0 {
-                continue;
-            }
-            let blocked = idx.iter().any(|&j| {
-                j != ia && j != ib && j != ic && {
-                    let p = v[j];
-                    orient(a, b, p) >= 0.0 && orient(b, c, p) >= 0.0 && orient(c, a, p) >= 0.0
-                }
-            });
-            if blocked {
-                continue;
-            }
-            out.push([a, b, c]);
-            idx.remove(k);
-            clipped = true;
-            break;
-        }
-        if !clipped {
-            // Numerically degenerate remainder (collinear runs): drop a flat vertex.
-            let m = idx.len();
-            let flat = (0..m)
-                .find(|&k| orient(v[idx[(k + m - 1) % m]], v[idx[k]], v[idx[(k + 1) % m]]) == 0.0);
-            match flat {
-                Some(k) => {
-                    idx.remove(k);
-                }
-                None => break,
-            }
-        }
-    }
-    if idx.len() == 3 && orient(v[idx[0]], v[idx[1]], v[idx[2]]) > 0.0 {
-        out.push([v[idx[0]], v[idx[1]], v[idx[2]]]);
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn l_shape_triangulates_into_its_area() {
-        let l = vec![
-            [0.0, 0.0],
-            [2.0, 0.0],
-            [2.0, 1.0],
-            [1.0, 1.0],
-            [1.0, 2.0],
-            [0.0, 2.0],
-        ];
-        let tris = triangulate(&l);
-        assert_eq!(tris.len(), 4);
-        let area: f64 = tris.iter().map(|t| signed_area(t)).sum();
-        assert!((area - 3.0).abs() < 1e-12, "area {area}");
-        assert!(contains_point(&l, [0.5, 1.5]));
-        assert!(!contains_point(&l, [1.5, 1.5]));
-    }
 
     #[test]
     fn clockwise_and_bowtie_inputs() {
@@ -295,12 +131,26 @@ mod tests {
             "p",
         )
         .expect("valid square");
-        assert!(signed_area(cw.vertices_m()) > 0.0);
+        assert!(crate::geom::polygon::signed_area(cw.vertices_m()) > 0.0);
+        assert_eq!((cw.area_m2(), cw.repeated_vertices_dropped()), (1.0, 0));
         let bow = PolygonObstacle::new(
             vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]],
             "t",
             "p",
         );
         assert!(bow.is_err());
+        let e = PolygonObstacle::new(
+            vec![[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [1.0, 0.0]],
+            "f.toml",
+            "obstacles[3].polygon_m",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("f.toml")
+                && e.contains("obstacles[3].polygon_m")
+                && e.contains("2 distinct vertices after dropping 2 repeated"),
+            "{e}"
+        );
     }
 }
