@@ -39,7 +39,7 @@ fn campaign_on_real_maps_agrees_with_the_checker() {
     ]
     .iter()
     .map(|m| {
-        let grid = load_ros_map(&dir.join(m)).unwrap_or_else(|e| panic!("{m}: {e}"));
+        let (grid, _) = load_ros_map(&dir.join(m)).unwrap_or_else(|e| panic!("{m}: {e}"));
         (m.to_string(), World::from_grid(grid))
     })
     .collect();
