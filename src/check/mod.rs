@@ -1765,6 +1765,15 @@ impl<'a> Context<'a> {
                 }
             }
             let adjacent = self.adjacent(j);
+            // Durations of the adjacent steps, in the order of `adjacent`.
+            let adjacent_dt: Vec<f64> = [
+                j.checked_sub(1).map(|i| smp.t_s - samples[i].t_s),
+                samples.get(j + 1).map(|b| b.t_s - smp.t_s),
+            ]
+            .into_iter()
+            .flatten()
+            .take(adjacent.len())
+            .collect();
             match platform {
                 Platform::DiffDrive(d) => {
                     let (Some(wl), Some(wr)) = (smp.wheel_left_radps, smp.wheel_right_radps) else {
@@ -1791,19 +1800,29 @@ impl<'a> Context<'a> {
                         continue;
                     }
                     // The wheel commands must drive one of the adjacent motions.
-                    let fits = adjacent.iter().any(|st| match *st {
-                        Step::Still => false,
-                        Step::Rotate { angle_rad } => {
-                            vc.abs() <= o.command_tolerance * scale + 1e-9 && wc * angle_rad >= 0.0
-                        }
-                        Step::Drive {
-                            sigma, kappa_per_m, ..
-                        } => {
-                            vc * sigma >= -1e-9
-                                && (wc - kappa_per_m * vc).abs() * 0.5 * d.track_width_m
-                                    <= o.command_tolerance * scale + 1e-9
-                        }
-                    });
+                    // A still step (a heading change within heading_noise_rad, a tiny rotation
+                    // sampled finely) fits commands that turn the robot by at most twice that
+                    // over the step (a ramp from rest peaks at twice its mean).
+                    let fits = adjacent
+                        .iter()
+                        .zip(&adjacent_dt)
+                        .any(|(st, &dt)| match *st {
+                            Step::Still => {
+                                vc.abs() * dt <= 2.0 * o.position_tolerance_m
+                                    && wc.abs() * dt <= 2.0 * o.heading_noise_rad * (1.0 + tol)
+                            }
+                            Step::Rotate { angle_rad } => {
+                                vc.abs() <= o.command_tolerance * scale + 1e-9
+                                    && wc * angle_rad >= 0.0
+                            }
+                            Step::Drive {
+                                sigma, kappa_per_m, ..
+                            } => {
+                                vc * sigma >= -1e-9
+                                    && (wc - kappa_per_m * vc).abs() * 0.5 * d.track_width_m
+                                        <= o.command_tolerance * scale + 1e-9
+                            }
+                        });
                     if !fits {
                         let want = adjacent
                             .iter()
@@ -1814,9 +1833,17 @@ impl<'a> Context<'a> {
                                 Step::Rotate { angle_rad } => {
                                     format!("a rotation of sign {}", angle_rad.signum())
                                 }
-                                Step::Still => "no motion".to_string(),
+                                Step::Still => format!(
+                                    "no motion (a heading change within heading_noise_rad = {} rad)",
+                                    o.heading_noise_rad
+                                ),
                             })
-                            .collect::<Vec<_>>()
+                            .fold(Vec::<String>::new(), |mut v, w| {
+                                if !v.contains(&w) {
+                                    v.push(w);
+                                }
+                                v
+                            })
                             .join(" or ");
                         self.push_sample(
                             ViolationKind::CommandMismatch,
