@@ -1,8 +1,10 @@
 //! The plan record (EvidenceRecord, DESIGN §6): one JSON object that lets a teammate point at
 //! the line that proves what happened.
 //!
-//! Entry points: [`EvidenceRecord`], [`SCHEMA`], [`record_plan`], [`record_failure`],
-//! [`units`].
+//! Entry points: [`EvidenceRecord`], [`SCHEMA`], [`plan_and_record`] (the pipeline
+//! [`Planner::solve`] written into a record), [`record_outcome`], [`record_plan`],
+//! [`record_failure`], [`units`]. The record's `status` and `failure` are the [`Outcome`]'s
+//! ([`PlanStatus`], DESIGN §6).
 //!
 //! Every field with a unit carries it as a suffix; [`units`] lists the unit of every suffix.
 //! Apart from the fields ending in `_ms` (wall-clock timings), a record is a deterministic
@@ -12,42 +14,22 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use crate::check::{CheckError, CheckOptions, PathRequest, PlanCheck, check_plan};
-use crate::geom::{Pose2, angle_diff};
+use crate::check::{CheckError, PlanCheck};
+use crate::geom::Pose2;
 use crate::map::World;
 use crate::path::PathSample;
-use crate::planner::Budget;
-use crate::planner::{Plan, PlanError, PlanStats, Planner, PlannerConfig};
-use crate::profile::{ProfileError, ProfileOptions, Trajectory, profile_path};
+use crate::planner::{
+    Budget, Outcome, Plan, PlanError, PlanStats, Planner, PlannerConfig, PlanningProblem,
+    StageTimings,
+};
+use crate::profile::{ProfileError, Trajectory};
 use crate::robot::Robot;
 use crate::scenario::GoalTolerance;
 
+pub use crate::planner::{Failure, Metrics, PlanStatus};
+
 /// The schema name of this record's format.
 pub const SCHEMA: &str = "kinoplan/evidence/v1";
-
-/// The outcome of a planning request.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, schemars::JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum PlanStatus {
-    /// A path was found and passed its checks.
-    Planned,
-    /// A well-formed request with no answer (no path, start or goal invalid, budget).
-    NoPath,
-    /// The request itself is invalid (a setting out of range).
-    InvalidInput,
-}
-
-/// Why a request failed: a label of DESIGN §7, a finer kind, and one sentence.
-#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
-pub struct Failure {
-    /// `perception_error`, `state_error`, `planning_error`, `control_error`,
-    /// `evaluation_error` or `invalid_input`.
-    pub label: String,
-    /// A stable finer kind (`start_in_collision`, `no_path`, ...).
-    pub kind: String,
-    /// One sentence for a person.
-    pub message: String,
-}
 
 /// The map as used.
 #[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
@@ -111,29 +93,6 @@ pub struct ConfigRecord {
     pub planner: PlannerConfig,
     /// The lattice cell actually used, metres.
     pub lattice_cell_used_m: f64,
-}
-
-/// Quality of the path.
-#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
-pub struct Metrics {
-    /// Distance travelled by the reference point, metres.
-    pub length_m: f64,
-    /// Duration of the trajectory, seconds (null until a velocity profile is attached).
-    pub duration_s: Option<f64>,
-    /// Gear changes.
-    pub cusps: usize,
-    /// Total in-place rotation, radians.
-    pub rotation_rad: f64,
-    /// Smallest footprint clearance over the path samples, metres.
-    pub min_clearance_m: f64,
-    /// Largest |curvature| while moving, 1/m.
-    pub max_abs_kappa_per_m: f64,
-    /// Distance from the last sample to the goal, metres.
-    pub goal_position_error_m: f64,
-    /// Heading error at the last sample, radians.
-    pub goal_heading_error_rad: f64,
-    /// Cost under the planner's cost model.
-    pub cost: f64,
 }
 
 /// Counters and wall times of every stage.
@@ -264,8 +223,8 @@ fn config_record(planner: &Planner) -> ConfigRecord {
 }
 
 /// Plans, profiles the path, re-checks path and trajectory with the independent feasibility
-/// checker, and writes it all into one record (with the time of every stage; `total_ms` is
-/// left to the caller).
+/// checker ([`Planner::solve`]), and writes it all into one record (with the time of every
+/// stage; `total_ms` is left to the caller).
 pub fn plan_and_record(
     planner: &Planner,
     sources: &Sources,
@@ -274,39 +233,48 @@ pub fn plan_and_record(
     tolerance: GoalTolerance,
     budget: &Budget,
 ) -> EvidenceRecord {
-    match planner.plan(start, goal, tolerance, budget) {
-        Err(e) => record_failure(planner, sources, start, goal, tolerance, &e),
-        Ok(plan) => {
-            let t0 = std::time::Instant::now();
-            let trajectory = profile_path(planner.robot(), &plan.path, &ProfileOptions::default());
-            let profile_ms = t0.elapsed().as_secs_f64() * 1e3;
-            let t1 = std::time::Instant::now();
-            let request = PathRequest {
-                start: plan.start,
-                goal: plan.goal,
-                tolerance,
-            };
-            let check = check_plan(
-                planner.robot(),
-                planner.checker(),
-                &plan.path,
-                trajectory.as_ref().ok(),
-                Some(&request),
-                &CheckOptions::default(),
-            );
-            let check_ms = t1.elapsed().as_secs_f64() * 1e3;
-            let mut record = record_plan(planner, sources, &plan, tolerance, trajectory, check);
-            record.stats.profile_ms = profile_ms;
-            record.stats.check_ms = check_ms;
-            record
-        }
+    let outcome = planner.solve(&PlanningProblem::new(start, goal, tolerance), budget);
+    record_outcome(planner, sources, &outcome)
+}
+
+/// The record of an [`Outcome`]: status, failure, plan, trajectory, check, metrics and stage
+/// times as the pipeline found them.
+pub fn record_outcome(planner: &Planner, sources: &Sources, outcome: &Outcome) -> EvidenceRecord {
+    let p = &outcome.problem;
+    // A plan's start and goal are the normalised poses the search used.
+    let (start, goal) = outcome
+        .plan
+        .as_ref()
+        .map_or((p.start, p.goal), |plan| (plan.start, plan.goal));
+    EvidenceRecord {
+        schema: SCHEMA,
+        version: env!("CARGO_PKG_VERSION"),
+        status: outcome.status,
+        failure: outcome.failure.clone(),
+        inputs: inputs(planner, sources, start, goal, p.tolerance),
+        config: config_record(planner),
+        units: units(),
+        path: outcome
+            .plan
+            .as_ref()
+            .map_or_else(Vec::new, |plan| plan.path.samples.clone()),
+        trajectory: outcome.trajectory().cloned(),
+        metrics: outcome.metrics.clone(),
+        stats: Stats {
+            plan: outcome.stats(),
+            profile_ms: outcome.timings.profile_ms,
+            check_ms: outcome.timings.check_ms,
+            total_ms: 0.0,
+        },
+        check: outcome.check().cloned(),
     }
 }
 
-/// The record of a plan, its velocity profile and its independent check. A check that
-/// disagrees with the planner makes the record an `evaluation_error` (a bug, reported, never
-/// hidden); a profile that failed makes it a `control_error`: the path exists but no speed
-/// along it respects every actuator limit.
+/// The record of a plan, its velocity profile and its independent check, classified as
+/// [`Planner::solve`] does ([`Planner::outcome_of_stages`]): a check that disagrees with the
+/// planner makes the record an `evaluation_error` with status `self_check_failed` (a bug,
+/// reported, never hidden); a profile that failed makes it a `control_error` with status
+/// `no_path`: the path exists but no speed along it respects every actuator limit.
 pub fn record_plan(
     planner: &Planner,
     sources: &Sources,
@@ -315,88 +283,18 @@ pub fn record_plan(
     trajectory: Result<Trajectory, ProfileError>,
     check: Result<PlanCheck, CheckError>,
 ) -> EvidenceRecord {
-    let path = &plan.path;
-    let last = path.samples.last().map_or(plan.start, |s| s.pose);
-    let min_clearance_m = path
-        .samples
-        .iter()
-        .map(|s| planner.checker().clearance_m(&s.pose))
-        .fold(f64::INFINITY, f64::min);
-    let metrics = Metrics {
-        length_m: path.length_m(),
-        duration_s: trajectory.as_ref().ok().map(|t| t.duration_s),
-        cusps: path.cusps(),
-        rotation_rad: path.rotation_rad(),
-        min_clearance_m,
-        max_abs_kappa_per_m: path.max_abs_kappa_per_m(),
-        goal_position_error_m: last.distance_m(&plan.goal),
-        goal_heading_error_rad: angle_diff(last.theta, plan.goal.theta).abs(),
-        cost: plan.cost,
-    };
-    let fail = |label: &str, kind: &str, message: String| {
-        Some(Failure {
-            label: label.to_string(),
-            kind: kind.to_string(),
-            message,
-        })
-    };
-    let failure = match (&check, &trajectory) {
-        (Err(e), _) => fail(
-            "evaluation_error",
-            "check_failed",
-            format!("the independent check of the plan could not run: {e}"),
-        ),
-        (Ok(c), _) if !c.feasible => {
-            let first = c
-                .path
-                .first()
-                .or_else(|| c.trajectory.as_ref().and_then(|t| t.first()));
-            fail(
-                "evaluation_error",
-                "self_check_failed",
-                match first {
-                    Some(v) => format!(
-                        "the independent check rejects the planner's own plan: {} at sample {}: {}",
-                        v.kind, v.index, v.message
-                    ),
-                    None => "the independent check rejects the planner's own plan".to_string(),
-                },
-            )
-        }
-        (_, Err(e)) => fail(
-            "control_error",
-            "profile_failed",
-            format!("the path was found but its velocity profile failed: {e}"),
-        ),
-        _ => None,
-    };
-    let status = if failure.is_none() {
-        PlanStatus::Planned
-    } else {
-        PlanStatus::NoPath
-    };
-    let trajectory = trajectory.ok();
-    let check = check.ok();
-    EvidenceRecord {
-        schema: SCHEMA,
-        version: env!("CARGO_PKG_VERSION"),
-        status,
-        failure,
-        inputs: inputs(planner, sources, plan.start, plan.goal, tolerance),
-        config: config_record(planner),
-        units: units(),
-        path: path.samples.clone(),
+    let problem = PlanningProblem::new(plan.start, plan.goal, tolerance);
+    let outcome = planner.outcome_of_stages(
+        &problem,
+        plan.clone(),
         trajectory,
-        metrics: Some(metrics),
-        stats: Stats {
-            plan: plan.stats,
-            ..Default::default()
-        },
         check,
-    }
+        StageTimings::default(),
+    );
+    record_outcome(planner, sources, &outcome)
 }
 
-/// The record of a failed request.
+/// The record of a failed request (status from the error's label, [`PlanStatus::of_label`]).
 pub fn record_failure(
     planner: &Planner,
     sources: &Sources,
@@ -405,20 +303,11 @@ pub fn record_failure(
     tolerance: GoalTolerance,
     error: &PlanError,
 ) -> EvidenceRecord {
-    let status = if error.label() == "invalid_input" {
-        PlanStatus::InvalidInput
-    } else {
-        PlanStatus::NoPath
-    };
     EvidenceRecord {
         schema: SCHEMA,
         version: env!("CARGO_PKG_VERSION"),
-        status,
-        failure: Some(Failure {
-            label: error.label().to_string(),
-            kind: error.kind(),
-            message: error.to_string(),
-        }),
+        status: PlanStatus::of_label(error.label()),
+        failure: Some(Failure::of_plan_error(error)),
         inputs: inputs(planner, sources, start, goal, tolerance),
         config: config_record(planner),
         units: units(),

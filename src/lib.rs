@@ -24,15 +24,14 @@
 //! # Quick start
 //!
 //! Plan for a car with reverse in a polygon world, smooth the velocity profile and re-check the
-//! result with the independent feasibility checker (no files needed; loaders such as
+//! result with the independent feasibility checker, in one call: [`planner::Planner::solve`],
+//! the pipeline the CLI and the C ABI use (no files needed; loaders such as
 //! [`robot::load_robot`], [`map::load_ros_map`] and [`scenario::Scenario::load`] read the same
 //! things from disk):
 //!
 //! ```
-//! use kinoplan::check::{CheckOptions, check_plan};
 //! use kinoplan::map::{PolygonObstacle, World};
-//! use kinoplan::planner::{Budget, PlanError, Planner, PlannerConfig};
-//! use kinoplan::profile::{ProfileOptions, profile_path};
+//! use kinoplan::planner::{Budget, PlanError, PlanStatus, Planner, PlannerConfig, PlanningProblem};
 //! use kinoplan::scenario::GoalTolerance;
 //! use kinoplan::{Pose2, Robot};
 //!
@@ -65,22 +64,19 @@
 //!
 //! let start = Pose2::new(6.0, 15.0, 0.0);
 //! let goal = Pose2::new(34.0, 15.0, std::f64::consts::PI);
-//! let plan = planner.plan(start, goal, GoalTolerance::default(), &Budget::default())?;
+//! // Search, velocity profile within every actuator limit, then the independent re-check.
+//! let problem = PlanningProblem::new(start, goal, GoalTolerance::default());
+//! let outcome = planner.solve(&problem, &Budget::default());
+//! assert_eq!(outcome.status, PlanStatus::Planned);
+//! assert!(outcome.check().is_some_and(|c| c.feasible));
+//! let plan = outcome.plan.as_ref().unwrap();
 //! assert!(plan.path.length_m() > start.distance_m(&goal));
+//! assert!(outcome.trajectory().is_some_and(|t| t.duration_s > 0.0));
 //!
-//! // Velocity profile within every actuator limit, then the independent re-check.
-//! let trajectory = profile_path(planner.robot(), &plan.path, &ProfileOptions::default())?;
-//! let check = check_plan(
-//!     planner.robot(),
-//!     planner.checker(),
-//!     &plan.path,
-//!     Some(&trajectory),
-//!     None,
-//!     &CheckOptions::default(),
-//! )?;
-//! assert!(check.feasible);
-//!
-//! // A goal inside the block is rejected with the exact reason and its DESIGN §7 label.
+//! // A goal inside the block is rejected with the exact reason and its DESIGN §7 label
+//! // (`Planner::plan` is the search alone).
+//! let inside = PlanningProblem::new(start, Pose2::new(20.0, 15.0, 0.0), GoalTolerance::default());
+//! assert_eq!(planner.solve(&inside, &Budget::default()).status, PlanStatus::Rejected);
 //! let err = planner
 //!     .plan(start, Pose2::new(20.0, 15.0, 0.0), GoalTolerance::default(), &Budget::default())
 //!     .unwrap_err();

@@ -97,7 +97,8 @@ fn failures_exit_1_with_label_and_reason() {
         None,
     );
     assert_eq!(c, 1);
-    assert_eq!(r["status"], "no_path");
+    // A state_error: the request cannot be served as posed (DESIGN §6).
+    assert_eq!(r["status"], "rejected");
     assert_eq!(r["failure"]["label"], "state_error");
     assert_eq!(r["failure"]["kind"], "goal_in_collision");
     assert!(err.contains("goal pose"), "{err}");
@@ -109,6 +110,7 @@ fn failures_exit_1_with_label_and_reason() {
         None,
     );
     assert_eq!(c, 1);
+    assert_eq!(r["status"], "no_path");
     assert_eq!(r["failure"]["label"], "planning_error");
     assert!(
         err.contains("allowing reverse would have found a path"),
@@ -204,5 +206,79 @@ fn bad_inputs_exit_2() {
         let out = kinoplan(&args, None);
         assert_eq!(code(&out), 2, "{args:?}: {}", stderr(&out));
         assert!(!stderr(&out).trim().is_empty());
+    }
+}
+
+/// Regression (issue 14, hole 7): a goal inside an obstacle was recorded, and drawn in the SVG
+/// title, as `no_path`; it is `rejected` (a `state_error`) in the record, the SVG title and on
+/// stderr, and still exits 1.
+#[test]
+fn a_goal_in_a_wall_is_rejected_in_record_and_svg_title() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rec, svg) = (dir.path().join("plan.json"), dir.path().join("plan.svg"));
+    let out = kinoplan(
+        &[
+            "plan",
+            "maps/scenarios/office-turtlebot-goal-in-wall.toml",
+            "--out",
+            rec.to_str().unwrap(),
+            "--svg",
+            svg.to_str().unwrap(),
+        ],
+        Some(&root()),
+    );
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("rejected: state_error"),
+        "{}",
+        stderr(&out)
+    );
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&rec).unwrap()).unwrap();
+    assert_eq!(r["status"], "rejected");
+    assert_eq!(r["failure"]["label"], "state_error");
+    assert_eq!(r["failure"]["kind"], "goal_in_collision");
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        picture.contains("office-turtlebot-goal-in-wall.toml · turtlebot3-burger · rejected"),
+        "the SVG title does not show the record's status"
+    );
+    assert!(!picture.contains("no_path"));
+}
+
+/// Regression (issue 14, hole 4): a start heading 3e-5 rad (and 3e-6 rad) off the goal's made
+/// the self-check reject a good plan (`command_mismatch ... needs no motion or no motion`):
+/// the profile samples the tiny rotation finer than the checker's heading noise. It plans,
+/// for the Burger and the warehouse AMR, at the start and at the goal.
+#[test]
+fn a_tiny_rotation_at_start_or_goal_plans_and_passes_its_check() {
+    for robot in [
+        "maps/robots/turtlebot3-burger.toml",
+        "maps/robots/warehouse-amr.toml",
+    ] {
+        for (start, goal) in [
+            ("1,10,0.00003", "3,10,0"),
+            ("1,10,0.000003", "3,10,0"),
+            ("1,10,-0.00003", "3,10,0"),
+            ("1,10,0", "3,10,0.00003"),
+        ] {
+            let (c, r, err) = plan_record(
+                &[
+                    "plan",
+                    "--map",
+                    "maps/office-warehouse.yaml",
+                    "--robot",
+                    robot,
+                    "--start",
+                    start,
+                    "--goal",
+                    goal,
+                ],
+                None,
+            );
+            assert_eq!(c, 0, "{robot} {start} -> {goal}: {err}");
+            assert_eq!(r["status"], "planned");
+            assert_eq!(r["check"]["feasible"], true);
+        }
     }
 }

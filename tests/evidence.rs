@@ -70,7 +70,8 @@ fn a_tampered_plan_is_an_evaluation_error() {
         trajectory,
         check,
     );
-    assert_eq!(r.status, PlanStatus::NoPath);
+    // Issue 14, hole 7: a self-check failure has its own status, never no_path.
+    assert_eq!(r.status, PlanStatus::SelfCheckFailed);
     let f = r.failure.unwrap();
     assert_eq!(
         (f.label.as_str(), f.kind.as_str()),

@@ -621,3 +621,174 @@ fn the_heuristic_cache_is_bounded() {
     );
     assert_eq!(after.path, first.path);
 }
+
+// --- The pipeline (Planner::solve): search -> profile -> independent check -> status. ---
+
+use kinoplan::check::{CheckOptions, PathRequest, check_plan};
+use kinoplan::planner::{PlanStatus, PlanningProblem, StageTimings};
+use kinoplan::profile::{ProfileOptions, profile_path};
+
+#[test]
+fn solve_plans_a_good_problem_with_a_feasible_check() {
+    let car = robot("compact-car");
+    let planner = Planner::new(
+        car,
+        world([0.0, 0.0, 40.0, 30.0], vec![rect(18.0, 10.0, 22.0, 20.0)]),
+        PlannerConfig::default(),
+    )
+    .unwrap();
+    let problem = PlanningProblem::new(
+        Pose2::new(6.0, 15.0, 0.0),
+        Pose2::new(34.0, 15.0, PI),
+        tol(),
+    );
+    let out = planner.solve(&problem, &Budget::default());
+    assert_eq!(out.status, PlanStatus::Planned, "{:?}", out.failure);
+    assert!(out.is_planned() && out.failure.is_none() && out.error.is_none());
+    let check = out.check().expect("the check ran");
+    assert!(check.feasible && check.trajectory.as_ref().is_some_and(|t| t.feasible));
+    let trajectory = out.trajectory().expect("a trajectory");
+    let m = out.metrics.as_ref().expect("metrics");
+    assert_eq!(m.duration_s, Some(trajectory.duration_s));
+    assert!(m.min_clearance_m > 0.0 && m.goal_position_error_m <= tol().position_m);
+    assert!(out.stats().expansions > 0);
+    assert!(
+        out.timings.search_ms > 0.0 && out.timings.profile_ms > 0.0 && out.timings.check_ms > 0.0
+    );
+}
+
+#[test]
+fn solve_gives_each_failure_its_status() {
+    let car = robot("compact-car");
+    let planner = Planner::new(
+        car,
+        world(
+            [-5.0, -10.0, 40.0, 20.0],
+            vec![rect(14.0, -10.0, 15.0, 20.0)],
+        ),
+        PlannerConfig::default(),
+    )
+    .unwrap();
+    let start = Pose2::new(2.0, 0.0, 0.0);
+    let cases = [
+        // A goal inside the wall: the request cannot be served as posed.
+        (
+            Pose2::new(14.5, 0.0, 0.0),
+            tol(),
+            PlanStatus::Rejected,
+            "state_error",
+            "goal_in_collision",
+        ),
+        // A goal behind the wall: no path.
+        (
+            Pose2::new(30.0, 0.0, 0.0),
+            tol(),
+            PlanStatus::NoPath,
+            "planning_error",
+            "goal_unreachable",
+        ),
+        // A negative tolerance: invalid input.
+        (
+            Pose2::new(10.0, 0.0, 0.0),
+            GoalTolerance {
+                position_m: -1.0,
+                ..tol()
+            },
+            PlanStatus::InvalidInput,
+            "invalid_input",
+            "invalid_config",
+        ),
+    ];
+    for (goal, tolerance, status, label, kind) in cases {
+        let out = planner.solve(
+            &PlanningProblem::new(start, goal, tolerance),
+            &Budget::default(),
+        );
+        let f = out.failure.as_ref().expect("a failure");
+        assert_eq!(
+            (out.status, f.label.as_str(), f.kind.as_str()),
+            (status, label, kind),
+            "{}",
+            f.message
+        );
+        assert!(out.plan.is_none() && out.check.is_none() && out.metrics.is_none());
+        assert!(out.error.is_some());
+    }
+}
+
+/// A plan the independent check rejects (one sample 5 cm sideways, the checker's honest
+/// verdict on it) is `self_check_failed`, never `planned`, by the rules solve uses.
+#[test]
+fn a_plan_whose_check_fails_is_self_check_failed() {
+    let amr = robot("warehouse-amr");
+    let planner = Planner::new(
+        amr.clone(),
+        world([0.0, 0.0, 10.0, 6.0], vec![]),
+        PlannerConfig::default(),
+    )
+    .unwrap();
+    let problem = PlanningProblem::new(Pose2::new(1.0, 3.0, 0.0), Pose2::new(8.0, 3.0, 0.0), tol());
+    let out = planner.solve(&problem, &Budget::default());
+    assert_eq!(out.status, PlanStatus::Planned, "{:?}", out.failure);
+    let mut plan = out.plan.expect("a plan");
+    let k = plan.path.samples.len() / 2;
+    plan.path.samples[k].pose.y += 0.05;
+    let trajectory = profile_path(&amr, &plan.path, &ProfileOptions::default());
+    let request = PathRequest {
+        start: plan.start,
+        goal: plan.goal,
+        tolerance: tol(),
+    };
+    let check = check_plan(
+        &amr,
+        planner.checker(),
+        &plan.path,
+        trajectory.as_ref().ok(),
+        Some(&request),
+        &CheckOptions::default(),
+    );
+    assert!(
+        check.as_ref().is_ok_and(|c| !c.feasible),
+        "the tampered plan passes its check"
+    );
+    let out = planner.outcome_of_stages(&problem, plan, trajectory, check, StageTimings::default());
+    assert_eq!(out.status, PlanStatus::SelfCheckFailed);
+    assert!(!out.is_planned());
+    let f = out.failure.expect("a failure");
+    assert_eq!(
+        (f.label.as_str(), f.kind.as_str()),
+        ("evaluation_error", "self_check_failed")
+    );
+    assert!(f.message.contains("lateral_motion"), "{}", f.message);
+}
+
+/// Regression (issue 14, hole 4) in the library: a rotation of a few 1e-5 rad (below and
+/// above the checker's heading noise) at start or goal plans and passes its own check.
+#[test]
+fn solve_plans_tiny_rotations_at_start_and_goal() {
+    for name in ["turtlebot3-burger", "warehouse-amr"] {
+        let planner = Planner::new(
+            robot(name),
+            world([0.0, 0.0, 6.0, 4.0], vec![]),
+            PlannerConfig::default(),
+        )
+        .unwrap();
+        for (a, b) in [
+            (3e-5, 0.0),
+            (3e-6, 0.0),
+            (-3e-5, 0.0),
+            (0.0, 3e-5),
+            (1.5e-5, -2e-5),
+        ] {
+            let problem =
+                PlanningProblem::new(Pose2::new(1.0, 2.0, a), Pose2::new(3.0, 2.0, b), tol());
+            let out = planner.solve(&problem, &Budget::default());
+            assert_eq!(
+                out.status,
+                PlanStatus::Planned,
+                "{name} {a} -> {b}: {:?}",
+                out.failure
+            );
+        }
+    }
+}

@@ -226,6 +226,7 @@ fn every_record_the_cli_writes_validates() {
     // The records covered both outcomes, both platforms, and the failures the task names.
     assert!(statuses.contains("planned"), "{statuses:?}");
     assert!(statuses.contains("no_path"), "{statuses:?}");
+    assert!(statuses.contains("rejected"), "{statuses:?}");
     assert!(labels.contains("state_error"), "{labels:?}");
     assert!(labels.contains("planning_error"), "{labels:?}");
     assert!(kinds.contains("no_path"), "{kinds:?}");

@@ -1,7 +1,10 @@
 //! The planning facade: a robot, a world and a configuration in; a drivable path, or the
 //! exact reason there is none, out.
 //!
-//! Entry points: [`Planner`], [`PlannerConfig`], [`Plan`], [`PlanError`], [`Budget`].
+//! Entry points: [`Planner`], [`PlannerConfig`], [`Plan`], [`PlanError`], [`Budget`]; the
+//! pipeline search -> velocity profile -> independent check is [`Planner::solve`]
+//! ([`PlanningProblem`] in, [`Outcome`] with its [`PlanStatus`] out; see [`solve`]).
+//! [`Planner::plan`] is the search alone.
 //!
 //! A [`Planner`] is built once per robot and world (it builds the collision checker and its
 //! distance field) and answers many queries; the obstacle-aware heuristic table is cached per
@@ -66,6 +69,10 @@ use crate::map::{Cell, CellRegion, World};
 use crate::path::Path;
 use crate::robot::{Platform, Robot};
 use crate::search::{SearchOptions, SearchStatus, astar};
+
+pub mod solve;
+
+pub use solve::{Failure, Metrics, Outcome, PlanStatus, PlanningProblem, StageTimings};
 
 /// Planner settings. Every field has a documented default; a scenario's `[planner]` table
 /// overrides them by name (unknown names are errors).
@@ -763,7 +770,8 @@ impl Planner {
         Some((table, false))
     }
 
-    /// Plans from `start` to `goal` within `tolerance` and `budget`.
+    /// Plans from `start` to `goal` within `tolerance` and `budget`: the search alone, with
+    /// no velocity profile and no independent check ([`Planner::solve`] runs all three).
     pub fn plan(
         &self,
         start: Pose2,

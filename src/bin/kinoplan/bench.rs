@@ -167,6 +167,8 @@ struct Summary {
     cusps: Option<Spread>,
     duration_s: Option<Spread>,
     failures_by_label: BTreeMap<String, usize>,
+    /// Problems per status (DESIGN §6), every status listed.
+    by_status: BTreeMap<&'static str, usize>,
 }
 
 fn summarize(rows: &[Row]) -> Summary {
@@ -177,6 +179,13 @@ fn summarize(rows: &[Row]) -> Summary {
             .entry(r.label.clone().unwrap_or_else(|| "unlabelled".into()))
             .or_insert(0) += 1;
     }
+    let by_status = PlanStatus::ALL
+        .iter()
+        .map(|s| {
+            let name = s.name();
+            (name, rows.iter().filter(|r| r.status == name).count())
+        })
+        .collect();
     Summary {
         problems: rows.len(),
         planned: planned.len(),
@@ -197,6 +206,7 @@ fn summarize(rows: &[Row]) -> Summary {
         ),
         duration_s: spread(planned.iter().filter_map(|r| r.duration_s).collect()),
         failures_by_label,
+        by_status,
     }
 }
 
@@ -236,6 +246,11 @@ fn table(s: &Summary, shard: Option<(usize, usize)>) -> String {
             }
         }
     }
+    let statuses: Vec<String> = PlanStatus::ALL
+        .iter()
+        .map(|st| format!("{} {}", st.name(), s.by_status.get(st.name()).unwrap_or(&0)))
+        .collect();
+    let _ = writeln!(t, "status: {}", statuses.join(", "));
     if s.failures_by_label.is_empty() {
         let _ = writeln!(t, "failures: none");
     } else {
@@ -462,11 +477,7 @@ fn run_job(job: &Job) -> Row {
     Row {
         index: job.index,
         id: job.id.clone(),
-        status: match record.status {
-            PlanStatus::Planned => "planned",
-            PlanStatus::NoPath => "no_path",
-            PlanStatus::InvalidInput => "invalid_input",
-        },
+        status: record.status.name(),
         label: record.failure.as_ref().map(|f| f.label.clone()),
         kind: record.failure.as_ref().map(|f| f.kind.clone()),
         expansions: record.stats.plan.expansions,

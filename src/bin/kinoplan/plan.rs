@@ -184,8 +184,9 @@ fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
     Ok((scenario, sources))
 }
 
-/// Runs the subcommand: exit 0 planned, 1 no path (with the reason in the record and on
-/// stderr), 2 bad input.
+/// Runs the subcommand (one library call, [`evidence::plan_and_record`]): exit 0 planned, 1
+/// rejected, no path or self check failed (with the reason in the record and on stderr), 2
+/// bad input.
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let t0 = Instant::now();
     let (scenario, sources) = load_problem(&args)?;
@@ -251,8 +252,9 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     crate::common::write_together(&outputs)?;
     if let Some(f) = &record.failure {
         eprintln!(
-            "kinoplan: {}: {} ({}): {}",
+            "kinoplan: {}: {}: {} ({}): {}",
             scenario.source.display(),
+            record.status,
             f.label,
             f.kind,
             f.message
@@ -260,7 +262,9 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     }
     Ok(match record.status {
         PlanStatus::Planned => ExitCode::SUCCESS,
-        PlanStatus::NoPath => ExitCode::from(1),
+        PlanStatus::Rejected | PlanStatus::NoPath | PlanStatus::SelfCheckFailed => {
+            ExitCode::from(1)
+        }
         PlanStatus::InvalidInput => ExitCode::from(2),
     })
 }
