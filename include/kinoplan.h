@@ -49,6 +49,10 @@ typedef enum KpStatus {
   KP_ERR_INTERNAL = 15,
   // A panic was caught at the boundary (a bug, please report it).
   KP_ERR_PANIC = 16,
+  // The independent feasibility check rejects the planner's own plan (an
+  // `evaluation_error`: a bug, reported, never returned as a plan). Plan record status
+  // `self_check_failed`.
+  KP_ERR_SELF_CHECK_FAILED = 17,
 } KpStatus;
 
 // The shape of one planned motion.
@@ -277,6 +281,26 @@ typedef struct KpValidator {
   // Passed unchanged to every callback (may be NULL).
   void *user_data;
 } KpValidator;
+
+// The independent check of a plan's path and trajectory, as [`kp_plan`] ran it
+// ([`kp_plan_check`]).
+typedef struct KpPlanCheck {
+  // 1 when the check ran (every plan of [`kp_plan`]); 0 for a path profiled by
+  // [`kp_profile_poses`], which is not checked (the other fields are then 0 or NaN).
+  uint32_t checked;
+  // 1 when path and trajectory pass the check. [`kp_plan`] hands out only such plans: a
+  // plan that fails its check is [`KpStatus::KP_ERR_SELF_CHECK_FAILED`].
+  uint32_t feasible;
+  // Violations in the report on the path samples (runs of similar ones count once).
+  size_t path_violations;
+  // Violations in the report on the trajectory.
+  size_t trajectory_violations;
+  // Smallest clearance lower bound of the swept checks along the path, metres (NaN when
+  // unknown).
+  double min_clearance_m;
+  // Wall time of the check, milliseconds.
+  double check_ms;
+} KpPlanCheck;
 
 // Numbers of a plan.
 typedef struct KpPlanSummary {
@@ -574,13 +598,18 @@ enum KpStatus kp_planner_new(const struct KpRobot *robot,
                              const char *config_toml,
                              struct KpPlanner **out);
 
-// Plans from `start` to `goal` within `*tolerance` (NULL: [`kp_goal_tolerance_default`]) and
-// profiles the path into a trajectory. `timeout_ms > 0` adds a deadline to the planner's own
+// Plans from `start` to `goal` within `*tolerance` (NULL: [`kp_goal_tolerance_default`]),
+// profiles the path into a trajectory and re-checks both with the independent feasibility
+// checker: the library pipeline [`Planner::solve`], as `kinoplan plan` runs it. Only a plan
+// that passes its check is handed out ([`kp_plan_check`] gives the check's numbers); one
+// that fails it is [`KpStatus::KP_ERR_SELF_CHECK_FAILED`] (label `evaluation_error`, kind
+// `self_check_failed`, the first violation in the message). `timeout_ms > 0` adds a deadline to the planner's own
 // `time_budget_ms`; `timeout_ms <= 0` adds none. `cancel` is NULL or a flag another thread
 // may raise with [`kp_cancel_request`] to stop the search ([`KpStatus::KP_ERR_CANCELLED`]). On failure `*out` stays NULL and the status
 // says why: [`KpStatus::KP_ERR_START_INVALID`], [`KpStatus::KP_ERR_GOAL_INVALID`],
 // [`KpStatus::KP_ERR_NO_PATH`], [`KpStatus::KP_ERR_BUDGET_EXHAUSTED`],
-// [`KpStatus::KP_ERR_PROFILE`], ... with the details in the last-error getters. A planner made
+// [`KpStatus::KP_ERR_PROFILE`], [`KpStatus::KP_ERR_SELF_CHECK_FAILED`], ... with the details
+// in the last-error getters. A planner made
 // by [`kp_planner_with_validator`] calls the caller's callbacks during this call, on this
 // thread (see [`KpValidator`]); with a pose callback, a start or goal it rejects is
 // [`KpStatus::KP_ERR_START_INVALID`] / [`KpStatus::KP_ERR_GOAL_INVALID`] (kind
@@ -685,6 +714,14 @@ enum KpStatus kp_profile_poses(const struct KpRobot *robot,
                                const struct KpPose *poses,
                                size_t n,
                                struct KpPlan **out);
+
+// Writes the numbers of the plan's independent check into `*check` (for a plan of
+// [`kp_plan`]: `checked = 1`, `feasible = 1`, no violations; for a path profiled by
+// [`kp_profile_poses`]: `checked = 0`).
+//
+// # Safety
+// `plan` is a live plan; `check` is writable.
+enum KpStatus kp_plan_check(const struct KpPlan *plan, struct KpPlanCheck *check);
 
 // Writes the plan's numbers into `*summary`.
 //

@@ -16,7 +16,8 @@
 //!   with a [`KpValidator`] ([`kp_validator_default`]) holding a motion callback
 //!   ([`kp_motion_valid_fn`]) and/or a pose callback sampled along each motion
 //!   ([`kp_pose_valid_fn`]); threading and soundness rules on [`KpValidator`];
-//! - results: [`kp_plan_summary`], [`kp_plan_path`], [`kp_plan_motions`],
+//! - results: [`kp_plan_summary`], [`kp_plan_check`] (the independent check [`kp_plan`] ran:
+//!   only a plan that passes it is handed out), [`kp_plan_path`], [`kp_plan_motions`],
 //!   [`kp_plan_trajectory`] (copied into caller arrays), [`kp_plan_nav_path_json`]
 //!   (`nav_msgs/Path` JSON), [`kp_plan_free`];
 //! - ROS: [`kp_robot_with_nav2_footprint`] (a Nav2 footprint string on a robot);
@@ -66,14 +67,16 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::check::{
-    CheckError, CheckOptions, FeasibilityReport, PathRequest, ViolationKind, check_path,
+    CheckError, CheckOptions, FeasibilityReport, PathRequest, PlanCheck, ViolationKind, check_path,
 };
 use crate::collision::Primitive;
 use crate::geom::Pose2;
 use crate::lattice::{GoalTolerance, MotionValidator};
 use crate::map::{Cell, CellRegion, OccupancyGrid, World, load_ros_map};
 use crate::path::{Motion, Path, TimedPose};
-use crate::planner::{Budget, PlanError, Planner, PlannerConfig};
+use crate::planner::{
+    Budget, Outcome, PlanError, PlanStatus, Planner, PlannerConfig, PlanningProblem,
+};
 use crate::profile::{ProfileOptions, Trajectory, profile_path};
 use crate::robot::{Platform, Robot, load_robot};
 use crate::ros::{Stamp, nav_path_of_path, nav_path_of_trajectory, parse_footprint};
@@ -118,6 +121,10 @@ pub enum KpStatus {
     KP_ERR_INTERNAL = 15,
     /// A panic was caught at the boundary (a bug, please report it).
     KP_ERR_PANIC = 16,
+    /// The independent feasibility check rejects the planner's own plan (an
+    /// `evaluation_error`: a bug, reported, never returned as a plan). Plan record status
+    /// `self_check_failed`.
+    KP_ERR_SELF_CHECK_FAILED = 17,
 }
 
 /// A pose in the world (map) frame.
@@ -335,6 +342,28 @@ const _: () = {
     shared::<KpWorld>();
 };
 
+/// The independent check of a plan's path and trajectory, as [`kp_plan`] ran it
+/// ([`kp_plan_check`]).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KpPlanCheck {
+    /// 1 when the check ran (every plan of [`kp_plan`]); 0 for a path profiled by
+    /// [`kp_profile_poses`], which is not checked (the other fields are then 0 or NaN).
+    pub checked: u32,
+    /// 1 when path and trajectory pass the check. [`kp_plan`] hands out only such plans: a
+    /// plan that fails its check is [`KpStatus::KP_ERR_SELF_CHECK_FAILED`].
+    pub feasible: u32,
+    /// Violations in the report on the path samples (runs of similar ones count once).
+    pub path_violations: usize,
+    /// Violations in the report on the trajectory.
+    pub trajectory_violations: usize,
+    /// Smallest clearance lower bound of the swept checks along the path, metres (NaN when
+    /// unknown).
+    pub min_clearance_m: f64,
+    /// Wall time of the check, milliseconds.
+    pub check_ms: f64,
+}
+
 /// A plan, or a profiled path: samples, motions and trajectory (opaque).
 pub struct KpPlan {
     source_path: Path,
@@ -343,6 +372,7 @@ pub struct KpPlan {
     motions: Vec<KpMotion>,
     trajectory: Vec<KpTrajectorySample>,
     summary: KpPlanSummary,
+    check: KpPlanCheck,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -361,16 +391,16 @@ thread_local! {
 /// A failure on its way to the boundary.
 struct Failure {
     status: KpStatus,
-    label: &'static str,
+    label: String,
     kind: String,
     message: String,
 }
 
 impl Failure {
-    fn new(status: KpStatus, label: &'static str, kind: &str, message: String) -> Self {
+    fn new(status: KpStatus, label: &str, kind: &str, message: String) -> Self {
         Self {
             status,
-            label,
+            label: label.to_string(),
             kind: kind.to_string(),
             message,
         }
@@ -417,7 +447,7 @@ fn c_string(s: &str) -> CString {
 fn set_last_error(f: &Failure) {
     let e = LastError {
         message: c_string(&f.message),
-        label: c_string(f.label),
+        label: c_string(&f.label),
         kind: c_string(&f.kind),
     };
     LAST_ERROR.with(|slot| {
@@ -683,7 +713,92 @@ fn plan_record(
         motions,
         trajectory: traj,
         summary,
+        check: KpPlanCheck {
+            checked: 0,
+            feasible: 0,
+            path_violations: 0,
+            trajectory_violations: 0,
+            min_clearance_m: f64::NAN,
+            check_ms: f64::NAN,
+        },
     }
+}
+
+/// The numbers of a plan's independent check.
+fn kp_plan_check_of(check: &PlanCheck, check_ms: f64) -> KpPlanCheck {
+    KpPlanCheck {
+        checked: 1,
+        feasible: u32::from(check.feasible),
+        path_violations: check.path.violations.len(),
+        trajectory_violations: check.trajectory.as_ref().map_or(0, |t| t.violations.len()),
+        min_clearance_m: check.path.margins.min_clearance_m.unwrap_or(f64::NAN),
+        check_ms,
+    }
+}
+
+/// The C ABI's verdict on a pipeline outcome: the plan handed out, or the failure. A plan
+/// whose check fails is [`KpStatus::KP_ERR_SELF_CHECK_FAILED`], never a plan.
+fn kp_plan_of_outcome(outcome: Outcome) -> Result<KpPlan, Failure> {
+    let failure_of = |status: KpStatus, f: &crate::planner::Failure| {
+        Failure::new(status, &f.label, &f.kind, f.message.clone())
+    };
+    if let Some(e) = &outcome.error {
+        return Err(Failure::plan(e));
+    }
+    let (Some(plan), Some(trajectory), Some(check)) =
+        (&outcome.plan, &outcome.trajectory, &outcome.check)
+    else {
+        return Err(Failure::new(
+            KpStatus::KP_ERR_INTERNAL,
+            "evaluation_error",
+            "internal",
+            format!(
+                "internal error (a bug, please report it): the pipeline ended as {} without a plan or an error",
+                outcome.status
+            ),
+        ));
+    };
+    if outcome.status == PlanStatus::SelfCheckFailed {
+        let f = outcome.failure.as_ref().map_or_else(
+            || {
+                Failure::new(
+                    KpStatus::KP_ERR_SELF_CHECK_FAILED,
+                    "evaluation_error",
+                    "self_check_failed",
+                    "the independent check rejects the planner's own plan".to_string(),
+                )
+            },
+            |f| failure_of(KpStatus::KP_ERR_SELF_CHECK_FAILED, f),
+        );
+        return Err(f);
+    }
+    let trajectory = trajectory
+        .as_ref()
+        .map_err(|e| Failure::new(KpStatus::KP_ERR_PROFILE, e.label(), e.kind(), e.to_string()))?;
+    let check = match check {
+        Ok(c) if c.feasible && outcome.status == PlanStatus::Planned => c,
+        _ => {
+            return Err(Failure::new(
+                KpStatus::KP_ERR_INTERNAL,
+                "evaluation_error",
+                "internal",
+                format!(
+                    "internal error (a bug, please report it): the pipeline ended as {} with a plan and a trajectory",
+                    outcome.status
+                ),
+            ));
+        }
+    };
+    let mut record = plan_record(
+        &plan.path,
+        &plan.motions,
+        trajectory,
+        plan.cost,
+        plan.stats.expansions,
+        plan.stats.search_ms,
+    );
+    record.check = kp_plan_check_of(check, outcome.timings.check_ms);
+    Ok(record)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1176,13 +1291,18 @@ pub unsafe extern "C" fn kp_planner_new(
     })
 }
 
-/// Plans from `start` to `goal` within `*tolerance` (NULL: [`kp_goal_tolerance_default`]) and
-/// profiles the path into a trajectory. `timeout_ms > 0` adds a deadline to the planner's own
+/// Plans from `start` to `goal` within `*tolerance` (NULL: [`kp_goal_tolerance_default`]),
+/// profiles the path into a trajectory and re-checks both with the independent feasibility
+/// checker: the library pipeline [`Planner::solve`], as `kinoplan plan` runs it. Only a plan
+/// that passes its check is handed out ([`kp_plan_check`] gives the check's numbers); one
+/// that fails it is [`KpStatus::KP_ERR_SELF_CHECK_FAILED`] (label `evaluation_error`, kind
+/// `self_check_failed`, the first violation in the message). `timeout_ms > 0` adds a deadline to the planner's own
 /// `time_budget_ms`; `timeout_ms <= 0` adds none. `cancel` is NULL or a flag another thread
 /// may raise with [`kp_cancel_request`] to stop the search ([`KpStatus::KP_ERR_CANCELLED`]). On failure `*out` stays NULL and the status
 /// says why: [`KpStatus::KP_ERR_START_INVALID`], [`KpStatus::KP_ERR_GOAL_INVALID`],
 /// [`KpStatus::KP_ERR_NO_PATH`], [`KpStatus::KP_ERR_BUDGET_EXHAUSTED`],
-/// [`KpStatus::KP_ERR_PROFILE`], ... with the details in the last-error getters. A planner made
+/// [`KpStatus::KP_ERR_PROFILE`], [`KpStatus::KP_ERR_SELF_CHECK_FAILED`], ... with the details
+/// in the last-error getters. A planner made
 /// by [`kp_planner_with_validator`] calls the caller's callbacks during this call, on this
 /// thread (see [`KpValidator`]); with a pose callback, a start or goal it rejects is
 /// [`KpStatus::KP_ERR_START_INVALID`] / [`KpStatus::KP_ERR_GOAL_INVALID`] (kind
@@ -1237,21 +1357,9 @@ pub unsafe extern "C" fn kp_plan(
             // SAFETY: the caller's contract.
             cancel: unsafe { cancel.as_ref() }.map(|c| c.flag.clone()),
         };
-        let plan = planner
-            .plan(start, goal, tol, &budget)
-            .map_err(|e| Failure::plan(&e))?;
-        let trajectory = profile(planner.robot(), &plan.path)?;
-        boxed(
-            slot,
-            plan_record(
-                &plan.path,
-                &plan.motions,
-                &trajectory,
-                plan.cost,
-                plan.stats.expansions,
-                plan.stats.search_ms,
-            ),
-        );
+        // The library pipeline: search, profile, independent check (Planner::solve).
+        let outcome = planner.solve(&PlanningProblem::new(start, goal, tol), &budget);
+        boxed(slot, kp_plan_of_outcome(outcome)?);
         Ok(())
     })
 }
@@ -1666,6 +1774,23 @@ pub unsafe extern "C" fn kp_profile_poses(
 
 // ---------------------------------------------------------------------------------------------
 // Results
+
+/// Writes the numbers of the plan's independent check into `*check` (for a plan of
+/// [`kp_plan`]: `checked = 1`, `feasible = 1`, no violations; for a path profiled by
+/// [`kp_profile_poses`]: `checked = 0`).
+///
+/// # Safety
+/// `plan` is a live plan; `check` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn kp_plan_check(plan: *const KpPlan, check: *mut KpPlanCheck) -> KpStatus {
+    boundary(|| {
+        // SAFETY: the caller's contract.
+        let plan = unsafe { handle(plan, "plan") }?;
+        let check = unsafe { check.as_mut() }.ok_or_else(|| Failure::null("check"))?;
+        *check = plan.check;
+        Ok(())
+    })
+}
 
 /// Writes the plan's numbers into `*summary`.
 ///
@@ -2977,6 +3102,154 @@ max_speed_mps = 0.3
             kp_planner_free(constrained);
             kp_planner_free(planner);
         }
+    }
+
+    fn plan_check(plan: *const KpPlan) -> KpPlanCheck {
+        let mut c = KpPlanCheck {
+            checked: 7,
+            feasible: 7,
+            path_violations: 7,
+            trajectory_violations: 7,
+            min_clearance_m: -1.0,
+            check_ms: -1.0,
+        };
+        // SAFETY: a live plan, a writable summary.
+        assert_eq!(unsafe { kp_plan_check(plan, &mut c) }, KpStatus::KP_OK);
+        c
+    }
+
+    /// Issue 14, hole 5: `kp_plan` runs the independent check (the pipeline `kinoplan plan`
+    /// runs) and reports it; the plan it hands out passes that check, including the tiny
+    /// start rotation of hole 4 that the check used to reject.
+    #[test]
+    fn kp_plan_reports_the_independent_check_of_its_plan() {
+        let planner = disk_planner();
+        for start in [
+            pose(0.5, 2.0, 0.0),
+            pose(0.5, 2.0, 3e-5),
+            pose(0.5, 2.0, 1.0),
+        ] {
+            let mut plan: *mut KpPlan = ptr::null_mut();
+            // SAFETY: a live planner, a valid out slot.
+            let s = unsafe {
+                kp_plan(
+                    planner,
+                    start,
+                    pose(3.5, 2.0, 0.0),
+                    ptr::null(),
+                    0.0,
+                    ptr::null(),
+                    &mut plan,
+                )
+            };
+            assert_eq!(s, KpStatus::KP_OK, "{start:?}: {}", last_kind());
+            let c = plan_check(plan);
+            assert_eq!((c.checked, c.feasible), (1, 1), "{start:?}");
+            assert_eq!((c.path_violations, c.trajectory_violations), (0, 0));
+            assert!(c.min_clearance_m > 0.0 && c.check_ms >= 0.0, "{c:?}");
+            // The plan handed out passes the checker run afresh on it.
+            // SAFETY: a live plan.
+            let p = unsafe { &*plan };
+            let kp = unsafe { &*planner };
+            let again = crate::check::check_plan(
+                kp.planner.robot(),
+                kp.planner.checker(),
+                &p.source_path,
+                Some(&p.source_trajectory),
+                None,
+                &CheckOptions::default(),
+            )
+            .expect("the check runs");
+            assert!(
+                again.feasible,
+                "{start:?}: {:?}",
+                again.trajectory.map(|t| t.violations)
+            );
+            // SAFETY: a live plan, freed once.
+            unsafe { kp_plan_free(plan) };
+        }
+        // A profiled path was never checked, and says so.
+        let robot = {
+            let text = CString::new(DISK).expect("no NUL");
+            let mut r: *mut KpRobot = ptr::null_mut();
+            // SAFETY: valid arguments.
+            assert_eq!(
+                unsafe { kp_robot_from_toml(text.as_ptr(), &mut r) },
+                KpStatus::KP_OK
+            );
+            r
+        };
+        let poses = [pose(0.5, 2.0, 0.0), pose(1.5, 2.0, 0.0)];
+        let mut profiled: *mut KpPlan = ptr::null_mut();
+        // SAFETY: live robot, two poses.
+        assert_eq!(
+            unsafe { kp_profile_poses(robot, poses.as_ptr(), 2, &mut profiled) },
+            KpStatus::KP_OK
+        );
+        let c = plan_check(profiled);
+        assert_eq!((c.checked, c.feasible), (0, 0));
+        // SAFETY: NULL check argument; then live handles freed once.
+        unsafe {
+            let null_check = kp_plan_check(profiled, ptr::null_mut());
+            assert_eq!(null_check, KpStatus::KP_ERR_NULL_POINTER);
+            kp_plan_free(profiled);
+            kp_robot_free(robot);
+            kp_planner_free(planner);
+        }
+    }
+
+    /// Issue 14, hole 5: a plan whose independent check fails is never handed out as
+    /// `KP_OK`: the C ABI's verdict on the pipeline's outcome is
+    /// `KP_ERR_SELF_CHECK_FAILED` with the failure in the last-error getters. The failing
+    /// check is the checker's honest verdict on a plan with one sample 5 cm sideways.
+    #[test]
+    fn a_plan_failing_its_check_is_never_ok() {
+        let planner = disk_planner();
+        // SAFETY: a live planner.
+        let p = &unsafe { &*planner }.planner;
+        let problem = PlanningProblem::new(
+            Pose2::new(0.5, 2.0, 0.0),
+            Pose2::new(3.5, 2.0, 0.0),
+            GoalTolerance::default(),
+        );
+        let good = p.solve(&problem, &Budget::default());
+        assert_eq!(good.status, PlanStatus::Planned, "{:?}", good.failure);
+        let mut plan = good.plan.expect("a plan");
+        let k = plan.path.samples.len() / 2;
+        plan.path.samples[k].pose.y += 0.05;
+        let trajectory = profile_path(p.robot(), &plan.path, &ProfileOptions::default());
+        let check = crate::check::check_plan(
+            p.robot(),
+            p.checker(),
+            &plan.path,
+            trajectory.as_ref().ok(),
+            None,
+            &CheckOptions::default(),
+        );
+        let outcome = p.outcome_of_stages(
+            &problem,
+            plan,
+            trajectory,
+            check,
+            crate::planner::StageTimings::default(),
+        );
+        assert_eq!(outcome.status, PlanStatus::SelfCheckFailed);
+        let mut handed_out = false;
+        let status = boundary(|| {
+            let plan = kp_plan_of_outcome(outcome)?;
+            handed_out = true;
+            drop(plan);
+            Ok(())
+        });
+        assert_eq!(status, KpStatus::KP_ERR_SELF_CHECK_FAILED);
+        assert!(!handed_out);
+        assert_eq!(last_label(), "evaluation_error");
+        assert_eq!(last_kind(), "self_check_failed");
+        // SAFETY: never NULL, NUL-terminated.
+        let msg = unsafe { CStr::from_ptr(kp_last_error_message()) }.to_string_lossy();
+        assert!(msg.contains("lateral_motion"), "{msg}");
+        // SAFETY: a live planner, freed once.
+        unsafe { kp_planner_free(planner) };
     }
 
     #[test]

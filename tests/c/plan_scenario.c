@@ -40,6 +40,13 @@ static size_t check_plan(const KpPlan *plan, KpPose start, KpPose goal, KpGoalTo
                          int expect_rotate_never) {
     KpPlanSummary sum;
     EXPECT(kp_plan_summary(plan, &sum) == KP_OK, "summary");
+    /* kp_plan ran the independent check and hands out only a plan that passes it. */
+    KpPlanCheck chk;
+    EXPECT(kp_plan_check(plan, &chk) == KP_OK, "check numbers");
+    EXPECT(chk.checked == 1 && chk.feasible == 1, "checked %u feasible %u", chk.checked, chk.feasible);
+    EXPECT(chk.path_violations == 0 && chk.trajectory_violations == 0, "violations %zu / %zu",
+           chk.path_violations, chk.trajectory_violations);
+    EXPECT(!(chk.min_clearance_m <= 0.0), "min clearance %f m", chk.min_clearance_m);
     size_t n = 0;
     EXPECT(kp_plan_path(plan, NULL, 0, &n) == KP_OK, "length query");
     EXPECT(n == sum.path_len && n >= 2, "path_len %zu vs %zu", n, sum.path_len);
