@@ -1295,10 +1295,12 @@ impl<'a> Context<'a> {
             }));
         }
         let mut budget = 20_000usize;
-        while let Some(Reverse(iv)) = heap.pop() {
-            if !(iv.lb < best - CLEARANCE_ACCURACY_M) || budget == 0 {
+        while let Some(&Reverse(iv)) = heap.peek() {
+            // (A NaN bound ends the refinement too.)
+            if iv.lb.is_nan() || iv.lb >= best - CLEARANCE_ACCURACY_M || budget == 0 {
                 break;
             }
+            heap.pop();
             budget -= 1;
             let (i, p, v) = motions[iv.m];
             let sign = p.signed_extent().signum();

@@ -137,7 +137,11 @@ fn motion(
     let c = near[(rng.next_u64() % near.len() as u64) as usize];
     let mut x = c[0] + rng.range(-reach_m, reach_m);
     let mut y = c[1] + rng.range(-reach_m, reach_m);
-    let gear = if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 };
+    let gear = if rng.next_u64().is_multiple_of(2) {
+        1.0
+    } else {
+        -1.0
+    };
     let axis = [0.0, FRAC_PI_2, PI, -FRAC_PI_2][(rng.next_u64() % 4) as usize];
     let length = gear * rng.range(0.05, 2.0);
     match family {
@@ -163,7 +167,11 @@ fn motion(
             )
         }
         "arc_r_min" => {
-            let k = if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 } / r_min;
+            let k = if rng.next_u64().is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            } / r_min;
             (
                 Pose2::new(x, y, rng.range(-PI, PI)),
                 Primitive::Arc {
@@ -274,7 +282,7 @@ pub fn run(
                             c.failures.push(format!("shifted by {shift} m the checker's verdict changes: {}", what()));
                         }
                     }
-                    let sample = rng.next_u64() % 200 == 0;
+                    let sample = rng.next_u64().is_multiple_of(200);
                     match (pv.is_free(), &iv) {
                         (true, IndependentVerdict::Free) => {
                             c.both_free += 1;
