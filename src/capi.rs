@@ -3394,6 +3394,57 @@ max_speed_mps = 0.3
         }
     }
 
+    /// Issue 14 hole 1 through the C ABI: an axis-aligned straight whose end overlaps the one
+    /// occupied cell by 2 cm was reported feasible by `kp_check_path`.
+    #[test]
+    fn regression_kp_check_path_catches_a_straight_ending_in_a_cell() {
+        let toml = CString::new(
+            r#"name = "hole-1"
+model = "diff-drive"
+footprint_m = [[-0.3, -0.2], [0.5, -0.2], [0.5, 0.2], [-0.3, 0.2]]
+[diff_drive]
+wheel_radius_m = 0.1
+track_width_m = 0.4
+max_wheel_speed_radps = 10.0
+max_wheel_accel_radps2 = 10.0
+reverse = true
+"#,
+        )
+        .expect("no NUL");
+        let mut robot: *mut KpRobot = ptr::null_mut();
+        let mut world: *mut KpWorld = ptr::null_mut();
+        let mut planner: *mut KpPlanner = ptr::null_mut();
+        // Row-major, row 0 at the bottom: column 120, row 120 (image row 79 of 200).
+        let mut data = vec![0u8; 200 * 200];
+        data[120 * 200 + 120] = 100;
+        let spec = kp_grid_spec_default(200, 200, 0.05, 0.0, 0.0);
+        let path = [pose(5.119, 5.82, 0.0), pose(5.557, 5.82, 0.0)];
+        let mut report: *mut KpReport = ptr::null_mut();
+        // SAFETY: valid buffers and strings; live handles freed once.
+        unsafe {
+            assert_eq!(kp_robot_from_toml(toml.as_ptr(), &mut robot), KpStatus::KP_OK);
+            let s = kp_world_from_occupancy(data.as_ptr(), data.len(), &spec, &mut world);
+            assert_eq!(s, KpStatus::KP_OK);
+            assert_eq!(
+                kp_planner_new(robot, world, ptr::null(), &mut planner),
+                KpStatus::KP_OK,
+                "{}",
+                last_kind()
+            );
+            let s = kp_check_path(planner, path.as_ptr(), ptr::null(), 2, ptr::null(), &mut report);
+            assert_eq!(s, KpStatus::KP_OK);
+            let kinds = report_kinds(report);
+            assert_eq!(
+                kinds,
+                vec![(KpViolationKind::KP_VIOLATION_COLLISION, "planning_error".to_string())]
+            );
+            kp_report_free(report);
+            kp_planner_free(planner);
+            kp_robot_free(robot);
+            kp_world_free(world);
+        }
+    }
+
     #[test]
     fn trajectories_are_checked_against_actuator_limits() {
         let planner = disk_planner();
