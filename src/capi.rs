@@ -3422,7 +3422,10 @@ reverse = true
         let mut report: *mut KpReport = ptr::null_mut();
         // SAFETY: valid buffers and strings; live handles freed once.
         unsafe {
-            assert_eq!(kp_robot_from_toml(toml.as_ptr(), &mut robot), KpStatus::KP_OK);
+            assert_eq!(
+                kp_robot_from_toml(toml.as_ptr(), &mut robot),
+                KpStatus::KP_OK
+            );
             let s = kp_world_from_occupancy(data.as_ptr(), data.len(), &spec, &mut world);
             assert_eq!(s, KpStatus::KP_OK);
             assert_eq!(
@@ -3431,12 +3434,22 @@ reverse = true
                 "{}",
                 last_kind()
             );
-            let s = kp_check_path(planner, path.as_ptr(), ptr::null(), 2, ptr::null(), &mut report);
+            let s = kp_check_path(
+                planner,
+                path.as_ptr(),
+                ptr::null(),
+                2,
+                ptr::null(),
+                &mut report,
+            );
             assert_eq!(s, KpStatus::KP_OK);
             let kinds = report_kinds(report);
             assert_eq!(
                 kinds,
-                vec![(KpViolationKind::KP_VIOLATION_COLLISION, "planning_error".to_string())]
+                vec![(
+                    KpViolationKind::KP_VIOLATION_COLLISION,
+                    "planning_error".to_string()
+                )]
             );
             kp_report_free(report);
             kp_planner_free(planner);

@@ -31,6 +31,11 @@
 //!
 //! Everything is computed relative to the world's lower-left bounds corner, so coordinates of
 //! 1e9-1e10 m lose no more than the poses' own rounding.
+//!
+//! The planar geometry here (hulls, strip slices, point-in-polygon, segment distances, ear
+//! clipping, the arc closed form) is deliberately the module's own and not
+//! `geom::polygon` or the collision module's: the two verdicts share no code but the
+//! loaded map, so a bug in one cannot hide in the other.
 
 use crate::Footprint;
 use crate::map::World;
@@ -619,23 +624,22 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 fn convex_hull(pts: &mut [[f64; 2]]) -> Vec<[f64; 2]> {
     pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
     let mut hull: Vec<[f64; 2]> = Vec::with_capacity(pts.len() + 1);
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
-            Box::new(pts.iter())
-        } else {
-            Box::new(pts.iter().rev())
-        };
-        for &p in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
+    let push = |hull: &mut Vec<[f64; 2]>, start: usize, p: [f64; 2]| {
+        while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+        {
+            hull.pop();
         }
-        hull.pop();
+        hull.push(p);
+    };
+    for &p in pts.iter() {
+        push(&mut hull, 0, p);
     }
+    hull.pop();
+    let start = hull.len();
+    for &p in pts.iter().rev() {
+        push(&mut hull, start, p);
+    }
+    hull.pop();
     if hull.is_empty() && !pts.is_empty() {
         hull.push(pts[0]);
     }
