@@ -269,13 +269,14 @@ impl<'a> Scene<'a> {
             start[2],
         ];
         let to_world = |q: [f64; 3]| [q[0] + self.origin[0], q[1] + self.origin[1], q[2]];
-        if let Some(contact) = self.local_contact(body, local) {
-            return SweepVerdict::Hit {
-                at: 0.0,
-                pose: start,
-                contact,
-            };
-        }
+        let start_hit = || {
+            self.local_contact(body, local)
+                .map(|contact| SweepVerdict::Hit {
+                    at: 0.0,
+                    pose: start,
+                    contact,
+                })
+        };
         let sign = if motion.extent < 0.0 { -1.0 } else { 1.0 };
         // The turn rate per unit parameter, and the period after which poses repeat.
         let turn = match motion.shape {
@@ -297,7 +298,7 @@ impl<'a> Scene<'a> {
             };
         }
         if total == 0.0 {
-            return SweepVerdict::Free;
+            return start_hit().unwrap_or(SweepVerdict::Free);
         }
         let tol = tol_m.max(1e-9);
         // The radius of the fastest point about the centre of rotation.
@@ -323,6 +324,7 @@ impl<'a> Scene<'a> {
         let mut a_buf = Vec::new();
         let mut b_buf = Vec::new();
         let mut hull_buf = Vec::new();
+        let mut start_done = false;
         while let Some((u0, u1)) = stack.pop() {
             let (pa, pb) = (at(u0), at(u1));
             let half_turn = 0.5 * turn * (u1 - u0);
@@ -344,7 +346,13 @@ impl<'a> Scene<'a> {
                 }),
             };
             if clear {
-                continue;
+                continue; // (the first interval's hull holds the start pose: it is free)
+            }
+            if u0 == 0.0 && !start_done {
+                start_done = true;
+                if let Some(hit) = start_hit() {
+                    return hit;
+                }
             }
             if v_max * (u1 - u0) <= tol {
                 if let Some(contact) = self.local_contact(body, pb) {
