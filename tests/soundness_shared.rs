@@ -8,22 +8,9 @@
 #![cfg(feature = "shared-data")]
 
 mod campaign;
-
-use std::path::PathBuf;
+mod common;
 
 use kinoplan::map::{World, load_ros_map};
-
-fn shared_maps() -> PathBuf {
-    let root = std::env::var("KINOPLAN_SHARED_DIR")
-        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../shared").to_string());
-    let dir = PathBuf::from(root).join("maps");
-    assert!(
-        dir.join("README.md").is_file(),
-        "shared map data missing: {} (set KINOPLAN_SHARED_DIR)",
-        dir.display()
-    );
-    dir
-}
 
 #[test]
 fn campaign_on_real_maps_agrees_with_the_checker() {
@@ -31,7 +18,7 @@ fn campaign_on_real_maps_agrees_with_the_checker() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(1_000_000);
-    let dir = shared_maps();
+    let dir = common::shared_dir().join("maps");
     let mut worlds: Vec<(String, World)> = [
         "willow/willow-full-0.05.yaml",
         "nav2/warehouse.yaml",
