@@ -311,15 +311,21 @@ pub fn run(
                             }
                             // The planner's hit must be a near miss: within its tolerance.
                             if let MotionVerdict::Hit { pose, .. } = pv {
+                                // (1e-9 m of slack: distances computed two ways round
+                                // differently at exactly the tolerance.)
                                 let d = planner.clearance_m(&pose);
-                                if d < -1e-3 || d >= tol {
+                                if d < -1e-3 || d >= tol + 1e-9 {
                                     c.failures.push(format!("the planner's check stops at clearance {d:.6} m, the checker sees no overlap: {}", what()));
                                 }
                             }
                         }
                     }
+                    // The reported pose overlaps; re-tested from its world coordinates it may
+                    // round to touching (cell-aligned starts sit 1e-9 m, the touching threshold,
+                    // from a cell edge): a failure only when it is clear by more than 1e-6 m.
                     if let IndependentVerdict::Collides { pose, .. } = iv
                         && check_pose_independent(&planner, fp, &pose).is_none()
+                        && planner.clearance_m(&pose) > 1e-6
                     {
                         c.failures.push(format!("the checker's collision pose is free: {}", what()));
                     }
