@@ -3,6 +3,8 @@
 //! Modules, bottom layer first (a module uses only the layers above it in this list):
 //!
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
+//! - [`motion`]: one motion vocabulary: primitives (straight, arc, rotation), their closed
+//!   form, the reading of a motion from two poses, sampling.
 //! - [`robot`]: platform models (differential drive, car-like bicycle), footprints, limits,
 //!   robot files, and exact kinematics ([`robot::kinematics`]).
 //! - [`curves`]: Dubins and Reeds-Shepp steering functions: shortest, all words, sampling.
@@ -100,6 +102,7 @@ pub mod evidence;
 pub mod geom;
 pub mod lattice;
 pub mod map;
+pub mod motion;
 pub mod panel;
 pub mod path;
 pub mod planner;

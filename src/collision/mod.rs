@@ -76,6 +76,8 @@ use shapes::Obstacles;
 use crate::geom::Pose2;
 use crate::map::World;
 use crate::map::runs::RowRuns;
+/// Re-exported from [`crate::motion`], its home (kept here for one release).
+pub use crate::motion::Primitive;
 
 /// Settings of the collision checker, with documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -156,109 +158,6 @@ pub struct CheckerUpdate {
     /// [`CollisionChecker::obstacle_distance_upper_bound_m`] are unchanged; `None` when no
     /// distance changed.
     pub changed_bounds_m: Option<[f64; 4]>,
-}
-
-/// One motion primitive from a start pose. Signed lengths: negative = reverse gear.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Primitive {
-    /// A straight segment along the heading.
-    Straight {
-        /// Signed length, metres (negative = backwards).
-        length_m: f64,
-    },
-    /// A constant-curvature arc (positive curvature turns left when driving forward).
-    Arc {
-        /// Curvature, 1/m.
-        curvature_per_m: f64,
-        /// Signed arc length of the reference point, metres (negative = backwards).
-        length_m: f64,
-    },
-    /// An in-place rotation about the reference point.
-    Rotate {
-        /// Signed angle, radians (positive = counter-clockwise).
-        angle_rad: f64,
-    },
-}
-
-impl Primitive {
-    fn is_finite(&self) -> bool {
-        match *self {
-            Primitive::Straight { length_m } => length_m.is_finite(),
-            Primitive::Arc {
-                curvature_per_m,
-                length_m,
-            } => curvature_per_m.is_finite() && length_m.is_finite(),
-            Primitive::Rotate { angle_rad } => angle_rad.is_finite(),
-        }
-    }
-
-    /// The pose after the signed parameter `at` (arc length, or angle for rotations) from
-    /// `start`, in closed form. The heading is not normalised.
-    pub fn pose_at(&self, start: &Pose2, at: f64) -> Pose2 {
-        match *self {
-            Primitive::Straight { .. } => Pose2::new(
-                start.x + at * start.theta.cos(),
-                start.y + at * start.theta.sin(),
-                start.theta,
-            ),
-            Primitive::Arc {
-                curvature_per_m, ..
-            } => {
-                let half = 0.5 * curvature_per_m * at;
-                let sinc = if half.abs() < 1e-8 {
-                    1.0 - half * half / 6.0
-                } else {
-                    half.sin() / half
-                };
-                let mid = start.theta + half;
-                Pose2::new(
-                    start.x + at * sinc * mid.cos(),
-                    start.y + at * sinc * mid.sin(),
-                    start.theta + 2.0 * half,
-                )
-            }
-            Primitive::Rotate { .. } => Pose2::new(start.x, start.y, start.theta + at),
-        }
-    }
-
-    /// The end pose (heading normalised).
-    pub fn end_pose(&self, start: &Pose2) -> Pose2 {
-        self.pose_at(start, self.signed_extent()).normalized()
-    }
-
-    /// The signed length (m) or angle (rad) of the primitive.
-    pub fn signed_extent(&self) -> f64 {
-        match *self {
-            Primitive::Straight { length_m } | Primitive::Arc { length_m, .. } => length_m,
-            Primitive::Rotate { angle_rad } => angle_rad,
-        }
-    }
-
-    /// Speed of the body point `q` per unit of the motion parameter.
-    #[inline]
-    fn point_speed(&self, q: [f64; 2]) -> f64 {
-        match *self {
-            Primitive::Straight { .. } => 1.0,
-            Primitive::Arc {
-                curvature_per_m: k, ..
-            } => {
-                let (a, b) = (1.0 - k * q[1], k * q[0]);
-                (a * a + b * b).sqrt()
-            }
-            Primitive::Rotate { .. } => (q[0] * q[0] + q[1] * q[1]).sqrt(),
-        }
-    }
-
-    /// |yaw rate| per unit parameter.
-    fn yaw_rate(&self) -> f64 {
-        match *self {
-            Primitive::Straight { .. } => 0.0,
-            Primitive::Arc {
-                curvature_per_m, ..
-            } => curvature_per_m.abs(),
-            Primitive::Rotate { .. } => 1.0,
-        }
-    }
 }
 
 /// Why a pose or motion collides.

@@ -50,6 +50,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::geom::{Pose2, normalize_angle};
+use crate::motion::{Primitive, displace};
 
 pub use dubins::{dubins_all, dubins_length, dubins_shortest};
 pub use reeds_shepp::{
@@ -382,6 +383,25 @@ impl Curve {
         p
     }
 
+    /// The curve as motion primitives (zero-length segments dropped): straights and arcs of
+    /// curvature `+-1 / radius_m`, lengths signed by the gear.
+    pub fn primitives(&self) -> Vec<Primitive> {
+        self.segments
+            .iter()
+            .filter(|s| s.length_m > 0.0)
+            .map(|s| {
+                let length_m = s.length_m * s.gear.sign();
+                match s.steer {
+                    Steer::Straight => Primitive::Straight { length_m },
+                    Steer::Left | Steer::Right => Primitive::Arc {
+                        curvature_per_m: s.steer.sign() / self.radius_m,
+                        length_m,
+                    },
+                }
+            })
+            .collect()
+    }
+
     /// Samples placed at `start`, at most `step_m` apart along the curve, including `s = 0`,
     /// every segment junction and the exact end. Zero-length segments are skipped (a curve
     /// of length 0 gives one sample). A `step_m` that is not a finite positive
@@ -466,28 +486,13 @@ impl Curve {
     }
 }
 
-/// Drives `d_m` metres (>= 0) along `seg` from the local pose `p`; exact closed form.
+/// Drives `d_m` metres (>= 0) along `seg` from the local pose `p`; exact closed form
+/// ([`displace`]).
 #[inline]
 fn advance(p: &Pose2, seg: &Segment, d_m: f64, radius_m: f64) -> Pose2 {
     let signed = seg.gear.sign() * d_m;
-    let k = seg.steer.sign();
-    let local = if k == 0.0 {
-        Pose2::new(signed, 0.0, 0.0)
-    } else {
-        // Turn angle of the heading, radians.
-        let phi = k * signed / radius_m;
-        let half = 0.5 * phi;
-        let (sh, ch) = half.sin_cos();
-        // chord of length 2 R |sin(phi/2)| at angle phi/2.
-        let chord = 2.0 * radius_m * sh * k; // signed: sin(phi)/kappa = 2 R sin(phi/2) cos(phi/2) k
-        Pose2::new(chord * ch, chord * sh, phi)
-    };
-    let (s, c) = p.theta.sin_cos();
-    Pose2::new(
-        p.x + c * local.x - s * local.y,
-        p.y + s * local.x + c * local.y,
-        normalize_angle(p.theta + local.theta),
-    )
+    let dtheta = seg.steer.sign() * signed / radius_m;
+    displace(p, signed, dtheta).normalized()
 }
 
 /// The goal in the normalised start frame: `(x / R, y / R, phi)`.

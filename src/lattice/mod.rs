@@ -3,8 +3,8 @@
 //!
 //! Entry points: [`LatticeSpec`], [`CostModel`], [`LatticeProblem`], [`MotionValidator`],
 //! [`ObstacleHeuristic`], [`Heuristic`] (a pluggable cost-to-go, [`FnHeuristic`] for closures,
-//! combined per [`HeuristicMode`]), [`sample_motions`]. Motions are [`Primitive`]s of the collision
-//! module (signed lengths and angles).
+//! combined per [`HeuristicMode`]). Motions are [`Primitive`]s of [`crate::motion`] (signed
+//! lengths and angles).
 //!
 //! - Differential drive: a state lattice (Pivtoraiko & Kelly 2005) on 16 heading directions
 //!   whose straight moves are integer cell vectors (`(1,0)`, `(2,1)`, `(1,1)`, `(1,2)`, ...),
@@ -29,10 +29,9 @@ pub use heuristic::{ObstacleHeuristic, STOP_POLL_CELLS};
 use std::f64::consts::TAU;
 use std::hash::{Hash, Hasher};
 
-use crate::collision::Primitive;
-use crate::curves::{self, Curve, Steer};
+use crate::curves;
 use crate::geom::{Pose2, angle_diff, normalize_angle};
-use crate::path::{Motion, PathSample};
+use crate::motion::Primitive;
 pub use crate::scenario::GoalTolerance;
 use crate::search::SearchProblem;
 
@@ -90,40 +89,6 @@ pub enum HeuristicMode {
     /// Use the larger of both: never weaker than the built-in heuristic; admissible when
     /// both are.
     Max,
-}
-
-/// The motion kind of a primitive.
-#[inline]
-pub fn motion_of(primitive: &Primitive) -> Motion {
-    match *primitive {
-        Primitive::Rotate { .. } => Motion::Rotate,
-        Primitive::Straight { length_m } | Primitive::Arc { length_m, .. } => {
-            if length_m < 0.0 {
-                Motion::Reverse
-            } else {
-                Motion::Forward
-            }
-        }
-    }
-}
-
-/// The primitives of a steering curve of radius `radius_m`.
-pub fn curve_primitives(curve: &Curve) -> Vec<Primitive> {
-    curve
-        .segments
-        .iter()
-        .filter(|s| s.length_m > 0.0)
-        .map(|s| {
-            let length_m = s.length_m * s.gear.sign();
-            match s.steer {
-                Steer::Straight => Primitive::Straight { length_m },
-                Steer::Left | Steer::Right => Primitive::Arc {
-                    curvature_per_m: s.steer.sign() / curve.radius_m,
-                    length_m,
-                },
-            }
-        })
-        .collect()
 }
 
 /// Edge costs. All factors are >= 1 so that cost >= length and the length-based heuristics stay
@@ -518,7 +483,7 @@ impl<'a> LatticeProblem<'a> {
                 } else {
                     curves::dubins_shortest(&pose, &self.goal, min_radius_m)
                 }?;
-                Some(curve_primitives(&curve))
+                Some(curve.primitives())
             }
             LatticeKind::DiffDrive { reverse, .. } => {
                 let d = pose.distance_m(&self.goal);
@@ -769,58 +734,4 @@ impl SearchProblem for LatticeProblem<'_> {
     fn should_stop(&mut self) -> bool {
         (self.stop)()
     }
-}
-
-/// Samples a chain of motions into path samples at most `step_m` apart in position and
-/// `step_rad` apart in heading through rotations, ending exactly at `end` (the exact goal or
-/// lattice pose, which absorbs rounding).
-pub fn sample_motions(
-    motions: &[(Pose2, Primitive)],
-    end: Pose2,
-    step_m: f64,
-    step_rad: f64,
-) -> Vec<PathSample> {
-    let mut out: Vec<PathSample> = Vec::new();
-    let mut s_m = 0.0;
-    for (start, p) in motions {
-        let e = p.signed_extent();
-        let (n, kappa) = match *p {
-            Primitive::Straight { length_m } => {
-                ((length_m.abs() / step_m).ceil() as usize, Some(0.0))
-            }
-            Primitive::Arc {
-                curvature_per_m,
-                length_m,
-            } => (
-                (length_m.abs() / step_m).ceil() as usize,
-                Some(curvature_per_m),
-            ),
-            Primitive::Rotate { angle_rad } => ((angle_rad.abs() / step_rad).ceil() as usize, None),
-        };
-        let n = n.max(1);
-        let motion = motion_of(p);
-        let travel = if motion == Motion::Rotate {
-            0.0
-        } else {
-            e.abs()
-        };
-        for k in 0..n {
-            let u = e * k as f64 / n as f64;
-            out.push(PathSample {
-                pose: p.pose_at(start, u).normalized(),
-                s_m: s_m + travel * k as f64 / n as f64,
-                kappa_per_m: kappa,
-                motion,
-            });
-        }
-        s_m += travel;
-    }
-    let last = out.last().copied();
-    out.push(PathSample {
-        pose: end.normalized(),
-        s_m,
-        kappa_per_m: last.and_then(|l| l.kappa_per_m),
-        motion: last.map_or(Motion::Forward, |l| l.motion),
-    });
-    out
 }

@@ -63,7 +63,7 @@ use crate::collision::{
 use crate::geom::Pose2;
 use crate::lattice::{
     CostModel, GoalTolerance, Heuristic, HeuristicMode, LatticeProblem, LatticeSpec,
-    MotionValidator, ObstacleHeuristic, sample_motions,
+    MotionValidator, ObstacleHeuristic,
 };
 use crate::map::{Cell, CellRegion, World};
 use crate::path::Path;
@@ -1025,7 +1025,7 @@ impl Planner {
         let samples = if motions.is_empty() {
             vec![]
         } else {
-            sample_motions(&motions, end, step_m, step_rad)
+            crate::motion::sample_chain(&motions, end, step_m, step_rad)
         };
         let path = if samples.len() >= 2 {
             Path::from_samples(samples).map_err(|e| PlanError::Internal(e.to_string()))?

@@ -12,30 +12,13 @@ use serde::Serialize;
 
 use super::{Platform, Robot};
 use crate::geom::{Pose2, normalize_angle};
-
-/// `sin(u) / u`, accurate for every `u` including 0.
-#[inline]
-fn sinc(u: f64) -> f64 {
-    if u.abs() < 1e-4 {
-        let u2 = u * u;
-        1.0 - u2 / 6.0 + u2 * u2 / 120.0
-    } else {
-        u.sin() / u
-    }
-}
+use crate::motion::displace;
 
 /// The pose after holding the body twist `(v_mps, omega_radps)` for `dt_s`, in closed form
-/// (exact arc, exact rotation in place). The heading is normalised.
+/// (exact arc, exact rotation in place: [`displace`]). The heading is normalised.
 #[inline]
 pub fn integrate_exact(pose: Pose2, v_mps: f64, omega_radps: f64, dt_s: f64) -> Pose2 {
-    let dtheta = omega_radps * dt_s;
-    let chord = v_mps * dt_s * sinc(0.5 * dtheta);
-    let mid = pose.theta + 0.5 * dtheta;
-    Pose2::new(
-        pose.x + chord * mid.cos(),
-        pose.y + chord * mid.sin(),
-        normalize_angle(pose.theta + dtheta),
-    )
+    displace(&pose, v_mps * dt_s, omega_radps * dt_s).normalized()
 }
 
 /// One forward-Euler step of the unicycle `(v cos theta, v sin theta, omega)` over `dt_s`.
