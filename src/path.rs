@@ -15,7 +15,6 @@
 //! `omega = kappa v` with the signed speed `v` (negative in reverse) and a car steers
 //! `delta = atan(L kappa)` in either gear.
 
-
 use serde::Serialize;
 
 use crate::geom::{Pose2, angle_diff, normalize_angle};

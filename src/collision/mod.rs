@@ -64,6 +64,7 @@ mod footprint;
 mod pose;
 mod shapes;
 mod sweep;
+pub mod validity;
 
 use std::f64::consts::FRAC_1_SQRT_2;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -78,6 +79,9 @@ use crate::map::World;
 use crate::map::runs::RowRuns;
 /// Re-exported from [`crate::motion`], its home (kept here for one release).
 pub use crate::motion::Primitive;
+pub use validity::{
+    FnStateValidator, FnValidator, MotionValidator, SampledMotions, StateValidator, WorldValidator,
+};
 
 /// Settings of the collision checker, with documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -29,28 +29,13 @@ pub use heuristic::{ObstacleHeuristic, STOP_POLL_CELLS};
 use std::f64::consts::TAU;
 use std::hash::{Hash, Hasher};
 
+/// Re-exported from [`crate::collision::validity`], their home (kept here for one release).
+pub use crate::collision::{FnValidator, MotionValidator};
 use crate::curves;
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 use crate::motion::Primitive;
 pub use crate::scenario::GoalTolerance;
 use crate::search::SearchProblem;
-
-/// Decides whether a motion is free. The planner's default is the swept collision checker;
-/// a navigation stack may plug in its own costmap (a closure works through
-/// [`FnValidator`]). There is no "everything is valid" default.
-pub trait MotionValidator: Sync {
-    /// True when the whole continuous motion from `start` is collision-free.
-    fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool;
-}
-
-/// A [`MotionValidator`] from a closure.
-pub struct FnValidator<F>(pub F);
-
-impl<F: Fn(&Pose2, &Primitive) -> bool + Sync> MotionValidator for FnValidator<F> {
-    fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
-        (self.0)(start, primitive)
-    }
-}
 
 /// A cost-to-go estimate a caller plugs into the search (for example a navigation stack's
 /// own distance map or a learned estimate); a closure works through [`FnHeuristic`].

@@ -58,14 +58,16 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use crate::collision::{
-    CheckerUpdate, CollisionChecker, CollisionOptions, HitCause, PoseVerdict, Primitive,
+    CheckerUpdate, CollisionChecker, CollisionOptions, HitCause, MotionValidator, PoseVerdict,
+    WorldValidator,
 };
 use crate::geom::Pose2;
 use crate::lattice::{
     CostModel, GoalTolerance, Heuristic, HeuristicMode, LatticeProblem, LatticeSpec,
-    MotionValidator, ObstacleHeuristic,
+    ObstacleHeuristic,
 };
 use crate::map::{Cell, CellRegion, World};
+use crate::motion::Primitive;
 use crate::path::Path;
 use crate::robot::{Platform, Robot};
 use crate::search::{SearchOptions, SearchStatus, astar};
@@ -486,28 +488,6 @@ pub struct Plan {
     pub stats: PlanStats,
     /// Lattice cell used, metres.
     pub lattice_cell_m: f64,
-}
-
-struct CheckerValidator<'a> {
-    checker: &'a CollisionChecker,
-    /// The footprint is a disk about the reference point: rotating in place sweeps nothing.
-    round: bool,
-    /// The caller's own validity check, applied on top of the world's.
-    extra: Option<&'a (dyn MotionValidator + Send + Sync)>,
-}
-
-impl MotionValidator for CheckerValidator<'_> {
-    fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
-        let world_free = if self.round && matches!(primitive, Primitive::Rotate { .. }) {
-            self.checker.is_pose_free(start)
-        } else {
-            self.checker.check_motion(start, primitive).is_free()
-        };
-        world_free
-            && self
-                .extra
-                .is_none_or(|v| v.is_motion_free(start, primitive))
-    }
 }
 
 /// A planner for one robot in one world.
@@ -948,7 +928,7 @@ impl Planner {
             ),
             Platform::DiffDrive(_) => LatticeSpec::diff_drive(start, cell_m, reverse),
         };
-        let validator = CheckerValidator {
+        let validator = WorldValidator {
             checker: &self.checker,
             round: matches!(self.robot.footprint, crate::robot::Footprint::Circle { .. }),
             extra: self.validator.as_deref(),
