@@ -22,9 +22,9 @@ use crate::planner::{
     Budget, Outcome, Plan, PlanError, PlanStats, Planner, PlannerConfig, PlanningProblem,
     StageTimings,
 };
+use crate::problem::GoalTolerance;
 use crate::profile::{ProfileError, Trajectory};
 use crate::robot::Robot;
-use crate::scenario::GoalTolerance;
 
 pub use crate::planner::{Failure, Metrics, PlanStatus};
 

@@ -5,6 +5,8 @@
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
 //! - [`motion`]: one motion vocabulary: primitives (straight, arc, rotation), their closed
 //!   form, the reading of a motion from two poses, sampling.
+//! - [`problem`]: the planning problem as a value (start, goal, tolerance) and a query's
+//!   budget.
 //! - [`robot`]: platform models (differential drive, car-like bicycle), footprints, limits,
 //!   robot files, and exact kinematics ([`robot::kinematics`]).
 //! - [`curves`]: Dubins and Reeds-Shepp steering functions: shortest, all words, sampling.
@@ -34,7 +36,7 @@
 //! ```
 //! use kinoplan::map::{PolygonObstacle, World};
 //! use kinoplan::planner::{Budget, PlanError, PlanStatus, Planner, PlannerConfig, PlanningProblem};
-//! use kinoplan::scenario::GoalTolerance;
+//! use kinoplan::problem::GoalTolerance;
 //! use kinoplan::{Pose2, Robot};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -106,6 +108,7 @@ pub mod motion;
 pub mod panel;
 pub mod path;
 pub mod planner;
+pub mod problem;
 pub mod profile;
 pub mod render;
 pub mod robot;

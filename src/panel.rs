@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 use crate::geom::Pose2;
 use crate::map::synthetic::SplitMix64;
 use crate::planner::Planner;
-use crate::scenario::GoalTolerance;
+use crate::problem::GoalTolerance;
 
 /// The schema name of panel files.
 pub const PANEL_SCHEMA: &str = "kinoplan/panel/v1";

@@ -33,10 +33,10 @@ use crate::map::{
 };
 use crate::robot::{Robot, RobotError, load_robot};
 
-/// Default goal position tolerance, metres.
-pub const DEFAULT_GOAL_POSITION_TOLERANCE_M: f64 = 0.05;
-/// Default goal heading tolerance, radians.
-pub const DEFAULT_GOAL_HEADING_TOLERANCE_RAD: f64 = 0.02;
+/// Re-exported from [`crate::problem`], their home (kept here for one release).
+pub use crate::problem::{
+    DEFAULT_GOAL_HEADING_TOLERANCE_RAD, DEFAULT_GOAL_POSITION_TOLERANCE_M, GoalTolerance,
+};
 
 /// Errors of scenario loading.
 #[derive(Debug, thiserror::Error)]
@@ -75,25 +75,6 @@ pub enum ScenarioError {
     /// The robot could not be loaded.
     #[error(transparent)]
     Robot(#[from] RobotError),
-}
-
-/// How close to the goal counts as arrived.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize, schemars::JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct GoalTolerance {
-    /// Position tolerance, metres.
-    pub position_m: f64,
-    /// Heading tolerance, radians.
-    pub heading_rad: f64,
-}
-
-impl Default for GoalTolerance {
-    fn default() -> Self {
-        GoalTolerance {
-            position_m: DEFAULT_GOAL_POSITION_TOLERANCE_M,
-            heading_rad: DEFAULT_GOAL_HEADING_TOLERANCE_RAD,
-        }
-    }
 }
 
 #[derive(Debug, Deserialize)]

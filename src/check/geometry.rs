@@ -3,7 +3,7 @@
 use crate::collision::Primitive;
 use crate::geom::{Pose2, angle_diff};
 use crate::path::StepReading as Step;
-use crate::scenario::GoalTolerance;
+use crate::problem::GoalTolerance;
 
 use super::context::{Context, primitive_of};
 use super::report::{ViolationKind, min_opt};

@@ -145,9 +145,9 @@ use crate::collision::{CollisionChecker, CollisionError, CollisionOptions, Primi
 use crate::geom::Pose2;
 use crate::map::World;
 use crate::path::{Motion, ReadingOptions, TimedPose};
+use crate::problem::GoalTolerance;
 use crate::profile::Trajectory;
 use crate::robot::Robot;
-use crate::scenario::GoalTolerance;
 use collide::{Body, Scene, SweepVerdict};
 use context::{Context, kind_of, sweep_motion};
 

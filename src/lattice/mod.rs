@@ -34,7 +34,7 @@ pub use crate::collision::{FnValidator, MotionValidator};
 use crate::curves;
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 use crate::motion::Primitive;
-pub use crate::scenario::GoalTolerance;
+pub use crate::problem::GoalTolerance;
 use crate::search::SearchProblem;
 
 /// A cost-to-go estimate a caller plugs into the search (for example a navigation stack's

@@ -31,7 +31,7 @@
 //! use kinoplan::map::{Cell, CellRegion, OccupancyGrid, World};
 //! use kinoplan::planner::{Budget, Planner, PlannerConfig};
 //! use kinoplan::robot::load_robot;
-//! use kinoplan::scenario::GoalTolerance;
+//! use kinoplan::problem::GoalTolerance;
 //! use kinoplan::Pose2;
 //!
 //! let robot_file = concat!(env!("CARGO_MANIFEST_DIR"), "/maps/robots/warehouse-amr.toml");
@@ -63,8 +63,7 @@ use crate::collision::{
 };
 use crate::geom::Pose2;
 use crate::lattice::{
-    CostModel, GoalTolerance, Heuristic, HeuristicMode, LatticeProblem, LatticeSpec,
-    ObstacleHeuristic,
+    CostModel, Heuristic, HeuristicMode, LatticeProblem, LatticeSpec, ObstacleHeuristic,
 };
 use crate::map::{Cell, CellRegion, World};
 use crate::motion::Primitive;
@@ -74,7 +73,9 @@ use crate::search::{SearchOptions, SearchStatus, astar};
 
 pub mod solve;
 
-pub use solve::{Failure, Metrics, Outcome, PlanStatus, PlanningProblem, StageTimings};
+/// Re-exported from [`crate::problem`], their home.
+pub use crate::problem::{Budget, GoalTolerance, PlanningProblem};
+pub use solve::{Failure, Metrics, Outcome, PlanStatus, StageTimings};
 
 /// Planner settings. Every field has a documented default; a scenario's `[planner]` table
 /// overrides them by name (unknown names are errors).
@@ -440,15 +441,6 @@ pub const MAX_CACHED_TABLE_CELLS: usize = 64_000_000;
 /// (tens of microseconds on a 2 GHz core), so a time budget is overshot by well under a
 /// millisecond of search; see [`PlannerConfig::time_budget_ms`] for what else counts.
 pub const POLL_EVERY_EXPANSIONS: usize = 16;
-
-/// External limits of one query: a deadline and a cancellation flag, both optional.
-#[derive(Debug, Clone, Default)]
-pub struct Budget {
-    /// Stop at this instant (in addition to the configured time budget).
-    pub deadline: Option<Instant>,
-    /// Set to true from another thread to cancel.
-    pub cancel: Option<Arc<AtomicBool>>,
-}
 
 /// Counters and timings of one query.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, schemars::JsonSchema)]

@@ -21,33 +21,11 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::{Budget, Plan, PlanError, PlanStats, Planner};
+use super::{Plan, PlanError, PlanStats, Planner};
 use crate::check::{CheckError, CheckOptions, PathRequest, PlanCheck, check_plan};
-use crate::geom::{Pose2, angle_diff};
-use crate::lattice::GoalTolerance;
+use crate::geom::angle_diff;
+use crate::problem::{Budget, PlanningProblem};
 use crate::profile::{ProfileError, ProfileOptions, Trajectory, profile_path};
-
-/// One planning request: where from, where to, how close.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PlanningProblem {
-    /// Start pose.
-    pub start: Pose2,
-    /// Goal pose.
-    pub goal: Pose2,
-    /// How close to the goal the path must end.
-    pub tolerance: GoalTolerance,
-}
-
-impl PlanningProblem {
-    /// A problem from its three parts.
-    pub fn new(start: Pose2, goal: Pose2, tolerance: GoalTolerance) -> Self {
-        Self {
-            start,
-            goal,
-            tolerance,
-        }
-    }
-}
 
 /// The outcome of a planning request (DESIGN §6): the same names in the plan record, the SVG
 /// title, the bench summary and the C ABI.
