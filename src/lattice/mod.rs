@@ -22,12 +22,17 @@
 //! `rotation_m_per_rad` per radian rotated in place (a time cost in metres: the distance the
 //! robot would have driven at full speed in the time the rotation takes, times a weight).
 
+mod car;
+mod diff_drive;
 mod heuristic;
+mod spec;
 
 pub use heuristic::{ObstacleHeuristic, STOP_POLL_CELLS};
+pub use spec::{
+    LATTICE_DIRECTIONS, LatticeEdge, LatticeHeading, LatticeKind, LatticeSpec, LatticeState,
+};
 
-use std::f64::consts::TAU;
-use std::hash::{Hash, Hasher};
+use std::hash::Hash;
 
 /// Re-exported from [`crate::collision::validity`], their home (kept here for one release).
 pub use crate::collision::{FnValidator, MotionValidator};
@@ -153,178 +158,6 @@ impl CostModel {
     }
 }
 
-/// The 16 lattice directions of the differential-drive lattice, as integer cell vectors,
-/// counter-clockwise from +x.
-pub const LATTICE_DIRECTIONS: [(i32, i32); 16] = [
-    (1, 0),
-    (2, 1),
-    (1, 1),
-    (1, 2),
-    (0, 1),
-    (-1, 2),
-    (-1, 1),
-    (-2, 1),
-    (-1, 0),
-    (-2, -1),
-    (-1, -1),
-    (-1, -2),
-    (0, -1),
-    (1, -2),
-    (1, -1),
-    (2, -1),
-];
-
-/// The platform-specific part of the lattice.
-#[derive(Debug, Clone, PartialEq)]
-pub enum LatticeKind {
-    /// Differential drive on [`LATTICE_DIRECTIONS`]; rotations by these many direction steps.
-    DiffDrive {
-        /// Rotation steps offered at every state (e.g. `[1, 2, 4, 8]` and their negatives).
-        rotation_steps: Vec<i32>,
-        /// Whether straights may be driven backwards.
-        reverse: bool,
-    },
-    /// Car (hybrid A*): `heading_bins` bins anchored at the start heading; arcs change the
-    /// heading by `arc_bins` bins over `step_m` of travel.
-    Car {
-        /// Number of heading bins over a full turn.
-        heading_bins: u32,
-        /// Bins of heading change per arc primitive.
-        arc_bins: u32,
-        /// Travel per primitive, metres (`arc_bins * bin width * R_min`).
-        step_m: f64,
-        /// Tightest turning radius, metres.
-        min_radius_m: f64,
-        /// Reverse allowed (Reeds-Shepp) or not (Dubins).
-        reverse: bool,
-    },
-}
-
-/// A lattice: its anchor, cell size and primitives.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LatticeSpec {
-    /// The start pose; the lattice is anchored at its position (and, for cars, its heading).
-    pub anchor: Pose2,
-    /// Cell size of the search key, metres.
-    pub cell_m: f64,
-    /// Platform-specific primitives.
-    pub kind: LatticeKind,
-}
-
-impl LatticeSpec {
-    /// A differential-drive lattice with cells of `cell_m`.
-    pub fn diff_drive(anchor: Pose2, cell_m: f64, reverse: bool) -> Self {
-        Self {
-            anchor,
-            cell_m,
-            kind: LatticeKind::DiffDrive {
-                rotation_steps: vec![1, -1, 2, -2, 4, -4, 8],
-                reverse,
-            },
-        }
-    }
-
-    /// A car lattice: `heading_bins` bins, arcs of `min_radius_m` that change the heading by
-    /// the fewest bins that carry the robot at least one cell diagonal.
-    pub fn car(
-        anchor: Pose2,
-        cell_m: f64,
-        heading_bins: u32,
-        min_radius_m: f64,
-        reverse: bool,
-    ) -> Self {
-        let bin = TAU / heading_bins as f64;
-        let arc_bins = ((std::f64::consts::SQRT_2 * cell_m) / (bin * min_radius_m))
-            .ceil()
-            .max(1.0) as u32;
-        Self {
-            anchor,
-            cell_m,
-            kind: LatticeKind::Car {
-                heading_bins,
-                arc_bins,
-                step_m: arc_bins as f64 * bin * min_radius_m,
-                min_radius_m,
-                reverse,
-            },
-        }
-    }
-
-    fn direction_heading(d: usize) -> f64 {
-        let (dx, dy) = LATTICE_DIRECTIONS[d];
-        (dy as f64).atan2(dx as f64)
-    }
-
-    /// The heading of car bin `k`.
-    fn car_heading(&self, k: i32) -> f64 {
-        match self.kind {
-            LatticeKind::Car { heading_bins, .. } => normalize_angle(
-                self.anchor.theta
-                    + k.rem_euclid(heading_bins as i32) as f64 * TAU / heading_bins as f64,
-            ),
-            LatticeKind::DiffDrive { .. } => self.anchor.theta,
-        }
-    }
-}
-
-/// A node of the lattice search. Equality and hashing use only the discrete key; the pose and
-/// the counters ride along (the cheapest arrival's are kept).
-#[derive(Debug, Clone, Copy)]
-pub struct LatticeState {
-    /// Cell x index relative to the anchor.
-    pub ix: i32,
-    /// Cell y index relative to the anchor.
-    pub iy: i32,
-    /// Heading index: a car bin, a lattice direction (0..16), or 16 for the free start
-    /// heading of a differential drive.
-    pub heading: i32,
-    /// How the robot arrived.
-    pub gear: ArrivalGear,
-    /// The gear as part of the key: the arrival gear for a car (a cusp costs, so arriving
-    /// forward and in reverse are different states); always `None` for a differential drive,
-    /// which stops and pivots anyway (its gear changes are still charged along the path).
-    pub key_gear: ArrivalGear,
-    /// The exact pose.
-    pub pose: Pose2,
-    /// Gear changes so far.
-    pub cusps: u32,
-}
-
-impl PartialEq for LatticeState {
-    fn eq(&self, other: &Self) -> bool {
-        (self.ix, self.iy, self.heading, self.gear)
-            == (other.ix, other.iy, other.heading, other.gear)
-    }
-}
-impl Eq for LatticeState {}
-impl Hash for LatticeState {
-    fn hash<H: Hasher>(&self, state: &mut H) {
-        (self.ix, self.iy, self.heading, self.key_gear).hash(state)
-    }
-}
-
-/// An edge: the motions it drives, each from its start pose. A search edge is one motion and
-/// is stored inline (no allocation per generated node, so a large search is also freed in
-/// one go when it stops); an analytic finishing edge holds its whole chain. Derefs to the
-/// slice of motions.
-#[derive(Debug, Clone, PartialEq)]
-pub enum LatticeEdge {
-    /// One motion.
-    One((Pose2, Primitive)),
-    /// A chain of motions (an analytic shot).
-    Chain(Vec<(Pose2, Primitive)>),
-}
-
-impl std::ops::Deref for LatticeEdge {
-    type Target = [(Pose2, Primitive)];
-    fn deref(&self) -> &Self::Target {
-        match self {
-            LatticeEdge::One(m) => std::slice::from_ref(m),
-            LatticeEdge::Chain(v) => v,
-        }
-    }
-}
-
 /// The lattice search problem for one query.
 pub struct LatticeProblem<'a> {
     /// The lattice.
@@ -393,13 +226,13 @@ impl<'a> LatticeProblem<'a> {
     /// The start state at the anchor.
     pub fn start_state(&self) -> LatticeState {
         let heading = match self.spec.kind {
-            LatticeKind::Car { .. } => 0,
-            LatticeKind::DiffDrive { .. } => (0..16)
+            LatticeKind::Car { .. } => LatticeHeading::Bin(0),
+            LatticeKind::DiffDrive { .. } => (0..LATTICE_DIRECTIONS.len())
                 .find(|&d| {
                     angle_diff(LatticeSpec::direction_heading(d), self.spec.anchor.theta).abs()
                         < 1e-12
                 })
-                .map_or(16, |d| d as i32),
+                .map_or(LatticeHeading::Free, |d| LatticeHeading::Direction(d as u8)),
         };
         LatticeState {
             ix: 0,
@@ -520,138 +353,27 @@ impl SearchProblem for LatticeProblem<'_> {
     type Edge = LatticeEdge;
 
     fn successors(&mut self, s: &LatticeState, out: &mut Vec<(LatticeState, f64, LatticeEdge)>) {
-        let spec = self.spec;
-        match &spec.kind {
+        match &self.spec.kind {
             LatticeKind::Car {
+                heading_bins,
                 arc_bins,
                 step_m,
                 min_radius_m,
                 reverse,
-                ..
             } => {
-                let gears: &[f64] = if *reverse { &[1.0, -1.0] } else { &[1.0] };
-                for &g in gears {
-                    for turn in [0i32, 1, -1] {
-                        let length_m = g * step_m;
-                        let p = if turn == 0 {
-                            Primitive::Straight { length_m }
-                        } else {
-                            Primitive::Arc {
-                                curvature_per_m: turn as f64 / min_radius_m,
-                                length_m,
-                            }
-                        };
-                        let (cost, gear, cusp) = self.costs.motion_cost(&p, s.gear);
-                        let cusps = s.cusps + cusp as u32;
-                        if self.max_gear_changes.is_some_and(|m| cusps > m) {
-                            continue;
-                        }
-                        // Heading change in bins: turn * gear * arc_bins.
-                        let heading = s.heading + turn * (g as i32) * (*arc_bins as i32);
-                        let mut end = p.end_pose(&s.pose);
-                        end.theta = spec.car_heading(heading);
-                        if !self.check(&s.pose, &p) {
-                            continue;
-                        }
-                        let (ix, iy) = self.key_of(&end);
-                        let heading = heading.rem_euclid(match spec.kind {
-                            LatticeKind::Car { heading_bins, .. } => heading_bins as i32,
-                            _ => 1,
-                        });
-                        out.push((
-                            LatticeState {
-                                ix,
-                                iy,
-                                heading,
-                                gear,
-                                key_gear: gear,
-                                pose: end,
-                                cusps,
-                            },
-                            cost,
-                            LatticeEdge::One((s.pose, p)),
-                        ));
-                    }
-                }
+                let car = car::CarMoves {
+                    heading_bins: *heading_bins,
+                    arc_bins: *arc_bins,
+                    step_m: *step_m,
+                    min_radius_m: *min_radius_m,
+                    reverse: *reverse,
+                };
+                car.successors(self, s, out)
             }
             LatticeKind::DiffDrive {
                 rotation_steps,
                 reverse,
-            } => {
-                let c = spec.cell_m;
-                let lattice_pose = |ix: i32, iy: i32, d: usize| {
-                    Pose2::new(
-                        spec.anchor.x + ix as f64 * c,
-                        spec.anchor.y + iy as f64 * c,
-                        LatticeSpec::direction_heading(d),
-                    )
-                };
-                let mut push =
-                    |this: &mut Self, p: Primitive, ix: i32, iy: i32, heading: i32, end: Pose2| {
-                        let (cost, gear, cusp) = this.costs.motion_cost(&p, s.gear);
-                        if !this.check(&s.pose, &p) {
-                            return;
-                        }
-                        out.push((
-                            LatticeState {
-                                ix,
-                                iy,
-                                heading,
-                                gear,
-                                key_gear: ArrivalGear::None,
-                                pose: end,
-                                cusps: s.cusps + cusp as u32,
-                            },
-                            cost,
-                            LatticeEdge::One((s.pose, p)),
-                        ));
-                    };
-                if s.heading == 16 {
-                    // The free start heading: rotate onto each lattice direction.
-                    for d in 0..16 {
-                        let end = lattice_pose(s.ix, s.iy, d);
-                        let p = Primitive::Rotate {
-                            angle_rad: angle_diff(end.theta, s.pose.theta),
-                        };
-                        push(self, p, s.ix, s.iy, d as i32, end);
-                    }
-                    return;
-                }
-                let d = s.heading as usize;
-                let (dx, dy) = LATTICE_DIRECTIONS[d];
-                let len = c * ((dx * dx + dy * dy) as f64).sqrt();
-                let gears: &[i32] = if *reverse { &[1, -1] } else { &[1] };
-                for &g in gears {
-                    let (ix, iy) = (s.ix + g * dx, s.iy + g * dy);
-                    let end = lattice_pose(ix, iy, d);
-                    push(
-                        self,
-                        Primitive::Straight {
-                            length_m: g as f64 * len,
-                        },
-                        ix,
-                        iy,
-                        d as i32,
-                        end,
-                    );
-                }
-                for &k in rotation_steps {
-                    let nd = (d as i32 + k).rem_euclid(16) as usize;
-                    let end = lattice_pose(s.ix, s.iy, nd);
-                    let mut a = angle_diff(end.theta, s.pose.theta);
-                    if k == 8 {
-                        a = std::f64::consts::PI; // a half turn, counter-clockwise
-                    }
-                    push(
-                        self,
-                        Primitive::Rotate { angle_rad: a },
-                        s.ix,
-                        s.iy,
-                        nd as i32,
-                        end,
-                    );
-                }
-            }
+            } => diff_drive::successors(self, rotation_steps, *reverse, s, out),
         }
     }
 
