@@ -1,5 +1,6 @@
-//! The committed C header `include/kinoplan.h` is what cbindgen generates from `src/capi.rs`
-//! with `cbindgen.toml`. CI fails here when it is stale; regenerate it with
+//! The committed C header `include/kinoplan.h` is what cbindgen generates from `src/capi/`
+//! (the module `src/capi/mod.rs` and its submodules) with `cbindgen.toml`. CI fails here when
+//! it is stale; regenerate it with
 //! `KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test capi_header`.
 #![cfg(feature = "capi")]
 
@@ -11,9 +12,9 @@ fn generate() -> String {
         .unwrap_or_else(|e| panic!("cbindgen.toml: {e}"));
     let bindings = cbindgen::Builder::new()
         .with_config(config)
-        .with_src(root.join("src/capi.rs"))
+        .with_src(root.join("src/capi/mod.rs"))
         .generate()
-        .unwrap_or_else(|e| panic!("cbindgen failed on src/capi.rs: {e}"));
+        .unwrap_or_else(|e| panic!("cbindgen failed on src/capi/mod.rs: {e}"));
     let mut out = Vec::new();
     bindings.write(&mut out);
     String::from_utf8(out).expect("cbindgen writes UTF-8")
@@ -49,8 +50,18 @@ fn header_is_fresh() {
 
 #[test]
 fn header_declares_every_entry_point() {
-    // Every `pub unsafe extern "C" fn` / `pub extern "C" fn` in src/capi.rs is in the header.
-    let src = include_str!("../src/capi.rs");
+    // Every `pub unsafe extern "C" fn` / `pub extern "C" fn` in src/capi/*.rs is in the header.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/capi");
+    let mut src = String::new();
+    for entry in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+        let path = entry
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .path();
+        if path.extension().is_some_and(|x| x == "rs") {
+            src += &std::fs::read_to_string(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+    }
     let header = generate();
     let mut names = Vec::new();
     for line in src.lines() {
