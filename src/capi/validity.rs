@@ -12,9 +12,9 @@ use super::labels::{kind, label};
 use super::status::{Failure, boundary};
 use super::types::{kp_motion, kp_pose};
 use super::*;
-use crate::collision::Primitive;
+use crate::collision::{MotionValidator, SampledMotions, StateValidator};
 use crate::geom::Pose2;
-use crate::lattice::MotionValidator;
+use crate::motion::Primitive;
 use crate::planner::Planner;
 
 /// The caller's motion check: true when the whole continuous motion `*motion` (which starts at
@@ -131,15 +131,6 @@ impl CValidator {
         Ok(Self { v })
     }
 
-    fn is_pose_free(&self, pose: &Pose2) -> bool {
-        let Some(f) = self.v.pose_valid else {
-            return true;
-        };
-        let p = kp_pose(&pose.normalized());
-        // SAFETY: the caller's contract of `KpValidator`; `p` lives for the call.
-        unsafe { f(self.v.user_data, &p) }
-    }
-
     /// With a pose callback: refuses a start or goal it calls occupied.
     pub(super) fn check_endpoint(
         &self,
@@ -148,7 +139,7 @@ impl CValidator {
         status: KpStatus,
         kind: &str,
     ) -> Result<(), Failure> {
-        if self.is_pose_free(pose) {
+        if StateValidator::is_pose_free(self, pose) {
             return Ok(());
         }
         Err(Failure::new(
@@ -163,32 +154,6 @@ impl CValidator {
     }
 }
 
-/// The poses handed to a pose callback along `p` from `start`: both ends, consecutive ones at
-/// most `step_m` of reference-point travel and `step_rad` of heading apart.
-pub(super) fn sample_motion(
-    start: &Pose2,
-    p: &Primitive,
-    step_m: f64,
-    step_rad: f64,
-) -> Vec<Pose2> {
-    let (travel_m, turn_rad) = match *p {
-        Primitive::Straight { length_m } => (length_m.abs(), 0.0),
-        Primitive::Arc {
-            curvature_per_m,
-            length_m,
-        } => (length_m.abs(), (curvature_per_m * length_m).abs()),
-        Primitive::Rotate { angle_rad } => (0.0, angle_rad.abs()),
-    };
-    let steps = (travel_m / step_m).max(turn_rad / step_rad).ceil().max(1.0);
-    // Bounded: the steps are at least 1e-4 and the motions of one planning query a few hundred
-    // metres at most; the cast saturates on anything else.
-    let n = steps as usize;
-    let extent = p.signed_extent();
-    (0..=n)
-        .map(|i| p.pose_at(start, extent * i as f64 / n as f64))
-        .collect()
-}
-
 impl MotionValidator for CValidator {
     fn is_motion_free(&self, start: &Pose2, primitive: &Primitive) -> bool {
         if let Some(f) = self.v.motion_valid {
@@ -200,11 +165,29 @@ impl MotionValidator for CValidator {
             }
         }
         if self.v.pose_valid.is_some() {
-            return sample_motion(start, primitive, self.v.pose_step_m, self.v.pose_step_rad)
-                .iter()
-                .all(|q| self.is_pose_free(q));
+            // The poses handed to the pose callback: both ends, consecutive ones at most
+            // `pose_step_m` of travel and `pose_step_rad` of heading apart (steps are at least
+            // MIN_POSE_STEP, so the count is bounded for the motions of a planning query).
+            let sampled = SampledMotions {
+                states: self,
+                step_m: self.v.pose_step_m,
+                step_rad: self.v.pose_step_rad,
+            };
+            return sampled.is_motion_free(start, primitive);
         }
         true
+    }
+}
+
+/// The pose callback; a validator without one accepts every pose.
+impl StateValidator for CValidator {
+    fn is_pose_free(&self, pose: &Pose2) -> bool {
+        let Some(f) = self.v.pose_valid else {
+            return true;
+        };
+        let p = kp_pose(&pose.normalized());
+        // SAFETY: the caller's contract of `KpValidator`; `p` lives for the call.
+        unsafe { f(self.v.user_data, &p) }
     }
 }
 

@@ -17,6 +17,12 @@ pub trait StateValidator: Sync {
     fn is_pose_free(&self, pose: &Pose2) -> bool;
 }
 
+impl<S: StateValidator + ?Sized> StateValidator for &S {
+    fn is_pose_free(&self, pose: &Pose2) -> bool {
+        (**self).is_pose_free(pose)
+    }
+}
+
 /// A [`StateValidator`] from a closure.
 pub struct FnStateValidator<F>(pub F);
 

@@ -6,9 +6,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::*;
 use crate::capi::types::kp_pose;
-use crate::capi::validity::sample_motion;
-use crate::collision::Primitive;
 use crate::geom::Pose2;
+use crate::motion::Primitive;
+use crate::motion::poses_along;
 
 /// What the test callbacks see: a call counter and a forbidden box for reference points.
 struct Probe {
@@ -287,7 +287,7 @@ fn motions_are_sampled_within_both_steps() {
         Primitive::Straight { length_m: 0.0 },
     ] {
         let (step_m, step_rad) = (0.05, 0.1);
-        let poses = sample_motion(&start, &p, step_m, step_rad);
+        let poses = poses_along(&start, &p, step_m, step_rad);
         assert!(poses.len() >= 2, "{p:?}");
         assert_eq!(poses[0], start);
         let end = p.end_pose(&start);
