@@ -3,6 +3,7 @@
 //! Modules, bottom layer first (a module uses only the layers above it in this list):
 //!
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
+//! - [`failure`]: the failure labels of DESIGN §7 as a type, and the one failure value.
 //! - [`motion`]: one motion vocabulary: primitives (straight, arc, rotation), their closed
 //!   form, the reading of a motion from two poses, sampling.
 //! - [`problem`]: the planning problem as a value (start, goal, tolerance) and a query's
@@ -101,6 +102,7 @@ pub mod check;
 pub mod collision;
 pub mod curves;
 pub mod evidence;
+pub mod failure;
 pub mod geom;
 pub mod lattice;
 pub mod map;

@@ -74,7 +74,7 @@ fn a_tampered_plan_is_an_evaluation_error() {
     assert_eq!(r.status, PlanStatus::SelfCheckFailed);
     let f = r.failure.unwrap();
     assert_eq!(
-        (f.label.as_str(), f.kind.as_str()),
+        (f.label.name(), f.kind.as_str()),
         ("evaluation_error", "self_check_failed")
     );
     assert!(f.message.contains("lateral_motion"), "{}", f.message);

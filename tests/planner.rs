@@ -249,7 +249,7 @@ fn failures_carry_the_right_label() {
     ];
     for (s, g, label, kind) in cases {
         let e = planner.plan(s, g, tol(), &Budget::default()).unwrap_err();
-        assert_eq!((e.label(), e.kind().as_str()), (label, kind), "{e}");
+        assert_eq!((e.label().name(), e.kind().as_str()), (label, kind), "{e}");
     }
     let e = planner
         .plan(start, Pose2::new(14.5, 0.0, 0.0), tol(), &Budget::default())
@@ -706,7 +706,7 @@ fn solve_gives_each_failure_its_status() {
         );
         let f = out.failure.as_ref().expect("a failure");
         assert_eq!(
-            (out.status, f.label.as_str(), f.kind.as_str()),
+            (out.status, f.label.name(), f.kind.as_str()),
             (status, label, kind),
             "{}",
             f.message
@@ -756,7 +756,7 @@ fn a_plan_whose_check_fails_is_self_check_failed() {
     assert!(!out.is_planned());
     let f = out.failure.expect("a failure");
     assert_eq!(
-        (f.label.as_str(), f.kind.as_str()),
+        (f.label.name(), f.kind.as_str()),
         ("evaluation_error", "self_check_failed")
     );
     assert!(f.message.contains("lateral_motion"), "{}", f.message);

@@ -418,7 +418,7 @@ fn undrivable_paths_are_errors_naming_the_place() {
     );
     assert!(e.to_string().contains("0.5"), "{e}");
     assert_eq!(
-        (e.kind(), e.label()),
+        (e.kind(), e.label().name()),
         ("curvature_exceeded", "planning_error")
     );
     let mut forward_only = car.clone();
@@ -545,7 +545,10 @@ fn solver_failure_names_status_segment_and_binding_limit() {
             },
         ) => {
             assert_eq!(status, "max_iterations");
-            assert_eq!((e.kind(), e.label()), ("solver_failed", "control_error"));
+            assert_eq!(
+                (e.kind(), e.label().name()),
+                ("solver_failed", "control_error")
+            );
             assert_eq!(segment, 0);
             let text = e.to_string();
             // The first segment (5 m straight, then arcs) is capped by the wheel speed limit

@@ -97,7 +97,11 @@ fn scenarios_match_their_goldens() {
                 }
             }
             (Err(e), Err((label, kind))) => {
-                assert_eq!((e.label(), e.kind().as_str()), (label, kind), "{file}: {e}");
+                assert_eq!(
+                    (e.label().name(), e.kind().as_str()),
+                    (label, kind),
+                    "{file}: {e}"
+                );
             }
             (Ok(plan), Err(want)) => panic!(
                 "{file}: expected {want:?}, got a {:.2} m path",

@@ -441,7 +441,7 @@ fn library_records_of_every_outcome_validate() {
             record.failure,
             problems.join("\n")
         );
-        labels.insert(record.failure.expect("a failure").label);
+        labels.insert(record.failure.expect("a failure").label.name().to_string());
     }
     let expected: BTreeSet<String> = ["control_error", "evaluation_error", "invalid_input"]
         .map(String::from)

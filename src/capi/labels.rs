@@ -5,14 +5,16 @@
 
 /// DESIGN §7 failure labels.
 pub(super) mod label {
+    use crate::failure::Label;
+
     /// The caller's input is invalid (a NULL pointer, a bad size, a malformed file).
-    pub(in crate::capi) const INVALID_INPUT: &str = "invalid_input";
+    pub(in crate::capi) const INVALID_INPUT: Label = Label::InvalidInput;
     /// A map or world is invalid.
-    pub(in crate::capi) const PERCEPTION_ERROR: &str = "perception_error";
+    pub(in crate::capi) const PERCEPTION_ERROR: Label = Label::PerceptionError;
     /// A start or goal pose is invalid.
-    pub(in crate::capi) const STATE_ERROR: &str = "state_error";
+    pub(in crate::capi) const STATE_ERROR: Label = Label::StateError;
     /// A bug inside kinoplan, or a plan that fails its own check.
-    pub(in crate::capi) const EVALUATION_ERROR: &str = "evaluation_error";
+    pub(in crate::capi) const EVALUATION_ERROR: Label = Label::EvaluationError;
 }
 
 /// The finer kinds of the C ABI's own failures.

@@ -166,7 +166,7 @@ fn kp_plan_check_of(check: &PlanCheck, check_ms: f64) -> KpPlanCheck {
 /// whose check fails is [`KpStatus::KP_ERR_SELF_CHECK_FAILED`], never a plan.
 pub(super) fn kp_plan_of_outcome(outcome: Outcome) -> Result<KpPlan, Failure> {
     let failure_of = |status: KpStatus, f: &crate::planner::Failure| {
-        Failure::new(status, &f.label, &f.kind, f.message.clone())
+        Failure::new(status, f.label, &f.kind, f.message.clone())
     };
     if let Some(e) = &outcome.error {
         return Err(Failure::plan(e));

@@ -7,6 +7,7 @@ use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::labels::{kind, label};
+use crate::failure::Label;
 use crate::planner::PlanError;
 
 /// The result of every fallible call. `KP_OK` is 0; every other value is a failure whose
@@ -67,18 +68,14 @@ thread_local! {
 /// A failure on its way to the boundary.
 pub(super) struct Failure {
     status: KpStatus,
-    label: String,
-    kind: String,
-    message: String,
+    failure: crate::failure::Failure,
 }
 
 impl Failure {
-    pub(super) fn new(status: KpStatus, label: &str, kind: &str, message: String) -> Self {
+    pub(super) fn new(status: KpStatus, label: Label, kind: &str, message: String) -> Self {
         Self {
             status,
-            label: label.to_string(),
-            kind: kind.to_string(),
-            message,
+            failure: crate::failure::Failure::new(label, kind, message),
         }
     }
 
@@ -122,9 +119,9 @@ pub(super) fn c_string(s: &str) -> CString {
 
 fn set_last_error(f: &Failure) {
     let e = LastError {
-        message: c_string(&f.message),
-        label: c_string(&f.label),
-        kind: c_string(&f.kind),
+        message: c_string(&f.failure.message),
+        label: c_string(f.failure.label.name()),
+        kind: c_string(&f.failure.kind),
     };
     LAST_ERROR.with(|slot| {
         if let Ok(mut slot) = slot.try_borrow_mut() {

@@ -151,8 +151,9 @@ use crate::robot::Robot;
 use collide::{Body, Scene, SweepVerdict};
 use context::{Context, kind_of, sweep_motion};
 
+pub use crate::failure::Label;
 pub use input::{load_path_any, parse_path_any_json, parse_path_nav_msgs};
-pub use report::{CheckStats, FeasibilityReport, Label, Margins, Violation, ViolationKind};
+pub use report::{CheckStats, FeasibilityReport, Margins, Violation, ViolationKind};
 
 /// The schema name of a serialised [`FeasibilityReport`].
 pub const REPORT_SCHEMA: &str = "kinoplan/check/v1";

@@ -3,32 +3,10 @@
 
 use serde::Serialize;
 
+use crate::failure::Label;
 use crate::geom::Pose2;
 
 use super::CheckOptions;
-
-/// The failure label of DESIGN §7 that a violation carries.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum Label {
-    /// The path does not solve the problem for this robot.
-    PlanningError,
-    /// The timing or the commands break an actuator limit.
-    ControlError,
-    /// kinoplan's own plan fails its final check (a bug).
-    EvaluationError,
-}
-
-impl Label {
-    /// The label as written in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Label::PlanningError => "planning_error",
-            Label::ControlError => "control_error",
-            Label::EvaluationError => "evaluation_error",
-        }
-    }
-}
 
 /// What breaks (DESIGN §7 kinds, plus `wheel_accel_exceeded`, `yaw_rate_exceeded` and
 /// `command_mismatch`).

@@ -61,6 +61,7 @@ use crate::collision::{
     CheckerUpdate, CollisionChecker, CollisionOptions, HitCause, MotionValidator, PoseVerdict,
     WorldValidator,
 };
+use crate::failure::Label;
 use crate::geom::Pose2;
 use crate::lattice::{
     CostModel, Heuristic, HeuristicMode, LatticeProblem, LatticeSpec, ObstacleHeuristic,
@@ -376,16 +377,16 @@ fn reverse_hint(h: &Option<bool>) -> &'static str {
 
 impl PlanError {
     /// The failure label of DESIGN §7.
-    pub fn label(&self) -> &'static str {
+    pub fn label(&self) -> Label {
         match self {
-            PlanError::InvalidConfig { .. } => "invalid_input",
-            PlanError::InvalidWorld(_) => "perception_error",
-            PlanError::Internal(_) => "evaluation_error",
-            PlanError::StartInvalid { .. } | PlanError::GoalInvalid { .. } => "state_error",
+            PlanError::InvalidConfig { .. } => Label::InvalidInput,
+            PlanError::InvalidWorld(_) => Label::PerceptionError,
+            PlanError::Internal(_) => Label::EvaluationError,
+            PlanError::StartInvalid { .. } | PlanError::GoalInvalid { .. } => Label::StateError,
             PlanError::GoalUnreachable
             | PlanError::NoPath { .. }
             | PlanError::BudgetExhausted { .. }
-            | PlanError::Cancelled { .. } => "planning_error",
+            | PlanError::Cancelled { .. } => Label::PlanningError,
         }
     }
 

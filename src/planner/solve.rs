@@ -23,6 +23,8 @@ use serde::Serialize;
 
 use super::{Plan, PlanError, PlanStats, Planner};
 use crate::check::{CheckError, CheckOptions, PathRequest, PlanCheck, check_plan};
+pub use crate::failure::Failure;
+use crate::failure::Label;
 use crate::geom::angle_diff;
 use crate::problem::{Budget, PlanningProblem};
 use crate::profile::{ProfileError, ProfileOptions, Trajectory, profile_path};
@@ -71,12 +73,12 @@ impl PlanStatus {
 
     /// The status of a failure with this DESIGN §7 label (see the module docs); an unknown
     /// label is an `evaluation_error`.
-    pub fn of_label(label: &str) -> Self {
+    pub fn of_label(label: Label) -> Self {
         match label {
-            "state_error" => PlanStatus::Rejected,
-            "planning_error" | "control_error" => PlanStatus::NoPath,
-            "invalid_input" | "perception_error" => PlanStatus::InvalidInput,
-            _ => PlanStatus::SelfCheckFailed,
+            Label::StateError => PlanStatus::Rejected,
+            Label::PlanningError | Label::ControlError => PlanStatus::NoPath,
+            Label::InvalidInput | Label::PerceptionError => PlanStatus::InvalidInput,
+            Label::EvaluationError => PlanStatus::SelfCheckFailed,
         }
     }
 }
@@ -87,30 +89,11 @@ impl std::fmt::Display for PlanStatus {
     }
 }
 
-/// Why a request failed: a label of DESIGN §7, a finer kind, and one sentence.
-#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
-pub struct Failure {
-    /// `perception_error`, `state_error`, `planning_error`, `control_error`,
-    /// `evaluation_error` or `invalid_input`.
-    pub label: String,
-    /// A stable finer kind (`start_in_collision`, `no_path`, ...).
-    pub kind: String,
-    /// One sentence for a person.
-    pub message: String,
-}
-
+/// The failures of the pipeline's stages ([`Failure`] is [`crate::failure::Failure`]).
 impl Failure {
-    fn new(label: &str, kind: &str, message: String) -> Self {
-        Self {
-            label: label.to_string(),
-            kind: kind.to_string(),
-            message,
-        }
-    }
-
     /// The failure of a search that found no plan.
     pub fn of_plan_error(e: &PlanError) -> Self {
-        Self::new(e.label(), &e.kind(), e.to_string())
+        Self::new(e.label(), e.kind(), e.to_string())
     }
 
     /// The failure, if any, of a found plan given its profile and its independent check. A
@@ -124,7 +107,7 @@ impl Failure {
     ) -> Option<Self> {
         match (check, trajectory) {
             (Err(e), _) => Some(Self::new(
-                "evaluation_error",
+                Label::EvaluationError,
                 "check_failed",
                 format!("the independent check of the plan could not run: {e}"),
             )),
@@ -134,7 +117,7 @@ impl Failure {
                     .first()
                     .or_else(|| c.trajectory.as_ref().and_then(|t| t.first()));
                 Some(Self::new(
-                    "evaluation_error",
+                    Label::EvaluationError,
                     "self_check_failed",
                     match first {
                         Some(v) => format!(
@@ -146,7 +129,7 @@ impl Failure {
                 ))
             }
             (_, Err(e)) => Some(Self::new(
-                "control_error",
+                Label::ControlError,
                 "profile_failed",
                 format!("the path was found but its velocity profile failed: {e}"),
             )),
@@ -308,7 +291,7 @@ impl Planner {
         let failure = Failure::of_stages(&trajectory, &check);
         let status = failure
             .as_ref()
-            .map_or(PlanStatus::Planned, |f| PlanStatus::of_label(&f.label));
+            .map_or(PlanStatus::Planned, |f| PlanStatus::of_label(f.label));
         let metrics = self.metrics_of(&plan, trajectory.as_ref().ok());
         Outcome {
             problem: *problem,
@@ -351,7 +334,7 @@ mod tests {
 
     #[test]
     fn statuses_follow_the_labels_of_design_section_7() {
-        let of = |l: &str| PlanStatus::of_label(l).name();
+        let of = |l: &str| PlanStatus::of_label(Label::from_name(l).expect("a label")).name();
         assert_eq!(of("state_error"), "rejected");
         assert_eq!(of("planning_error"), "no_path");
         assert_eq!(of("control_error"), "no_path");

@@ -55,6 +55,7 @@ mod solve;
 
 use serde::Serialize;
 
+use crate::failure::Label;
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 use crate::path::{Motion, Path, PathError};
 use crate::robot::kinematics::{Command, TimedCommand, integrate_exact};
@@ -358,17 +359,17 @@ impl ProfileError {
     /// curvature beyond the steering), `control_error` when no trajectory within the limits
     /// was produced (solver failure, a limit broken after solving), and `invalid_input` for
     /// a malformed path, robot or option (the plan record's `status` of that name).
-    pub fn label(&self) -> &'static str {
+    pub fn label(&self) -> Label {
         match self {
             ProfileError::InvalidPath(_)
             | ProfileError::InvalidRobot(_)
             | ProfileError::InvalidOption { .. }
-            | ProfileError::TooManySamples { .. } => "invalid_input",
+            | ProfileError::TooManySamples { .. } => Label::InvalidInput,
             ProfileError::RotationInPlaceForbidden { .. }
             | ProfileError::ReverseForbidden { .. }
-            | ProfileError::CurvatureExceeded { .. } => "planning_error",
+            | ProfileError::CurvatureExceeded { .. } => Label::PlanningError,
             ProfileError::SolverFailed { .. } | ProfileError::LimitViolated { .. } => {
-                "control_error"
+                Label::ControlError
             }
         }
     }

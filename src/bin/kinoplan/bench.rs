@@ -478,7 +478,7 @@ fn run_job(job: &Job) -> Row {
         index: job.index,
         id: job.id.clone(),
         status: record.status.name(),
-        label: record.failure.as_ref().map(|f| f.label.clone()),
+        label: record.failure.as_ref().map(|f| f.label.name().to_string()),
         kind: record.failure.as_ref().map(|f| f.kind.clone()),
         expansions: record.stats.plan.expansions,
         generated: record.stats.plan.generated,
