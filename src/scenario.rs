@@ -3,6 +3,7 @@
 //! scenarios.
 //!
 //! Entry points: [`Scenario::load`] (TOML file), [`Scenario::from_toml_str`],
+//! [`Scenario::with_overrides`] (a file's values replaced, as by the CLI's flags),
 //! [`Scenario::from_tpcap`] (a `CaseN.csv` plus a robot file).
 //!
 //! ```toml
@@ -27,10 +28,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::geom::Pose2;
-use crate::map::{
-    MapError, MapLimits, PolygonObstacle, World, load_movingai_with, load_ros_map_with,
-    load_tpcap_case,
-};
+use crate::map::{MapError, MapLimits, PolygonObstacle, World, load_map_file, load_tpcap_case};
 use crate::robot::{Robot, RobotError, load_robot};
 
 /// Default goal position tolerance, metres.
@@ -92,6 +90,52 @@ impl Default for GoalTolerance {
         GoalTolerance {
             position_m: DEFAULT_GOAL_POSITION_TOLERANCE_M,
             heading_rad: DEFAULT_GOAL_HEADING_TOLERANCE_RAD,
+        }
+    }
+}
+
+/// Values that replace a scenario file's own (the CLI's flags given with a scenario). They
+/// are applied to the file's table before it is read, so that an overridden robot or map is
+/// never loaded and the file may leave out what they give.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ScenarioOverrides {
+    /// The map file; replaces `map` and drops `bounds_m` and `map_resolution_m`.
+    pub map: Option<PathBuf>,
+    /// `map_resolution_m` (applied after `map`).
+    pub map_resolution_m: Option<f64>,
+    /// The robot file; replaces `robot`.
+    pub robot: Option<PathBuf>,
+    /// Replaces `start`.
+    pub start: Option<Pose2>,
+    /// Replaces `goal`.
+    pub goal: Option<Pose2>,
+}
+
+impl ScenarioOverrides {
+    /// True when nothing is overridden.
+    pub fn is_empty(&self) -> bool {
+        *self == ScenarioOverrides::default()
+    }
+
+    fn apply(&self, table: &mut toml::Table) {
+        let path = |p: &Path| toml::Value::String(p.display().to_string());
+        let pose = |p: &Pose2| toml::Value::Array(vec![p.x.into(), p.y.into(), p.theta.into()]);
+        if let Some(m) = &self.map {
+            table.insert("map".into(), path(m));
+            table.remove("bounds_m");
+            table.remove("map_resolution_m");
+        }
+        if let Some(r) = self.map_resolution_m {
+            table.insert("map_resolution_m".into(), r.into());
+        }
+        if let Some(r) = &self.robot {
+            table.insert("robot".into(), path(r));
+        }
+        if let Some(p) = &self.start {
+            table.insert("start".into(), pose(p));
+        }
+        if let Some(p) = &self.goal {
+            table.insert("goal".into(), pose(p));
         }
     }
 }
@@ -222,11 +266,37 @@ impl Scenario {
         base_dir: &Path,
         limits: &MapLimits,
     ) -> Result<Scenario, ScenarioError> {
+        Self::with_overrides(
+            text,
+            source,
+            base_dir,
+            limits,
+            &ScenarioOverrides::default(),
+        )
+    }
+
+    /// [`Scenario::from_toml_str_with`] with some of the text's values replaced by
+    /// `overrides` (paths in them are taken as they are, not against `base_dir`). Empty text
+    /// with overrides for `map`, `robot`, `start` and `goal` is a whole problem.
+    pub fn with_overrides(
+        text: &str,
+        source: &Path,
+        base_dir: &Path,
+        limits: &MapLimits,
+        overrides: &ScenarioOverrides,
+    ) -> Result<Scenario, ScenarioError> {
         let file = source.display().to_string();
-        let raw: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+        let parse_error = |e: toml::de::Error| ScenarioError::Parse {
             file: file.clone(),
             message: crate::robot::toml_error_sentence(text, &e),
-        })?;
+        };
+        let raw: ScenarioFile = if overrides.is_empty() {
+            toml::from_str(text).map_err(parse_error)?
+        } else {
+            let mut table: toml::Table = toml::from_str(text).map_err(parse_error)?;
+            overrides.apply(&mut table);
+            toml::Value::Table(table).try_into().map_err(parse_error)?
+        };
         let start = pose(&file, "start", raw.start)?;
         let goal = pose(&file, "goal", raw.goal)?;
         let goal_tolerance = raw.goal_tolerance.unwrap_or_default();
@@ -286,54 +356,30 @@ impl Scenario {
             }
             (Some(m), None) => {
                 let p = base_dir.join(m);
-                let ext = p
-                    .extension()
-                    .and_then(|e| e.to_str())
-                    .unwrap_or("")
-                    .to_ascii_lowercase();
-                let grid = match ext.as_str() {
-                    "yaml" | "yml" => {
-                        if let Some(r) = raw.map_resolution_m {
-                            return Err(invalid(
-                                &file,
-                                "map_resolution_m",
-                                r,
-                                "a ROS map carries its own resolution; remove this key",
-                            ));
-                        }
-                        load_ros_map_with(&p, limits)
-                            .map_err(|e| unreadable_map(&file, m, e))?
-                            .0
-                    }
-                    "map" => {
-                        let r = raw.map_resolution_m.ok_or_else(|| {
-                            invalid(
-                                &file,
-                                "map_resolution_m",
-                                "(missing)",
-                                "a MovingAI map needs its resolution in metres per cell",
-                            )
-                        })?;
-                        if !(r.is_finite() && r > 0.0) {
-                            return Err(invalid(
-                                &file,
-                                "map_resolution_m",
-                                r,
-                                "must be a finite positive number of metres per cell",
-                            ));
-                        }
-                        load_movingai_with(&p, r, limits)
-                            .map_err(|e| unreadable_map(&file, m, e))?
-                    }
-                    _ => {
-                        return Err(invalid(
+                let grid = load_map_file(&p, raw.map_resolution_m, limits).map_err(|e| {
+                    let bad_resolution = |r, reason| invalid(&file, "map_resolution_m", r, reason);
+                    match e {
+                        MapError::UnknownFormat { .. } => invalid(
                             &file,
                             "map",
                             m,
                             "expected a ROS map YAML (.yaml/.yml) or a MovingAI grid (.map)",
-                        ));
+                        ),
+                        MapError::ResolutionGiven { resolution_m, .. } => bad_resolution(
+                            resolution_m.to_string(),
+                            "a ROS map carries its own resolution; remove this key",
+                        ),
+                        MapError::ResolutionMissing { .. } => bad_resolution(
+                            "(missing)".to_string(),
+                            "a MovingAI map needs its resolution in metres per cell",
+                        ),
+                        MapError::BadResolution { resolution_m, .. } => bad_resolution(
+                            resolution_m.to_string(),
+                            "must be a finite positive number of metres per cell",
+                        ),
+                        other => unreadable_map(&file, m, other),
                     }
-                };
+                })?;
                 (Some(p), World::from_grid(grid))
             }
         };
@@ -388,5 +434,74 @@ impl Scenario {
             planner: toml::Table::new(),
             world,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn robot_file(dir: &Path) -> PathBuf {
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/turtlebot3-burger.toml");
+        let p = dir.join("robot.toml");
+        std::fs::copy(src, &p).expect("copy robot");
+        p
+    }
+
+    #[test]
+    fn overrides_replace_values_before_their_files_are_read() {
+        let dir = tempfile::tempdir().expect("dir");
+        let robot = robot_file(dir.path());
+        // The file's robot and map do not exist: overridden, they are never loaded.
+        let text = "robot = \"missing.toml\"\nmap = \"missing.yaml\"\nstart = [1, 1, 0]\n\
+                    goal = [2, 1, 0]\n";
+        let source = dir.path().join("scen.toml");
+        let limits = MapLimits::default();
+        assert!(
+            Scenario::with_overrides(
+                text,
+                &source,
+                dir.path(),
+                &limits,
+                &ScenarioOverrides::default()
+            )
+            .is_err()
+        );
+        let grid = dir.path().join("g.map");
+        std::fs::write(
+            &grid,
+            "type octile\nheight 4\nwidth 4\nmap\n....\n....\n....\n....\n",
+        )
+        .expect("write");
+        let overrides = ScenarioOverrides {
+            map: Some(grid.clone()),
+            map_resolution_m: Some(1.0),
+            robot: Some(robot.clone()),
+            start: Some(Pose2::new(1.5, 1.5, 7.0)),
+            goal: None,
+        };
+        let s = Scenario::with_overrides(text, &source, dir.path(), &limits, &overrides)
+            .expect("overridden scenario");
+        assert_eq!(s.map_path.as_deref(), Some(grid.as_path()));
+        assert_eq!(s.robot_path, robot);
+        assert_eq!(s.world.grid().map(|g| g.width()), Some(4));
+        assert_eq!((s.start.x, s.start.y), (1.5, 1.5));
+        assert!((s.start.theta - (7.0 - std::f64::consts::TAU)).abs() < 1e-12);
+        assert_eq!((s.goal.x, s.goal.y), (2.0, 1.0));
+        // Empty text with the four values is a whole problem; the resolution still belongs
+        // to a MovingAI map only, and the error names the key.
+        let all = ScenarioOverrides {
+            goal: Some(Pose2::new(2.5, 2.5, 0.0)),
+            ..overrides.clone()
+        };
+        let cmd = Path::new("<command line>");
+        let s = Scenario::with_overrides("", cmd, Path::new("."), &limits, &all).expect("flags");
+        assert_eq!(s.source, cmd);
+        let bad = ScenarioOverrides {
+            map_resolution_m: Some(f64::INFINITY),
+            ..all
+        };
+        let e = Scenario::with_overrides("", cmd, Path::new("."), &limits, &bad).unwrap_err();
+        assert!(e.to_string().contains("`map_resolution_m` = inf"), "{e}");
     }
 }

@@ -3,6 +3,7 @@
 //! Entry points:
 //! - [`load_ros_map`]: a ROS map_server YAML file with its PGM (P5/P2, 8 or 16 bit) or PNG image.
 //! - [`load_movingai`]: a MovingAI `.map` grid, with a resolution chosen by the caller.
+//! - [`load_map_file`]: either of them, told by the file's extension ([`MapFormat`]).
 //! - [`parse_tpcap_case`]: one TPCAP parking case (`CaseN.csv`): start, goal, obstacle polygons.
 //! - [`OccupancyGrid`]: cells [`Cell::Free`] / [`Cell::Occupied`] / [`Cell::Unknown`], row 0 at the
 //!   bottom (smallest y), with world <-> cell conversions.
@@ -31,6 +32,7 @@ use std::path::{Path, PathBuf};
 
 use crate::text::one_line;
 
+mod load;
 mod movingai;
 pub(crate) mod polygon;
 mod ros;
@@ -38,6 +40,7 @@ pub mod runs;
 pub mod synthetic;
 mod tpcap;
 
+pub use load::{MapFormat, load_map_file};
 pub use movingai::{load_movingai, load_movingai_with, parse_movingai, parse_movingai_with};
 pub use polygon::PolygonObstacle;
 pub use ros::{RosMapMeta, RosMapMode, load_ros_map, load_ros_map_with, parse_pgm, write_ros_map};
@@ -183,6 +186,39 @@ pub enum MapError {
         file: String,
         /// What is wrong.
         reason: String,
+    },
+    /// The file's extension names no map format ([`load_map_file`]).
+    #[error("{file}: expected a ROS map YAML (.yaml/.yml) or a MovingAI grid (.map)")]
+    UnknownFormat {
+        /// The file.
+        file: String,
+    },
+    /// A resolution was given for a ROS map, which carries its own ([`load_map_file`]).
+    #[error(
+        "{file}: a ROS map carries its own resolution; {resolution_m} m per cell was given too"
+    )]
+    ResolutionGiven {
+        /// The file.
+        file: String,
+        /// The resolution given, metres per cell.
+        resolution_m: f64,
+    },
+    /// A MovingAI grid without a resolution ([`load_map_file`]).
+    #[error("{file}: a MovingAI map needs its resolution in metres per cell")]
+    ResolutionMissing {
+        /// The file.
+        file: String,
+    },
+    /// A MovingAI grid with a resolution that is not a finite positive number
+    /// ([`load_map_file`]).
+    #[error(
+        "{file}: resolution {resolution_m}: must be a finite positive number of metres per cell"
+    )]
+    BadResolution {
+        /// The file.
+        file: String,
+        /// The resolution given, metres per cell.
+        resolution_m: f64,
     },
     /// The map exceeds the size limit ([`MapLimits`]); refused before allocation.
     #[error("{file}: {}", too_large_message(.width, .height, .max_cells))]

@@ -29,7 +29,7 @@ use serde::Serialize;
 
 use kinoplan::Pose2;
 use kinoplan::evidence::{self, PlanStatus, Sources};
-use kinoplan::map::{MapLimits, World};
+use kinoplan::map::World;
 use kinoplan::panel::{
     GenerateOptions, GeneratorRecord, MAX_GENERATED_PAIRS, PANEL_SCHEMA, Panel, PanelHeader,
     PanelProblem, generate_pairs,
@@ -39,8 +39,8 @@ use kinoplan::robot::load_robot;
 use kinoplan::scenario::{GoalTolerance, Scenario};
 
 use crate::cli_err;
-use crate::common::{CliError, Output, check_search_cells, read_text, stdout_error};
-use crate::render::load_grid;
+use crate::common::{CliError, Output, read_text, stdout_error};
+use crate::problem::{BudgetArgs, MapArgs, flag_error, load_grid, load_scenario, sources};
 
 /// The schema name of the JSON results.
 pub const BENCH_SCHEMA: &str = "kinoplan/bench/v1";
@@ -62,21 +62,13 @@ pub struct Args {
     /// Write per-problem metrics and the summary as JSON here (atomically).
     #[arg(long)]
     json: Option<PathBuf>,
-    /// Expansion budget of every problem (overrides the planner settings).
-    #[arg(long, allow_hyphen_values = true)]
-    max_expansions: Option<usize>,
-    /// Wall-time budget of every search, milliseconds (overrides the planner settings).
-    #[arg(long, allow_hyphen_values = true)]
-    time_budget_ms: Option<f64>,
+    #[command(flatten)]
+    budget: BudgetArgs,
     /// Write a seeded random panel for --map and --robot instead of running problems.
     #[arg(long)]
     generate: bool,
-    /// Map of the generated panel (ROS YAML or MovingAI .map).
-    #[arg(long)]
-    map: Option<PathBuf>,
-    /// Cell size of a MovingAI map, metres.
-    #[arg(long, allow_hyphen_values = true)]
-    map_resolution_m: Option<f64>,
+    #[command(flatten)]
+    map: MapArgs,
     /// Robot of the generated panel.
     #[arg(long)]
     robot: Option<PathBuf>,
@@ -89,10 +81,6 @@ pub struct Args {
     /// Minimum start-goal distance of generated pairs, metres.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     min_distance_m: f64,
-    /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map, or a
-    /// bigger search grid, is refused before it is allocated.
-    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS, allow_hyphen_values = true)]
-    max_map_cells: usize,
     /// Generated panel output (atomically; stdout when absent).
     #[arg(short = 'o', long)]
     out: Option<PathBuf>,
@@ -323,30 +311,12 @@ fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
 
-fn config_for(args: &Args, table: &toml::Table, source: &Path) -> Result<PlannerConfig, CliError> {
-    let mut c =
-        PlannerConfig::from_toml_table(table).map_err(|e| cli_err!("{}: {e}", source.display()))?;
-    if let Some(n) = args.max_expansions {
-        c.max_expansions = n;
-    }
-    if let Some(t) = args.time_budget_ms {
-        c.time_budget_ms = t;
-    }
-    c.validate()?;
-    Ok(c)
-}
-
 fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result<Job, CliError> {
-    let config = config_for(args, &s.planner, &s.source)?;
-    let sources = Sources {
-        scenario: Some(s.source.display().to_string()),
-        map: s.map_path.as_ref().map(|p| p.display().to_string()),
-        robot: Some(s.robot_path.display().to_string()),
-    };
+    let config = args.budget.config(&s.planner, &s.source)?;
+    let sources = sources(&s, Some(&s.source));
     let planner = Planner::new(s.robot, s.world, config)
-        .map_err(|e| cli_err!("{}: {e}", s.source.display()))?
-        .with_max_table_cells(args.max_map_cells);
-    check_search_cells(&planner, args.max_map_cells, &s.source)?;
+        .map_err(|e| cli_err!("{}: {e}", s.source.display()))?;
+    let planner = args.map.bounded(planner, &s.source)?;
     Ok(Job {
         index,
         id,
@@ -356,23 +326,6 @@ fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result
         tolerance: s.goal_tolerance,
         sources,
     })
-}
-
-fn load_scenario(
-    path: &Path,
-    robot: Option<&Path>,
-    limits: &MapLimits,
-) -> Result<Scenario, CliError> {
-    let is_csv = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("csv"));
-    if is_csv {
-        let robot =
-            robot.ok_or_else(|| cli_err!("{}: a TPCAP case needs a robot", path.display()))?;
-        Ok(Scenario::from_tpcap(path, robot)?)
-    } else {
-        Ok(Scenario::load_with(path, limits)?)
-    }
 }
 
 type PlannerKey = (PathBuf, Option<u64>, PathBuf, bool);
@@ -398,8 +351,14 @@ fn panel_jobs(
         let pose = |v: [f64; 3]| Pose2::new(v[0], v[1], v[2]).normalized();
         if let Some(s) = &p.scenario {
             let robot = p.robot.as_ref().map(|r| base.join(r));
-            let limits = MapLimits::with_max_cells(args.max_map_cells);
-            let mut sc = load_scenario(&base.join(s), robot.as_deref(), &limits).map_err(at)?;
+            let file = base.join(s);
+            let mut sc = load_scenario(
+                &file,
+                robot.as_deref(),
+                &args.map.limits(),
+                &file.display().to_string(),
+            )
+            .map_err(at)?;
             if let Some(v) = p.start {
                 sc.start = pose(v);
             }
@@ -429,17 +388,13 @@ fn panel_jobs(
         let planner = match planners.get(&key) {
             Some(pl) => pl.clone(),
             None => {
-                let limits = MapLimits::with_max_cells(args.max_map_cells);
-                let grid = load_grid(&map_path, p.map_resolution_m, &limits).map_err(at)?;
+                let grid = load_grid(&map_path, p.map_resolution_m, &args.map.limits())
+                    .map_err(|e| at(e.into()))?;
                 let robot = load_robot(&robot_path).map_err(|e| at(e.into()))?;
-                let config = config_for(args, &toml::Table::new(), panel_path)?;
+                let config = args.budget.config(&toml::Table::new(), panel_path)?;
                 let world = World::from_grid(grid).with_allow_unknown(allow);
-                let pl = Arc::new(
-                    Planner::new(robot, world, config)
-                        .map_err(|e| at(e.into()))?
-                        .with_max_table_cells(args.max_map_cells),
-                );
-                check_search_cells(&pl, args.max_map_cells, &map_path).map_err(at)?;
+                let pl = Planner::new(robot, world, config).map_err(|e| at(e.into()))?;
+                let pl = Arc::new(args.map.bounded(pl, &map_path).map_err(at)?);
                 planners.insert(key, pl.clone());
                 pl
             }
@@ -496,7 +451,7 @@ fn run_job(job: &Job) -> Row {
 }
 
 fn generate(args: &Args) -> Result<ExitCode, CliError> {
-    let (Some(map), Some(robot_path)) = (&args.map, &args.robot) else {
+    let (Some(map), Some(robot_path)) = (&args.map.map, &args.robot) else {
         return Err(cli_err!("--generate needs --map and --robot"));
     };
     if !args.scenarios.is_empty() || args.panel.is_some() {
@@ -510,7 +465,7 @@ fn generate(args: &Args) -> Result<ExitCode, CliError> {
             args.pairs
         ));
     }
-    if let Some(r) = args.map_resolution_m
+    if let Some(r) = args.map.map_resolution_m
         && !(r.is_finite() && r > 0.0)
     {
         return Err(cli_err!(
@@ -518,12 +473,11 @@ fn generate(args: &Args) -> Result<ExitCode, CliError> {
         ));
     }
     let out = Output::new(args.out.clone(), &[map, robot_path])?;
-    let limits = MapLimits::with_max_cells(args.max_map_cells);
-    let grid = load_grid(map, args.map_resolution_m, &limits)?;
+    let grid = load_grid(map, args.map.map_resolution_m, &args.map.limits())
+        .map_err(|e| flag_error(map, e))?;
     let robot = load_robot(robot_path)?;
-    let planner = Planner::new(robot, World::from_grid(grid), PlannerConfig::default())?
-        .with_max_table_cells(args.max_map_cells);
-    check_search_cells(&planner, args.max_map_cells, map)?;
+    let planner = Planner::new(robot, World::from_grid(grid), PlannerConfig::default())?;
+    let planner = args.map.bounded(planner, map)?;
     let options = GenerateOptions::new(args.pairs, args.seed, args.min_distance_m);
     let (pairs, attempts) = generate_pairs(&planner, &options)?;
     // paths in the panel are relative to the panel file when it is written to a file
@@ -563,7 +517,7 @@ fn generate(args: &Args) -> Result<ExitCode, CliError> {
             .map(|(k, (s, g))| PanelProblem {
                 id: Some(format!("pair{k:04}")),
                 map: Some(map_s.clone()),
-                map_resolution_m: args.map_resolution_m,
+                map_resolution_m: args.map.map_resolution_m,
                 robot: Some(robot_s.clone()),
                 start: Some([round(s.x), round(s.y), round(s.theta)]),
                 goal: Some([round(g.x), round(g.y), round(g.theta)]),
@@ -593,7 +547,6 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             c.display()
         ));
     }
-    let limits = MapLimits::with_max_cells(args.max_map_cells);
     let jobs = match (&args.panel, args.scenarios.is_empty()) {
         (Some(_), false) => {
             return Err(cli_err!("give scenario files or --panel, not both"));
@@ -622,7 +575,8 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
                 let id = p
                     .file_stem()
                     .map_or_else(|| k.to_string(), |s| s.to_string_lossy().into_owned());
-                let sc = load_scenario(p, args.robot.as_deref(), &limits)?;
+                let label = p.display().to_string();
+                let sc = load_scenario(p, args.robot.as_deref(), &args.map.limits(), &label)?;
                 jobs.push(job_of_scenario(&args, k, id, sc)?);
             }
             jobs

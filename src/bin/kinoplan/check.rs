@@ -5,12 +5,13 @@ use std::process::ExitCode;
 
 use kinoplan::check::{CheckOptions, PathRequest, check_path, load_path_any};
 use kinoplan::collision::{CollisionChecker, CollisionOptions};
-use kinoplan::map::{MapLimits, World, load_movingai_with, load_ros_map_with};
+use kinoplan::map::World;
 use kinoplan::robot::load_robot;
 use kinoplan::scenario::{GoalTolerance, Scenario};
 
 use crate::cli_err;
-use crate::common::{CliError, Output, parse_pose};
+use crate::common::{CliError, Output};
+use crate::problem::{ProblemArgs, is_tpcap, load_map};
 
 /// Output format of the summary.
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -32,24 +33,11 @@ pub struct Args {
     /// (`CaseN.csv`, needs --robot).
     #[arg(long)]
     scenario: Option<PathBuf>,
-    /// Robot file (overrides the scenario's).
-    #[arg(long)]
-    robot: Option<PathBuf>,
-    /// Map: ROS map_server YAML or MovingAI .map (overrides the scenario's).
-    #[arg(long)]
-    map: Option<PathBuf>,
-    /// Cell size of a MovingAI map, metres.
-    #[arg(long, allow_hyphen_values = true)]
-    map_resolution_m: Option<f64>,
+    #[command(flatten)]
+    problem: ProblemArgs,
     /// Treat unknown cells as free space.
     #[arg(long)]
     allow_unknown: bool,
-    /// Requested start `x_m,y_m,theta_rad` (overrides the scenario's).
-    #[arg(long, allow_hyphen_values = true)]
-    start: Option<String>,
-    /// Requested goal `x_m,y_m,theta_rad` (overrides the scenario's).
-    #[arg(long, allow_hyphen_values = true)]
-    goal: Option<String>,
     /// Steps longer than this that no straight or arc explains are pose jumps, metres.
     #[arg(long, allow_hyphen_values = true)]
     max_step_m: Option<f64>,
@@ -66,87 +54,30 @@ pub struct Args {
     /// `text` adds a human-readable summary on stderr.
     #[arg(long, value_enum, default_value = "json")]
     format: Format,
-    /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map is
-    /// refused before it is allocated.
-    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS, allow_hyphen_values = true)]
-    max_map_cells: usize,
     /// Write the report here (atomically) instead of stdout.
     #[arg(long)]
     out: Option<PathBuf>,
 }
 
-fn load_map(path: &Path, resolution_m: Option<f64>, limits: &MapLimits) -> Result<World, CliError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    let grid = match ext.as_str() {
-        "yaml" | "yml" => {
-            if let Some(r) = resolution_m {
-                return Err(cli_err!(
-                    "--map-resolution-m {r}: the ROS map {} carries its own resolution",
-                    path.display()
-                ));
-            }
-            load_ros_map_with(path, limits)?.0
-        }
-        "map" => {
-            let r = resolution_m.ok_or_else(|| {
-                cli_err!(
-                    "--map {}: a MovingAI map needs --map-resolution-m (metres per cell)",
-                    path.display()
-                )
-            })?;
-            if !(r.is_finite() && r > 0.0) {
-                return Err(cli_err!(
-                    "--map-resolution-m {r}: must be a positive number of metres"
-                ));
-            }
-            load_movingai_with(path, r, limits)?
-        }
-        _ => {
-            return Err(cli_err!(
-                "--map {}: expected a ROS map YAML (.yaml/.yml) or a MovingAI grid (.map)",
-                path.display()
-            ));
-        }
-    };
-    Ok(World::from_grid(grid))
-}
-
 /// Runs the subcommand: exit 0 feasible, 1 infeasible, 2 bad input.
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
-    let limits = MapLimits::with_max_cells(args.max_map_cells);
+    let flags = &args.problem;
+    let limits = flags.map.limits();
     let scenario = match &args.scenario {
-        Some(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) => {
-            let robot = args.robot.as_ref().ok_or_else(|| {
-                cli_err!(
-                    "--scenario {}: a TPCAP case needs --robot (for example maps/robots/tpcap-car.toml)",
-                    p.display()
-                )
-            })?;
-            if args.map.is_some() {
-                return Err(cli_err!(
-                    "--map: a TPCAP case carries its own obstacles; --map cannot be combined with {}",
-                    p.display()
-                ));
-            }
-            Some(Scenario::from_tpcap(p, robot)?)
-        }
+        Some(p) if is_tpcap(p) => Some(flags.tpcap(p, &format!("--scenario {}", p.display()))?),
         Some(p) => Some(Scenario::load_with(p, &limits)?),
         None => None,
     };
-    let robot = match (&args.robot, &scenario) {
+    let robot = match (&flags.robot, &scenario) {
         (Some(r), _) => load_robot(r)?,
         (None, Some(s)) => s.robot.clone(),
         (None, None) => {
             return Err(cli_err!("--robot is required when no --scenario is given"));
         }
     };
-    let world = match (&args.map, &scenario) {
+    let world = match (&flags.map.map, &scenario) {
         (Some(m), s) => {
-            let mut w = load_map(m, args.map_resolution_m, &limits)?;
+            let mut w = World::from_grid(load_map(m, flags.map.map_resolution_m, &limits)?);
             if let Some(s) = s {
                 w = w.with_allow_unknown(s.world.allow_unknown);
                 for o in &s.obstacles {
@@ -156,7 +87,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             w
         }
         (None, Some(s)) => {
-            if let Some(r) = args.map_resolution_m {
+            if let Some(r) = flags.map.map_resolution_m {
                 return Err(cli_err!(
                     "--map-resolution-m {r}: only meaningful with --map (the scenario gives its own map)"
                 ));
@@ -172,16 +103,8 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     } else {
         world
     };
-    let start = match (&args.start, &scenario) {
-        (Some(t), _) => Some(parse_pose("--start", t)?.normalized()),
-        (None, Some(s)) => Some(s.start),
-        (None, None) => None,
-    };
-    let goal = match (&args.goal, &scenario) {
-        (Some(t), _) => Some(parse_pose("--goal", t)?.normalized()),
-        (None, Some(s)) => Some(s.goal),
-        (None, None) => None,
-    };
+    let start = flags.start()?.or(scenario.as_ref().map(|s| s.start));
+    let goal = flags.goal()?.or(scenario.as_ref().map(|s| s.goal));
     let tolerance = scenario
         .as_ref()
         .map_or_else(GoalTolerance::default, |s| s.goal_tolerance);
@@ -212,7 +135,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     options.validate()?;
     let poses = load_path_any(&args.path)?;
     let mut inputs: Vec<&Path> = vec![&args.path];
-    for p in [&args.scenario, &args.robot, &args.map]
+    for p in [&args.scenario, &flags.robot, &flags.map.map]
         .into_iter()
         .flatten()
     {

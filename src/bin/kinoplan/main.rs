@@ -8,6 +8,7 @@ mod bench;
 mod check;
 mod common;
 mod plan;
+mod problem;
 mod profile;
 mod render;
 mod rollout;

@@ -9,25 +9,22 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use kinoplan::map::{MapLimits, OccupancyGrid, load_movingai_with, load_ros_map_with};
+use kinoplan::map::OccupancyGrid;
 use kinoplan::path::{Path as KPath, load_path};
 use kinoplan::render::{self, CheckReport, Raster, RenderOptions, Scene};
 use kinoplan::robot::load_robot;
 
 use crate::cli_err;
 use crate::common::{CliError, Output, read_text};
+use crate::problem::{MapArgs, flag_error, load_grid};
 
 /// Arguments of `kinoplan render`.
 #[derive(clap::Args)]
 pub struct Args {
     /// Plan record (JSON, DESIGN §6) written by `kinoplan plan`.
     plan: Option<PathBuf>,
-    /// Map to draw (ROS YAML or MovingAI .map); replaces the map the record names.
-    #[arg(long)]
-    map: Option<PathBuf>,
-    /// Cell size of a MovingAI map, metres.
-    #[arg(long, allow_hyphen_values = true)]
-    map_resolution_m: Option<f64>,
+    #[command(flatten)]
+    map: MapArgs,
     /// Robot file: footprint outlines and the limits in the plots.
     #[arg(long)]
     robot: Option<PathBuf>,
@@ -46,42 +43,9 @@ pub struct Args {
     /// Show only the box around the path, start and goal, grown by this margin (metres).
     #[arg(long, allow_hyphen_values = true)]
     crop_m: Option<f64>,
-    /// Largest map accepted, in cells (width x height; `2e8` works too): a bigger map is
-    /// refused before it is allocated.
-    #[arg(long, value_parser = crate::common::parse_max_cells, default_value_t = kinoplan::map::MAX_MAP_CELLS, allow_hyphen_values = true)]
-    max_map_cells: usize,
     /// Write the SVG here (atomically) instead of stdout.
     #[arg(short = 'o', long)]
     out: Option<PathBuf>,
-}
-
-/// Loads a grid map by extension, refusing maps beyond `limits`.
-pub fn load_grid(
-    path: &Path,
-    resolution_m: Option<f64>,
-    limits: &MapLimits,
-) -> Result<OccupancyGrid, CliError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    match ext.as_str() {
-        "yaml" | "yml" => Ok(load_ros_map_with(path, limits)?.0),
-        "map" => {
-            let r = resolution_m.ok_or_else(|| {
-                cli_err!(
-                    "{}: a MovingAI map needs --map-resolution-m (metres per cell)",
-                    path.display()
-                )
-            })?;
-            Ok(load_movingai_with(path, r, limits)?)
-        }
-        _ => Err(cli_err!(
-            "map {}: expected a ROS map YAML (.yaml/.yml) or a MovingAI grid (.map)",
-            path.display()
-        )),
-    }
 }
 
 fn read_json(path: &Path, what: &str) -> Result<serde_json::Value, CliError> {
@@ -122,19 +86,18 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         },
         ..RenderOptions::default()
     };
-    if args.plan.is_none() && args.map.is_none() && args.path.is_none() {
+    if args.plan.is_none() && args.map.map.is_none() && args.path.is_none() {
         return Err(cli_err!(
             "nothing to draw: give a plan record, --map, or --path (see kinoplan render --help)"
         ));
     }
-    if let Some(r) = args.map_resolution_m
+    if let Some(r) = args.map.map_resolution_m
         && !(r.is_finite() && r > 0.0)
     {
         return Err(cli_err!(
             "--map-resolution-m {r}: must be a positive number of metres per cell"
         ));
     }
-    let limits = MapLimits::with_max_cells(args.max_map_cells);
     let mut scene = Scene::default();
     let mut record_map: Option<PathBuf> = None;
     let mut record_res = None;
@@ -151,7 +114,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             } else {
                 match beside.filter(|b| b.exists()) {
                     Some(b) => b,
-                    None if args.map.is_none() => {
+                    None if args.map.map.is_none() => {
                         return Err(cli_err!(
                             "{}: inputs.map.path {m} does not exist (from here or beside the record); give the map with --map",
                             p.display()
@@ -162,10 +125,10 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             });
         }
     }
-    let map_file = args.map.clone().or(record_map);
+    let map_file = args.map.map.clone().or(record_map);
     let inputs: Vec<&Path> = [
         &args.plan,
-        &args.map,
+        &args.map.map,
         &args.robot,
         &args.path,
         &args.check,
@@ -177,7 +140,8 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     .collect();
     let output = Output::new(args.out.clone(), &inputs)?;
     if let Some(m) = &map_file {
-        let grid = load_grid(m, args.map_resolution_m.or(record_res), &limits)?;
+        let resolution_m = args.map.map_resolution_m.or(record_res);
+        let grid = load_grid(m, resolution_m, &args.map.limits()).map_err(|e| flag_error(m, e))?;
         if args.plan.is_none() {
             scene.bounds_m = grid.bounds_m();
             scene.title = format!("map {}", m.display());
