@@ -295,7 +295,16 @@ impl Scenario {
         } else {
             let mut table: toml::Table = toml::from_str(text).map_err(parse_error)?;
             overrides.apply(&mut table);
-            toml::Value::Table(table).try_into().map_err(parse_error)?
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| {
+                    // The table has no places in the text: when the text itself fails the same
+                    // way (a value the overrides left alone), its error names the line and key.
+                    match toml::from_str::<ScenarioFile>(text) {
+                        Err(located) if located.message() == e.message() => parse_error(located),
+                        _ => parse_error(e),
+                    }
+                })?
         };
         let start = pose(&file, "start", raw.start)?;
         let goal = pose(&file, "goal", raw.goal)?;

@@ -151,6 +151,36 @@ fn flags_override_and_stand_alone() {
     assert_eq!(r["status"], "planned");
 }
 
+/// Regression (issue 15, item 1): flags given with a scenario were applied by writing the
+/// scenario out again as TOML text and reading that back, so an error in the file named a
+/// line of the rewritten text (here line 8, section `[goal_tolerance]`, of a five-line file).
+/// The file's own line and key are named; the robot the flag replaces is still never read.
+#[test]
+fn an_error_in_an_overridden_scenario_names_its_own_line_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let scen = dir.path().join("scen.toml");
+    let map = root().join("maps/office-warehouse.yaml");
+    std::fs::write(
+        &scen,
+        format!(
+            "map = {:?}\ngoal_tolerance = {{ position_m = \"x\", heading_rad = 0.1 }}\n\
+             robot = \"missing.toml\"\nstart = [1, 10, 0]\ngoal = [3, 10, 0]\n",
+            map.display().to_string()
+        ),
+    )
+    .unwrap();
+    let robot = root().join("maps/robots/turtlebot3-burger.toml");
+    let scen_s = scen.to_str().unwrap();
+    let out = kinoplan(&["plan", scen_s, "--robot", robot.to_str().unwrap()], None);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(
+        err.contains("scen.toml: line 2, key `goal_tolerance`") && err.contains("\"x\""),
+        "{err}"
+    );
+    assert!(!err.contains("missing.toml"), "{err}");
+}
+
 #[test]
 fn bad_inputs_exit_2() {
     let dir = tempfile::tempdir().unwrap();
