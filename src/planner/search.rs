@@ -236,6 +236,7 @@ impl Planner {
             max_expansions: self.config.max_expansions,
             accept_first_finish: self.config.accept_first_solution,
             poll_every: POLL_EVERY_EXPANSIONS,
+            keep_tree: false,
         };
         let outcome = astar(&mut problem, start_state, &options);
         let search_ms = t1.elapsed().as_secs_f64() * 1e3;

@@ -64,6 +64,9 @@ pub struct SearchOptions {
     pub accept_first_finish: bool,
     /// How often [`SearchProblem::should_stop`] is polled, in expansions. Default 64.
     pub poll_every: usize,
+    /// Return the search tree in [`SearchOutcome::tree`] (a copy of every node reached).
+    /// Default false: the tree stays empty.
+    pub keep_tree: bool,
 }
 
 impl Default for SearchOptions {
@@ -72,6 +75,7 @@ impl Default for SearchOptions {
             max_expansions: 1_000_000,
             accept_first_finish: false,
             poll_every: 64,
+            keep_tree: false,
         }
     }
 }
@@ -119,7 +123,8 @@ pub struct SearchOutcome<S, E> {
     /// Counters.
     pub stats: SearchStats,
     /// Parent links of every node reached: `(state, parent index, g)`; index 0.. in order of
-    /// first reach. For exporting the search tree (see `tree_to_dot`).
+    /// first reach. For exporting the search tree ([`tree_to_graph`]); empty unless
+    /// [`SearchOptions::keep_tree`] asks for it.
     pub tree: Vec<(S, Option<usize>, f64)>,
 }
 
@@ -207,6 +212,7 @@ pub fn astar<P: SearchProblem>(
                 Some(edge),
                 entry.g,
                 stats,
+                options.keep_tree,
             );
         }
         let id = entry.node as usize;
@@ -215,7 +221,15 @@ pub fn astar<P: SearchProblem>(
         }
         if problem.is_goal(&nodes[id].state) {
             let g = nodes[id].g;
-            return outcome(SearchStatus::Found, &nodes, entry.node, None, g, stats);
+            return outcome(
+                SearchStatus::Found,
+                &nodes,
+                entry.node,
+                None,
+                g,
+                stats,
+                options.keep_tree,
+            );
         }
         if stats.expansions >= options.max_expansions {
             break SearchStatus::ExpansionBudget;
@@ -242,6 +256,7 @@ pub fn astar<P: SearchProblem>(
                     Some(edge),
                     total,
                     stats,
+                    options.keep_tree,
                 );
             }
             finishes.push((entry.node, edge));
@@ -308,11 +323,14 @@ pub fn astar<P: SearchProblem>(
         finish: None,
         cost: f64::INFINITY,
         stats,
-        tree: tree_of(&nodes),
+        tree: tree_of(&nodes, options.keep_tree),
     }
 }
 
-fn tree_of<S: Clone, E>(nodes: &[Node<S, E>]) -> Vec<(S, Option<usize>, f64)> {
+fn tree_of<S: Clone, E>(nodes: &[Node<S, E>], keep: bool) -> Vec<(S, Option<usize>, f64)> {
+    if !keep {
+        return Vec::new();
+    }
     nodes
         .iter()
         .map(|n| (n.state.clone(), n.parent.map(|p| p as usize), n.g))
@@ -326,6 +344,7 @@ fn outcome<S: Clone, E: Clone>(
     finish: Option<E>,
     cost: f64,
     stats: SearchStats,
+    keep_tree: bool,
 ) -> SearchOutcome<S, E> {
     let mut path = Vec::new();
     let mut cur = Some(last);
@@ -341,7 +360,7 @@ fn outcome<S: Clone, E: Clone>(
         finish,
         cost,
         stats,
-        tree: tree_of(nodes),
+        tree: tree_of(nodes, keep_tree),
     }
 }
 
@@ -501,16 +520,25 @@ mod tests {
         );
         assert_eq!(expensive.cost, 9.0);
         assert!(expensive.finish.is_none());
-        let cheap = astar(
-            &mut Finishing(grid(vec![]), 1.0),
-            (0, 0),
-            &SearchOptions::default(),
-        );
+        let keep = SearchOptions {
+            keep_tree: true,
+            ..Default::default()
+        };
+        let cheap = astar(&mut Finishing(grid(vec![]), 1.0), (0, 0), &keep);
         assert_eq!(cheap.cost, 3.0);
         assert_eq!(cheap.finish, Some('*'));
         assert_eq!(cheap.path.last().unwrap().0, (2, 0));
         let tree = tree_to_graph(&cheap.tree);
         assert_eq!(tree.node_count(), cheap.tree.len());
         assert_eq!(tree.edge_count(), cheap.tree.len() - 1);
+        assert!(tree.node_count() > 1);
+        // Without asking, the tree is not copied.
+        let plain = astar(
+            &mut Finishing(grid(vec![]), 1.0),
+            (0, 0),
+            &SearchOptions::default(),
+        );
+        assert!(plain.tree.is_empty());
+        assert_eq!(plain.cost, cheap.cost);
     }
 }
