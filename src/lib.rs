@@ -117,7 +117,7 @@ pub mod robot;
 pub mod ros;
 pub mod scenario;
 pub mod search;
-mod text;
+pub mod text;
 
 pub use geom::Pose2;
 pub use robot::{Car, DiffDrive, Footprint, Platform, Robot};

@@ -33,17 +33,19 @@ use std::path::{Path, PathBuf};
 use crate::text::one_line;
 
 mod load;
+mod map_server;
 mod movingai;
 pub(crate) mod polygon;
-mod ros;
 pub mod runs;
 pub mod synthetic;
 mod tpcap;
 
 pub use load::{MapFormat, load_map_file};
+pub use map_server::{
+    RosMapMeta, RosMapMode, load_ros_map, load_ros_map_with, parse_pgm, write_ros_map,
+};
 pub use movingai::{load_movingai, load_movingai_with, parse_movingai, parse_movingai_with};
 pub use polygon::PolygonObstacle;
-pub use ros::{RosMapMeta, RosMapMode, load_ros_map, load_ros_map_with, parse_pgm, write_ros_map};
 pub use tpcap::{TPCAP_BOUNDS_MARGIN_M, TpcapCase, load_tpcap_case, parse_tpcap_case};
 
 /// The default largest number of cells a grid may have (50 million; a 7,000 x 7,000 map,
@@ -114,31 +116,6 @@ impl MapLimits {
     }
 }
 
-/// A byte count in human units: `12 GB`, `3.5 TB` (powers of 1000).
-pub fn human_bytes(bytes: f64) -> String {
-    let units = ["bytes", "kB", "MB", "GB", "TB", "PB", "EB"];
-    let mut v = bytes;
-    let mut k = 0;
-    while v >= 1000.0 && k + 1 < units.len() {
-        v /= 1000.0;
-        k += 1;
-    }
-    if k == 0 || v >= 100.0 {
-        format!("{v:.0} {}", units[k])
-    } else {
-        format!("{v:.1} {}", units[k])
-    }
-}
-
-/// A count for messages: exact below a billion, else in exponent form (`3.60e12`).
-pub fn human_count(n: f64) -> String {
-    if n.is_finite() && n.abs() < 1e9 {
-        format!("{n:.0}")
-    } else {
-        format!("{n:.2e}")
-    }
-}
-
 fn too_large_message(width: &usize, height: &usize, max_cells: &usize) -> String {
     let (width, height, max_cells) = (*width, *height, *max_cells);
     let cells = width as f64 * height as f64;
@@ -150,8 +127,8 @@ fn too_large_message(width: &usize, height: &usize, max_cells: &usize) -> String
     format!(
         "map of {width} x {height} = {} cells exceeds the limit: it needs about {} for the \
          grid and its distance field; the limit is {max_cells} cells{side} (--max-map-cells)",
-        human_count(cells),
-        human_bytes(cells * MAP_BYTES_PER_CELL as f64)
+        crate::text::human_count(cells),
+        crate::text::human_bytes(cells * MAP_BYTES_PER_CELL as f64)
     )
 }
 

@@ -156,8 +156,8 @@ impl Planner {
                     self.heuristic_cell_m(),
                     b[2] - b[0],
                     b[3] - b[1],
-                    crate::map::human_count(table_cells),
-                    crate::map::human_bytes(table_cells * TABLE_BYTES_PER_CELL as f64)
+                    crate::text::human_count(table_cells),
+                    crate::text::human_bytes(table_cells * TABLE_BYTES_PER_CELL as f64)
                 ),
                 reason: "the table exceeds the planner's max_table_cells limit; use a coarser lattice_cell_m, smaller bounds or Planner::with_max_table_cells",
             });

@@ -5,8 +5,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use kinoplan::Pose2;
-use kinoplan::map::{RosMapMeta, human_bytes, human_count};
+use kinoplan::map::RosMapMeta;
 use kinoplan::planner::{Planner, TABLE_BYTES_PER_CELL};
+use kinoplan::text::{human_bytes, human_count};
 
 /// A bad input or usage (exit code 2), as one sentence.
 #[derive(Debug)]

@@ -94,7 +94,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             commands.first().map_or(0.0, |c| c.t_s),
             commands.last().map_or(0.0, |c| c.t_s),
             args.dt_s,
-            kinoplan::map::human_count(samples)
+            kinoplan::text::human_count(samples)
         ));
     }
     let output = Output::new(args.out.clone(), &[&args.robot, &args.commands])?;

@@ -104,7 +104,7 @@ fn answer(
             if length_m / step > MAX_SAMPLES {
                 return Err(format!(
                     "sample_step_m {step} would give more than {MAX_SAMPLES} samples for a curve of length {} m",
-                    kinoplan::map::human_count(length_m)
+                    kinoplan::text::human_count(length_m)
                 ));
             }
             Some(
