@@ -2,13 +2,15 @@
 //! spread over the Willow Garage map (5 cm), the Nav2 warehouse (3 cm), the Nav2 depot and the
 //! one-cell map, for a diff-drive rectangle, a car and a disk, each world also shifted by 1e9 m.
 //! The planner's swept check and the checker's own method must agree within their guarantees
-//! (see `tests/campaign/mod.rs`). Built with `--features shared-data` and run in release mode
-//! by `.ci/run` (`KINOPLAN_CAMPAIGN_MOTIONS` sets the motions per family; default 1,000,000).
-//! Missing data is a failure, never a skip.
+//! (see `tests/it/common/campaign.rs`). Built with `--features shared-data` and run in release
+//! mode by `.ci/run` (`KINOPLAN_CAMPAIGN_MOTIONS` sets the motions per family; default
+//! 1,000,000). Missing data is a failure, never a skip.
 #![cfg(feature = "shared-data")]
 
+#[path = "it/common/campaign.rs"]
 mod campaign;
-mod common;
+#[path = "it/common/cli.rs"]
+mod cli;
 
 use kinoplan::map::{World, load_ros_map};
 
@@ -18,7 +20,7 @@ fn campaign_on_real_maps_agrees_with_the_checker() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(1_000_000);
-    let dir = common::shared_dir().join("maps");
+    let dir = cli::shared_dir().join("maps");
     let mut worlds: Vec<(String, World)> = [
         "willow/willow-full-0.05.yaml",
         "nav2/warehouse.yaml",

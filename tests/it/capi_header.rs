@@ -1,7 +1,6 @@
 //! The committed C header `include/kinoplan.h` is what cbindgen generates from `src/capi.rs`
 //! with `cbindgen.toml`. CI fails here when it is stale; regenerate it with
 //! `KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test capi_header`.
-#![cfg(feature = "capi")]
 
 use std::path::Path;
 
@@ -50,7 +49,7 @@ fn header_is_fresh() {
 #[test]
 fn header_declares_every_entry_point() {
     // Every `pub unsafe extern "C" fn` / `pub extern "C" fn` in src/capi.rs is in the header.
-    let src = include_str!("../src/capi.rs");
+    let src = include_str!("../../src/capi.rs");
     let header = generate();
     let mut names = Vec::new();
     for line in src.lines() {

@@ -1,9 +1,7 @@
 //! Paths from elsewhere: the same poses as CSV, a JSON array, a plan record's `path` and
 //! nav_msgs/Path-like JSON give the same report.
 
-mod check_common;
-
-use check_common::{Piece, checker, open_world, poses, robot};
+use crate::common::check::{Piece, checker, open_world, poses, robot};
 use kinoplan::Pose2;
 use kinoplan::check::{CheckOptions, ViolationKind, check_path, parse_path_any_json};
 use kinoplan::path::{Path, TimedPose, parse_path_csv};

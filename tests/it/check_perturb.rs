@@ -1,9 +1,7 @@
 //! Perturbation tests on feasible planned paths: each perturbation is caught with the right
 //! kind, and the unperturbed plan and its velocity profile pass.
 
-mod check_common;
-
-use check_common::{box_world, checker, robot};
+use crate::common::check::{box_world, checker, robot};
 use kinoplan::Pose2;
 use kinoplan::check::{
     CheckOptions, FeasibilityReport, Label, ViolationKind, check_path, check_plan, check_trajectory,
@@ -251,7 +249,7 @@ fn planned_diff_drive_path_and_profile_pass_and_perturbations_are_caught() {
 /// dwells pass the independent check (no false alarms on the project's own trajectories).
 #[test]
 fn profiles_of_hand_made_paths_pass() {
-    use check_common::{Piece, open_world, poses};
+    use crate::common::check::{Piece, open_world, poses};
     let world = open_world([-40.0, -40.0, 40.0, 40.0]);
     let diff = vec![
         Piece::Arc(5.0, 0.0),
@@ -294,7 +292,7 @@ fn profiles_of_hand_made_paths_pass() {
 /// each tightened limit is caught with its kind.
 #[test]
 fn tightened_limits_are_caught() {
-    use check_common::{Piece, open_world, poses};
+    use crate::common::check::{Piece, open_world, poses};
     let world = open_world([-40.0, -40.0, 40.0, 40.0]);
     let c = |r: &Robot| checker(r, &world);
     let kinds_of = |r: &Robot, t: &Trajectory| {

@@ -3,12 +3,10 @@
 //! with the requested start and goal; and the same curve at radius 0.95 R_min fails with
 //! `curvature_exceeded` whenever it turns.
 
-mod check_common;
-
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
-use check_common::{checker, open_world, robot};
+use crate::common::check::{checker, open_world, robot};
 use kinoplan::Pose2;
 use kinoplan::check::{CheckOptions, PathRequest, ViolationKind, check_path};
 use kinoplan::collision::CollisionChecker;

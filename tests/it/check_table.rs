@@ -1,11 +1,9 @@
 //! Hand-made infeasible paths, each with exactly the expected first violation kind and index,
 //! next to the same path without its defect (which must pass).
 
-mod check_common;
-
 use std::f64::consts::FRAC_PI_2;
 
-use check_common::{
+use crate::common::check::{
     Piece, box_world, checker, grid_world, open_world, poses, robot, timed, untimed,
 };
 use kinoplan::Pose2;

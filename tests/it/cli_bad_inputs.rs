@@ -7,8 +7,8 @@
 //! (or flag) at fault and the problem, no temporary output file is left behind, the files the row lists are
 //! unchanged (byte for byte) and the outputs it lists are absent.
 //!
-//! The narrower suites (cli_robot_files.rs, cli_rollout.rs, check_cli.rs, cli_plan.rs,
-//! curves_cli.rs, render_cli.rs, bench_cli.rs, profile_cli.rs, map.rs) test the good paths
+//! The narrower suites (cli_robot_files.rs, cli_rollout.rs, cli_check.rs, cli_plan.rs,
+//! cli_steer.rs, cli_render.rs, cli_bench.rs, cli_profile.rs, map.rs) test the good paths
 //! and some of these errors in depth; this table is the one place that covers every format.
 
 use std::io::Read as _;
@@ -18,8 +18,8 @@ use std::time::{Duration, Instant};
 
 const TIMEOUT: Duration = Duration::from_secs(20);
 
-const AMR: &str = include_str!("../maps/robots/turtlebot3-burger.toml");
-const CAR: &str = include_str!("../maps/robots/compact-car.toml");
+const AMR: &str = include_str!("../../maps/robots/turtlebot3-burger.toml");
+const CAR: &str = include_str!("../../maps/robots/compact-car.toml");
 
 /// A 40 x 40 P5 image (0.25 m cells: a 10 m x 10 m room) with a one-cell wall around it.
 fn room_pgm() -> Vec<u8> {

@@ -1,12 +1,10 @@
 //! `kinoplan bench` as a user runs it: generated panels, results order independent of
 //! threads and of the order files are given, shards that add up to the whole, exit codes.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{code, stderr, stdout};
+use crate::common::cli::{self, code, stderr, stdout};
 use kinoplan::map::{Cell, OccupancyGrid, write_ros_map};
 
 fn run(args: &[&str], threads: usize, cwd: &Path) -> Output {
@@ -28,7 +26,7 @@ fn room(dir: &Path) -> PathBuf {
 }
 
 fn robot() -> String {
-    common::root()
+    cli::root()
         .join("maps/robots/warehouse-amr.toml")
         .display()
         .to_string()

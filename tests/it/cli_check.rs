@@ -1,10 +1,8 @@
 //! `kinoplan check` as a user runs it: exit codes, the report, the summary, bad inputs.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
-use common::{code, kinoplan, stderr, stdout};
+use crate::common::cli::{self, code, kinoplan, stderr, stdout};
 use kinoplan::map::{Cell, OccupancyGrid, write_ros_map};
 
 struct Fixture {
@@ -56,7 +54,7 @@ impl Fixture {
 }
 
 fn robot_file() -> PathBuf {
-    common::root().join("maps/robots/turtlebot3-burger.toml")
+    cli::root().join("maps/robots/turtlebot3-burger.toml")
 }
 
 fn robot() -> String {
@@ -388,7 +386,7 @@ fn tpcap_case_as_scenario() {
     let f = Fixture::new();
     // Start (0, 0, 0), goal (10, 0, 0), one box obstacle at x in [4, 6], y in [3, 5].
     let case = f.write("Case9.csv", "0,0,0,10,0,0,1,4,4,3,6,3,6,5,4,5\n");
-    let car = common::root()
+    let car = cli::root()
         .join("maps/robots/tpcap-car.toml")
         .display()
         .to_string();
@@ -445,7 +443,7 @@ fn a_plan_record_from_kinoplan_plan_passes_check() {
         &format!(
             "bounds_m = [0, 0, 12, 8]\nrobot = \"{}\"\nstart = [2.0, 2.0, 0.0]\ngoal = [10.0, 2.0, 3.1416]\n\
              [[obstacles]]\npolygon_m = [[5.5, 0], [6.5, 0], [6.5, 4.5], [5.5, 4.5]]\n",
-            common::root().join("maps/robots/warehouse-amr.toml").display()
+            cli::root().join("maps/robots/warehouse-amr.toml").display()
         ),
     );
     let record = f.p("plan.json");
@@ -469,7 +467,7 @@ fn a_plan_record_from_kinoplan_plan_passes_check() {
     assert!(r["poses"].as_u64().unwrap() > 100);
     assert!(stderr(&out).contains(": feasible"), "{}", stderr(&out));
     // The same record checked for a car: it rotates in place.
-    let car = common::root()
+    let car = cli::root()
         .join("maps/robots/small-ackermann.toml")
         .display()
         .to_string();

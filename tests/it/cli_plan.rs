@@ -1,9 +1,7 @@
 //! `kinoplan plan` as a user runs it: exit codes, the record, failure labels, flags,
 //! determinism across runs and thread counts.
 
-mod common;
-
-use common::{code, kinoplan, root, stderr};
+use crate::common::cli::{code, kinoplan, root, stderr};
 
 fn plan_record(args: &[&str], threads: Option<&str>) -> (i32, serde_json::Value, String) {
     let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_kinoplan"));

@@ -1,11 +1,9 @@
 //! `kinoplan render` and `kinoplan plan --svg` as a user runs them: valid SVG with the
 //! elements the picture promises.
 
-mod common;
-
 use std::path::Path;
 
-use common::{code, kinoplan, stderr};
+use crate::common::cli::{self, code, kinoplan, stderr};
 use kinoplan::map::{Cell, OccupancyGrid, write_ros_map};
 
 /// A 8 m x 5 m room at 0.1 m with a wall from the bottom (x = 4 m, y < 3 m), a block of
@@ -51,7 +49,7 @@ fn with_class<'a>(doc: &'a roxmltree::Document<'a>, class: &str) -> Vec<roxmltre
 fn plan_svg_has_one_path_point_per_record_sample_and_the_plots() {
     let dir = tempfile::tempdir().unwrap();
     let map = room(dir.path());
-    let robot = common::root().join("maps/robots/warehouse-amr.toml");
+    let robot = cli::root().join("maps/robots/warehouse-amr.toml");
     let (rec, svg) = (dir.path().join("plan.json"), dir.path().join("plan.svg"));
     let out = kinoplan(
         &[
@@ -190,7 +188,7 @@ fn reverse_runs_are_coloured_and_the_first_violation_is_marked() {
     )
     .unwrap();
     let svg = dir.path().join("c.svg");
-    let robot = common::root().join("maps/robots/compact-car.toml");
+    let robot = cli::root().join("maps/robots/compact-car.toml");
     let out = kinoplan(
         &[
             "render",
@@ -345,7 +343,7 @@ fn bad_inputs_exit_2_with_one_sentence() {
 fn a_plan_record_with_a_filled_check_marks_its_first_violation() {
     let dir = tempfile::tempdir().unwrap();
     let map = room(dir.path());
-    let robot = common::root().join("maps/robots/warehouse-amr.toml");
+    let robot = cli::root().join("maps/robots/warehouse-amr.toml");
     let rec = dir.path().join("plan.json");
     let out = kinoplan(
         &[

@@ -1,11 +1,9 @@
 //! Every invalid robot file gives exit code 2 and a message naming the file and the key.
 
-mod common;
+use crate::common::cli::{self, code, kinoplan, stderr};
 
-use common::{code, kinoplan, stderr};
-
-const CAR: &str = include_str!("../maps/robots/compact-car.toml");
-const DIFF: &str = include_str!("../maps/robots/warehouse-amr.toml");
+const CAR: &str = include_str!("../../maps/robots/compact-car.toml");
+const DIFF: &str = include_str!("../../maps/robots/warehouse-amr.toml");
 
 /// (case name, robot text, text that must appear in the message: the key at fault)
 fn cases() -> Vec<(&'static str, String, &'static str)> {
@@ -155,7 +153,7 @@ fn cases() -> Vec<(&'static str, String, &'static str)> {
 #[test]
 fn invalid_robot_files_exit_2_naming_file_and_key() {
     let dir = tempfile::tempdir().unwrap();
-    let commands = common::root().join("examples/data/car-arc.csv");
+    let commands = cli::root().join("examples/data/car-arc.csv");
     for (name, text, key) in cases() {
         let file = dir.path().join(format!("{name}.toml"));
         std::fs::write(&file, &text).unwrap();
@@ -195,7 +193,7 @@ fn invalid_values_name_the_value_too() {
 
 #[test]
 fn every_shipped_robot_loads() {
-    for entry in std::fs::read_dir(common::root().join("maps/robots")).unwrap() {
+    for entry in std::fs::read_dir(cli::root().join("maps/robots")).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let robot = kinoplan::robot::load_robot(&path)
@@ -204,7 +202,7 @@ fn every_shipped_robot_loads() {
         }
     }
     let tpcap =
-        kinoplan::robot::load_robot(&common::root().join("maps/robots/tpcap-car.toml")).unwrap();
+        kinoplan::robot::load_robot(&cli::root().join("maps/robots/tpcap-car.toml")).unwrap();
     assert!((tpcap.min_turn_radius_m() - 3.006).abs() < 5e-4);
     assert_eq!(tpcap.footprint.bounds_m(), [-0.929, -0.971, 3.76, 0.971]);
 }

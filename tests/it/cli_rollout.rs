@@ -1,8 +1,6 @@
 //! `kinoplan rollout` as a user runs it.
 
-mod common;
-
-use common::{code, kinoplan, stderr, stdout};
+use crate::common::cli::{self, code, kinoplan, stderr, stdout};
 
 #[test]
 fn car_arc_csv_matches_the_worked_example() {
@@ -46,7 +44,7 @@ fn json_output_and_limit_exceedance_exit_1() {
     let dir = tempfile::tempdir().unwrap();
     let cmds = dir.path().join("fast.csv");
     std::fs::write(&cmds, "t_s,v_mps,steer_rad\n0,2.0,0.6\n1,0,0\n").unwrap();
-    let robot = common::root().join("maps/robots/small-ackermann.toml");
+    let robot = cli::root().join("maps/robots/small-ackermann.toml");
     let out = kinoplan(
         &[
             "rollout",
@@ -82,7 +80,7 @@ fn json_output_and_limit_exceedance_exit_1() {
 #[test]
 fn bad_commands_give_exit_2_naming_the_file() {
     let dir = tempfile::tempdir().unwrap();
-    let robot = common::root().join("maps/robots/turtlebot3-burger.toml");
+    let robot = cli::root().join("maps/robots/turtlebot3-burger.toml");
     let cases: &[(&str, &str, &str)] = &[
         ("empty.csv", "", "empty"),
         ("header.csv", "t,wl,wr\n0,1,1\n1,0,0\n", "header"),
@@ -174,7 +172,7 @@ fn out_is_atomic_and_never_overwrites_an_input() {
     let cmds = dir.path().join("c.csv");
     let text = "t_s,v_mps,steer_rad\n0,1,0\n1,0,0\n";
     std::fs::write(&cmds, text).unwrap();
-    let robot = common::root().join("maps/robots/small-ackermann.toml");
+    let robot = cli::root().join("maps/robots/small-ackermann.toml");
     let out = kinoplan(
         &[
             "rollout",

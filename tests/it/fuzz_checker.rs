@@ -9,11 +9,9 @@
 //! one non-empty line; a report is consistent (`feasible` exactly when there is no violation,
 //! one pose count, finite lengths for finite input).
 
-mod fuzz_common;
-
 use std::f64::consts::PI;
 
-use fuzz_common::{fuzz, robust};
+use crate::common::fuzz::{fuzz, robust};
 use kinoplan::Pose2;
 use kinoplan::check::{CheckOptions, PathRequest, check_path};
 use kinoplan::collision::{CollisionChecker, CollisionOptions, MotionVerdict, Primitive};
@@ -33,10 +31,10 @@ const PROFILE_MAX_SAMPLES: usize = 4000;
 
 fn robots() -> Vec<Robot> {
     [
-        include_str!("../maps/robots/compact-car.toml"),
-        include_str!("../maps/robots/compact-car-forward.toml"),
-        include_str!("../maps/robots/turtlebot3-burger.toml"),
-        include_str!("../maps/robots/warehouse-amr.toml"),
+        include_str!("../../maps/robots/compact-car.toml"),
+        include_str!("../../maps/robots/compact-car-forward.toml"),
+        include_str!("../../maps/robots/turtlebot3-burger.toml"),
+        include_str!("../../maps/robots/warehouse-amr.toml"),
     ]
     .iter()
     .map(|t| Robot::from_toml_str(t, "robot.toml").unwrap())

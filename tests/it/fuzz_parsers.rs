@@ -1,5 +1,5 @@
 //! Fuzzing every input reader of the library, as a proptest suite with a bounded case count
-//! (`KINOPLAN_FUZZ_CASES`, default [`fuzz_common::DEFAULT_CASES`] per target).
+//! (`KINOPLAN_FUZZ_CASES`, default [`crate::common::fuzz::DEFAULT_CASES`] per target).
 //!
 //! Inputs: arbitrary bytes, printable junk, and structure-aware mutations of valid seed files
 //! (byte flips, truncation anywhere, duplicated or deleted lines, numbers replaced by NaN, inf,
@@ -10,11 +10,9 @@
 //!
 //! Every crash found by this suite is a named `regression_*` test at the end of the file.
 
-mod fuzz_common;
-
 use std::path::{Path, PathBuf};
 
-use fuzz_common::{Mutation, apply, fuzz, inputs, robust, text_inputs};
+use crate::common::fuzz::{Mutation, apply, fuzz, inputs, robust, text_inputs};
 use kinoplan::Pose2;
 use kinoplan::check::parse_path_any_json;
 use kinoplan::map::{RosMapMeta, load_ros_map, parse_movingai, parse_pgm, parse_tpcap_case};
@@ -26,11 +24,11 @@ use kinoplan::robot::kinematics::{RolloutOptions, parse_commands_csv, rollout};
 use kinoplan::scenario::Scenario;
 use proptest::prelude::*;
 
-const CAR: &str = include_str!("../maps/robots/compact-car.toml");
-const TURTLEBOT: &str = include_str!("../maps/robots/turtlebot3-burger.toml");
-const AMR: &str = include_str!("../maps/robots/warehouse-amr.toml");
-const CAR_FORWARD: &str = include_str!("../maps/robots/compact-car-forward.toml");
-const MAP_YAML: &str = include_str!("../maps/garage-corner.yaml");
+const CAR: &str = include_str!("../../maps/robots/compact-car.toml");
+const TURTLEBOT: &str = include_str!("../../maps/robots/turtlebot3-burger.toml");
+const AMR: &str = include_str!("../../maps/robots/warehouse-amr.toml");
+const CAR_FORWARD: &str = include_str!("../../maps/robots/compact-car-forward.toml");
+const MAP_YAML: &str = include_str!("../../maps/garage-corner.yaml");
 
 fn car() -> Robot {
     Robot::from_toml_str(CAR, "compact-car.toml").unwrap()
@@ -394,7 +392,7 @@ enum PngEdit {
 fn fuzz_png_bytes() {
     let files = Files::new();
     let edit = prop_oneof![
-        4 => (fuzz_common::mutation(), any::<bool>()).prop_map(|(m, f)| PngEdit::Bytes(m, f)),
+        4 => (crate::common::fuzz::mutation(), any::<bool>()).prop_map(|(m, f)| PngEdit::Bytes(m, f)),
         1 => (prop::sample::select(HUGE_U32), prop::sample::select(HUGE_U32))
             .prop_map(|(w, h)| PngEdit::Size(w, h)),
     ];

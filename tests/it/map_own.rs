@@ -2,7 +2,7 @@
 //! produces, they load, and their geometry does what the scenario descriptions promise.
 
 #[allow(dead_code)]
-#[path = "../examples/make_maps.rs"]
+#[path = "../../examples/make_maps.rs"]
 mod make_maps;
 
 use std::f64::consts::{FRAC_PI_2, PI};

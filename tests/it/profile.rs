@@ -2,10 +2,9 @@
 //! arithmetic), near time-optimality against the forward/backward bound, round trip through
 //! the exact rollout, perturbations, stops at cusps and pivots, and errors.
 
-mod profile_common;
-
 use std::f64::consts::PI;
 
+use crate::common::profile::*;
 use kinoplan::Pose2;
 use kinoplan::path::{Motion, Path, PathSample};
 use kinoplan::profile::{
@@ -13,7 +12,6 @@ use kinoplan::profile::{
 };
 use kinoplan::robot::kinematics::{RolloutOptions, rollout};
 use kinoplan::robot::{Platform, Robot};
-use profile_common::*;
 
 const ROBOTS: [&str; 5] = [
     "warehouse-amr",

@@ -1,11 +1,9 @@
 //! The velocity profile against TOPP-RA golden durations (tests/data/toppra_golden.json,
 //! produced by tools/toppra/golden.py with toppra 0.6.10; no Python needed here).
 
-mod profile_common;
-
+use crate::common::profile::*;
 use kinoplan::Pose2;
 use kinoplan::profile::{Objective, ProfileOptions, minimum_time_bound_s, profile_path};
-use profile_common::*;
 
 fn cases() -> Vec<(String, String, Vec<Piece>, f64)> {
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/toppra_golden.json");

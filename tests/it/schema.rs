@@ -6,16 +6,14 @@
 //! records that break the format, and records are byte-identical across runs once the
 //! wall-clock fields (`*_ms`) are masked.
 
-mod common;
-
 #[allow(dead_code)]
-#[path = "../examples/write_schema.rs"]
+#[path = "../../examples/write_schema.rs"]
 mod write_schema;
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use common::{code, root, stderr};
+use crate::common::cli::{code, root, stderr};
 use serde_json::{Value, json};
 
 fn committed_schema() -> Value {

@@ -2,7 +2,7 @@
 //! the planner's swept check and the checker, and a small seeded campaign of both methods on
 //! synthetic maps (the large one on real maps is in the shared-data suite).
 
-mod campaign;
+use crate::common::campaign;
 
 use kinoplan::Pose2;
 use kinoplan::check::{

@@ -1,14 +1,11 @@
 //! `kinoplan render` and `kinoplan bench` on the real public maps of ../shared. Built only
 //! with `--features shared-data`; missing data is a failure, not a skip.
-#![cfg(feature = "shared-data")]
 
-mod common;
-
-use common::{code, kinoplan, stderr, stdout};
+use crate::cli::{self, code, kinoplan, stderr, stdout};
 
 #[test]
 fn willow_garage_map_renders_downsampled_and_small() {
-    let map = common::shared_dir().join("maps/willow/willow-full-0.05.yaml");
+    let map = cli::shared_dir().join("maps/willow/willow-full-0.05.yaml");
     let dir = tempfile::tempdir().unwrap();
     let svg = dir.path().join("willow.svg");
     let out = kinoplan(
@@ -35,7 +32,7 @@ fn willow_garage_map_renders_downsampled_and_small() {
 
 #[test]
 fn tpcap_cases_bench_and_render_with_reverse_runs() {
-    let shared = common::shared_dir();
+    let shared = cli::shared_dir();
     let case = |n: u32| {
         shared
             .join(format!("maps/tpcap/Case{n}.csv"))

@@ -2,7 +2,6 @@
 //! cell fractions of the README's table, every TPCAP case parses with the listed poses and
 //! obstacle counts, and the collision checker's fast path agrees with its exact queries on
 //! them. Fails (never skips) when the data is missing.
-#![cfg(feature = "shared-data")]
 
 use std::f64::consts::PI;
 use std::path::PathBuf;

@@ -1,8 +1,7 @@
 //! The suite that reads ../shared (real public maps and their provenance). Built only with
 //! `--features shared-data`, which `.ci/run` turns on; missing data is a failure, not a skip.
-#![cfg(feature = "shared-data")]
 
-mod common;
+use crate::cli;
 
 /// The number after `label` in `text` (for example "wheelbase 2.8 m" -> 2.8).
 fn number_after(text: &str, label: &str) -> f64 {
@@ -18,9 +17,9 @@ fn number_after(text: &str, label: &str) -> f64 {
 
 #[test]
 fn tpcap_car_matches_the_benchmark_vehicle() {
-    let readme = std::fs::read_to_string(common::shared_dir().join("maps/README.md")).unwrap();
+    let readme = std::fs::read_to_string(cli::shared_dir().join("maps/README.md")).unwrap();
     let robot =
-        kinoplan::robot::load_robot(&common::root().join("maps/robots/tpcap-car.toml")).unwrap();
+        kinoplan::robot::load_robot(&cli::root().join("maps/robots/tpcap-car.toml")).unwrap();
     let car = robot.as_car().expect("the TPCAP vehicle is a car");
     let wheelbase = number_after(&readme, "wheelbase");
     let front = number_after(&readme, "front overhang");

@@ -7,10 +7,8 @@ use kinoplan::map::{Cell, OccupancyGrid, PolygonObstacle, World};
 use kinoplan::path::TimedPose;
 use kinoplan::robot::Robot;
 
-#[path = "../path_pieces/mod.rs"]
-mod path_pieces;
 #[allow(unused_imports)]
-pub use path_pieces::{Piece, poses, robot};
+pub use super::path_pieces::{Piece, poses, robot};
 
 /// An empty polygon-only world inside `bounds`.
 pub fn open_world(bounds: [f64; 4]) -> World {

@@ -6,10 +6,8 @@ use kinoplan::path::Path;
 use kinoplan::profile::Trajectory;
 use kinoplan::robot::{Platform, Robot};
 
-#[path = "../path_pieces/mod.rs"]
-mod path_pieces;
 #[allow(unused_imports)]
-pub use path_pieces::{Piece, poses, robot};
+pub use super::path_pieces::{Piece, poses, robot};
 
 /// A 20.4 m diff-drive test path: straight, left arc, S-bend, in-place turn, reverse stretch.
 pub fn diff_drive_pieces() -> Vec<Piece> {
