@@ -14,7 +14,7 @@
 //! a public constant or a closed set, [`evidence_schema`] pins them (`const` / `enum`), so that a
 //! record of another schema version, or an unknown robot model, does not validate.
 //!
-//! `tests/schema.rs` regenerates the schema in memory and fails when the committed file differs.
+//! `tests/it/schema.rs` regenerates the schema in memory and fails when the committed file differs.
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -1,6 +1,6 @@
 //! The committed C header `include/kinoplan.h` is what cbindgen generates from `src/capi.rs`
 //! with `cbindgen.toml`. CI fails here when it is stale; regenerate it with
-//! `KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test capi_header`.
+//! `KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test it capi_header`.
 
 use std::path::Path;
 
@@ -28,7 +28,7 @@ fn header_is_fresh() {
     }
     let committed = std::fs::read_to_string(&path).unwrap_or_else(|e| {
         panic!(
-            "{}: {e}; generate it with KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test capi_header",
+            "{}: {e}; generate it with KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test it capi_header",
             path.display()
         )
     });
@@ -40,7 +40,7 @@ fn header_is_fresh() {
             .unwrap_or_else(|| committed.lines().count().min(fresh.lines().count()));
         panic!(
             "include/kinoplan.h is stale (first difference at line {}); regenerate it with \
-             KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test capi_header",
+             KINOPLAN_BLESS_HEADER=1 cargo test --features capi --test it capi_header",
             line + 1
         );
     }

@@ -1,4 +1,4 @@
-"""Golden durations for tests/profile_toppra.rs, computed with TOPP-RA (toppra 0.6.10).
+"""Golden durations for tests/it/profile_toppra.rs, computed with TOPP-RA (toppra 0.6.10).
 
 Usage:  python3 -m venv venv && venv/bin/pip install toppra==0.6.10
         venv/bin/python tools/toppra/golden.py > tests/data/toppra_golden.json
