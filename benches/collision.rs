@@ -17,9 +17,10 @@ use std::f64::consts::PI;
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use kinoplan::collision::{CollisionChecker, CollisionOptions, MotionVerdict, Primitive};
+use kinoplan::collision::{CollisionChecker, CollisionOptions, MotionVerdict};
 use kinoplan::map::World;
 use kinoplan::map::synthetic::{SplitMix64, structured_map};
+use kinoplan::motion::Primitive;
 use kinoplan::{Footprint, Pose2};
 
 fn setup() -> CollisionChecker {

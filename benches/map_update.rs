@@ -22,9 +22,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use kinoplan::Pose2;
 use kinoplan::map::synthetic::office_floor;
 use kinoplan::map::{Cell, CellRegion, World};
-use kinoplan::planner::{Budget, Plan, Planner, PlannerConfig};
+use kinoplan::planner::{Plan, Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::{Robot, load_robot};
-use kinoplan::scenario::GoalTolerance;
 
 /// The planner panel's office floor (2000 x 2000 cells, see `synthetic::office_floor`).
 fn office_2000() -> World {

@@ -14,9 +14,11 @@ use std::time::Instant;
 use kinoplan::Pose2;
 use kinoplan::map::synthetic::office_floor;
 use kinoplan::map::{Cell, World, load_movingai, load_ros_map};
-use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::planner::{Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
-use kinoplan::scenario::{GoalTolerance, Scenario};
+use kinoplan::scenario::Scenario;
 
 /// splitmix64: a tiny seeded generator for reproducible panels.
 struct Rng(u64);

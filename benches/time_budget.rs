@@ -13,9 +13,11 @@ use std::time::Instant;
 
 use kinoplan::Pose2;
 use kinoplan::map::World;
-use kinoplan::planner::{Budget, PlanError, Planner, PlannerConfig};
+use kinoplan::planner::{PlanError, Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
-use kinoplan::scenario::{GoalTolerance, Scenario};
+use kinoplan::scenario::Scenario;
 
 const SCENARIOS: [&str; 3] = [
     "parking-lot-gap-too-short",

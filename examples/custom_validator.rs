@@ -1,6 +1,6 @@
 //! Plug in a custom validity checker: the caller's own costmap (a `u8` buffer as a navigation
 //! stack has it: 0 free, 254 lethal) decides which motions are free, through a closure wrapped
-//! in [`kinoplan::lattice::FnValidator`].
+//! in [`kinoplan::collision::FnValidator`].
 //! Run: `cargo run --example custom_validator`. Exits non-zero when an assertion fails.
 //!
 //! The planner is built on a world that holds only the costmap's bounds, and
@@ -11,10 +11,13 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use kinoplan::Pose2;
-use kinoplan::collision::{CollisionChecker, CollisionOptions, Primitive};
-use kinoplan::lattice::{FnValidator, GoalTolerance, MotionValidator};
+use kinoplan::collision::{CollisionChecker, CollisionOptions};
+use kinoplan::collision::{FnValidator, MotionValidator};
 use kinoplan::map::{Cell, OccupancyGrid, World};
-use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::motion::Primitive;
+use kinoplan::planner::{Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
 
 /// The caller's costmap: row-major, row 0 at the bottom, origin at (0, 0).

@@ -7,7 +7,8 @@ use std::path::Path;
 
 use kinoplan::geom::angle_diff;
 use kinoplan::path::Motion;
-use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::planner::{Planner, PlannerConfig};
+use kinoplan::problem::Budget;
 use kinoplan::profile::{ProfileOptions, profile_path};
 use kinoplan::scenario::Scenario;
 

@@ -12,9 +12,10 @@ use std::time::Instant;
 use kinoplan::Pose2;
 use kinoplan::map::synthetic::office_floor;
 use kinoplan::map::{Cell, CellRegion, World};
-use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::planner::{Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
-use kinoplan::scenario::GoalTolerance;
 
 /// Nine 10 m rooms with 0.2 m walls and a 1.6 m doorway in the middle of every inner wall.
 fn office() -> World {

@@ -18,11 +18,9 @@ use crate::check::{CheckError, PlanCheck};
 use crate::geom::Pose2;
 use crate::map::World;
 use crate::path::PathSample;
-use crate::planner::{
-    Budget, Outcome, Plan, PlanError, PlanStats, Planner, PlannerConfig, PlanningProblem,
-    StageTimings,
-};
+use crate::planner::{Outcome, Plan, PlanError, PlanStats, Planner, PlannerConfig, StageTimings};
 use crate::problem::GoalTolerance;
+use crate::problem::{Budget, PlanningProblem};
 use crate::profile::{ProfileError, Trajectory};
 use crate::robot::Robot;
 

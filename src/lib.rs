@@ -36,7 +36,8 @@
 //!
 //! ```
 //! use kinoplan::map::{PolygonObstacle, World};
-//! use kinoplan::planner::{Budget, PlanError, PlanStatus, Planner, PlannerConfig, PlanningProblem};
+//! use kinoplan::planner::{PlanError, PlanStatus, Planner, PlannerConfig};
+//! use kinoplan::problem::{Budget, PlanningProblem};
 //! use kinoplan::problem::GoalTolerance;
 //! use kinoplan::{Pose2, Robot};
 //!

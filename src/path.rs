@@ -18,11 +18,8 @@
 use serde::Serialize;
 
 use crate::geom::{Pose2, angle_diff, normalize_angle};
-/// Re-exported from [`crate::motion`], their home (kept here for one release).
-pub use crate::motion::{
-    DEFAULT_HEADING_NOISE_RAD, DEFAULT_POSITION_TOLERANCE_M, ReadingOptions, StepReading, read_step,
-};
 pub use crate::motion::{Motion, PathSample};
+use crate::motion::{ReadingOptions, StepReading, read_step};
 
 /// A pose read from a path file, with its time stamp when the file gives one.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

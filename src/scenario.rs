@@ -31,10 +31,7 @@ use crate::geom::Pose2;
 use crate::map::{MapError, MapLimits, PolygonObstacle, World, load_map_file, load_tpcap_case};
 use crate::robot::{Robot, RobotError, load_robot};
 
-/// Re-exported from [`crate::problem`], their home (kept here for one release).
-pub use crate::problem::{
-    DEFAULT_GOAL_HEADING_TOLERANCE_RAD, DEFAULT_GOAL_POSITION_TOLERANCE_M, GoalTolerance,
-};
+use crate::problem::GoalTolerance;
 
 /// Errors of scenario loading.
 #[derive(Debug, thiserror::Error)]

@@ -10,9 +10,9 @@ use super::status::{Failure, boundary};
 use super::*;
 use crate::check::{CheckError, CheckOptions, PathRequest, check_path};
 use crate::geom::Pose2;
-use crate::lattice::GoalTolerance;
 use crate::path::TimedPose;
 use crate::planner::Planner;
+use crate::problem::GoalTolerance;
 
 /// The requested start and goal a checked path is held to (adds `start_mismatch` and
 /// `goal_mismatch`).

@@ -58,7 +58,7 @@
 //! buffers, boxed handles), `types` (the plain values shared by several calls, their defaults,
 //! the version), `robot`, `world`, `scenario`, `planner` (planning, cancellation, map updates),
 //! `validity` (the caller's callbacks behind the
-//! [`MotionValidator`](crate::lattice::MotionValidator) trait), `plan` (plans and profiled
+//! [`MotionValidator`](crate::collision::MotionValidator) trait), `plan` (plans and profiled
 //! paths, and their outputs), `check` (checking paths and trajectories from elsewhere) and
 //! `report` (the checker's report); unit tests in `tests/`.
 //!

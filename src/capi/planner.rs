@@ -14,9 +14,10 @@ use super::status::{Failure, boundary};
 use super::types::{classify, finite_pose};
 use super::validity::CValidator;
 use super::*;
-use crate::lattice::GoalTolerance;
 use crate::map::{Cell, CellRegion};
-use crate::planner::{Budget, Planner, PlannerConfig, PlanningProblem};
+use crate::planner::{Planner, PlannerConfig};
+use crate::problem::GoalTolerance;
+use crate::problem::{Budget, PlanningProblem};
 
 /// A planner for one robot in one world (opaque). Thread-safe.
 pub struct KpPlanner {

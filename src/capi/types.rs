@@ -7,10 +7,10 @@ use std::ffi::c_char;
 use super::labels::kind;
 use super::status::Failure;
 use crate::geom::Pose2;
-use crate::lattice::GoalTolerance;
 use crate::map::Cell;
 use crate::motion::Primitive;
 use crate::path::Motion;
+use crate::problem::GoalTolerance;
 
 /// The kinoplan version, e.g. `"0.1.0"` (static, never NULL).
 #[unsafe(no_mangle)]

@@ -1,6 +1,6 @@
 //! The path's smallest clearance: exact at every pose, branch and bound over the motions.
 
-use crate::path::StepReading as Step;
+use crate::motion::StepReading as Step;
 
 use super::CLEARANCE_ACCURACY_M;
 use super::context::{Context, primitive_of, sweep_motion};

@@ -1,6 +1,6 @@
 //! The trajectory's commands against the path and the platform limits.
 
-use crate::path::StepReading as Step;
+use crate::motion::StepReading as Step;
 use crate::profile::Trajectory;
 use crate::robot::Platform;
 

@@ -1,9 +1,11 @@
 //! The checker's state over one path: the reconstructed motions, the collision verdict of
 //! every pose and motion, and the report it fills.
 
-use crate::collision::{CollisionChecker, Primitive};
+use crate::collision::CollisionChecker;
 use crate::geom::Pose2;
-use crate::path::{StepReading as Step, TimedPose, read_step};
+use crate::motion::Primitive;
+use crate::motion::{StepReading as Step, read_step};
+use crate::path::TimedPose;
 use crate::robot::Robot;
 
 use super::collide::{Body, Contact, Motion as SweepMotion, MotionShape, Scene, SweepVerdict};

@@ -1,8 +1,8 @@
 //! Geometric and kinematic checks of the path: the platform, the world, the requested ends.
 
-use crate::collision::Primitive;
 use crate::geom::{Pose2, angle_diff};
-use crate::path::StepReading as Step;
+use crate::motion::Primitive;
+use crate::motion::StepReading as Step;
 use crate::problem::GoalTolerance;
 
 use super::context::{Context, primitive_of};

@@ -49,7 +49,7 @@
 //!
 //! # What is reconstructed
 //! The checker knows nothing of the planner: it rebuilds the motion from the poses alone, with
-//! the one reading of a pose pair in the crate, [`crate::path::read_step`] (which
+//! the one reading of a pose pair in the crate, [`crate::motion::read_step`] (which
 //! [`crate::path::Path::from_poses`], and so the velocity profile, uses too; [`reading_for`]
 //! gives the options for a robot).
 //! Between consecutive poses `a` and `b` (`dtheta` = the shortest signed heading change):
@@ -141,10 +141,12 @@ mod timing;
 
 use serde::Serialize;
 
-use crate::collision::{CollisionChecker, CollisionError, CollisionOptions, Primitive};
+use crate::collision::{CollisionChecker, CollisionError, CollisionOptions};
 use crate::geom::Pose2;
 use crate::map::World;
-use crate::path::{Motion, ReadingOptions, TimedPose};
+use crate::motion::Primitive;
+use crate::motion::ReadingOptions;
+use crate::path::{Motion, TimedPose};
 use crate::problem::GoalTolerance;
 use crate::profile::Trajectory;
 use crate::robot::Robot;
@@ -200,8 +202,8 @@ impl Default for CheckOptions {
             lateral_tolerance_m: 0.002,
             angle_tolerance_rad: 0.005,
             curvature_tolerance: 0.01,
-            heading_noise_rad: crate::path::DEFAULT_HEADING_NOISE_RAD,
-            position_tolerance_m: crate::path::DEFAULT_POSITION_TOLERANCE_M,
+            heading_noise_rad: crate::motion::DEFAULT_HEADING_NOISE_RAD,
+            position_tolerance_m: crate::motion::DEFAULT_POSITION_TOLERANCE_M,
             max_step_m: 0.5,
             limit_tolerance: 1e-6,
             command_tolerance: 0.01,
@@ -566,10 +568,10 @@ pub fn check_plan(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::path::{StepReading as Step, read_step};
+    use crate::motion::{StepReading as Step, read_step};
     use report::Collector;
 
-    /// Reconstructs the motion from `a` to `b` with the one reading of [`crate::path::read_step`];
+    /// Reconstructs the motion from `a` to `b` with the one reading of [`crate::motion::read_step`];
     /// `hint` is the gear the robot must keep, if any (see [`LOOP_RADIUS_FACTOR`]).
     fn reconstruct(
         a: &Pose2,

@@ -1,6 +1,6 @@
 //! Timing checks from poses and times alone (see the module docs of [`super`]).
 
-use crate::path::StepReading as Step;
+use crate::motion::StepReading as Step;
 use crate::robot::Platform;
 
 use super::context::Context;

@@ -77,8 +77,7 @@ use shapes::Obstacles;
 use crate::geom::Pose2;
 use crate::map::World;
 use crate::map::runs::RowRuns;
-/// Re-exported from [`crate::motion`], its home (kept here for one release).
-pub use crate::motion::Primitive;
+use crate::motion::Primitive;
 pub use validity::{
     FnStateValidator, FnValidator, MotionValidator, SampledMotions, StateValidator, WorldValidator,
 };

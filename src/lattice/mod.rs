@@ -34,12 +34,11 @@ pub use spec::{
 
 use std::hash::Hash;
 
-/// Re-exported from [`crate::collision::validity`], their home (kept here for one release).
-pub use crate::collision::{FnValidator, MotionValidator};
+use crate::collision::MotionValidator;
 use crate::curves;
 use crate::geom::{Pose2, angle_diff, normalize_angle};
 use crate::motion::Primitive;
-pub use crate::problem::GoalTolerance;
+use crate::problem::GoalTolerance;
 use crate::search::SearchProblem;
 
 /// A cost-to-go estimate a caller plugs into the search (for example a navigation stack's

@@ -29,7 +29,8 @@
 //!
 //! ```
 //! use kinoplan::map::{Cell, CellRegion, OccupancyGrid, World};
-//! use kinoplan::planner::{Budget, Planner, PlannerConfig};
+//! use kinoplan::planner::{Planner, PlannerConfig};
+//! use kinoplan::problem::Budget;
 //! use kinoplan::robot::load_robot;
 //! use kinoplan::problem::GoalTolerance;
 //! use kinoplan::Pose2;
@@ -80,8 +81,7 @@ pub mod solve;
 pub use config::PlannerConfig;
 pub use error::{PlanError, PoseProblem};
 
-/// Re-exported from [`crate::problem`], their home.
-pub use crate::problem::{Budget, GoalTolerance, PlanningProblem};
+use crate::problem::{Budget, GoalTolerance};
 pub use solve::{Failure, Metrics, Outcome, PlanStatus, StageTimings};
 
 /// Estimated memory of one heuristic-table cell while it is built (two `f64` clearance

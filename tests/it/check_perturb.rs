@@ -8,11 +8,12 @@ use kinoplan::check::{
 };
 use kinoplan::map::World;
 use kinoplan::path::{Motion, Path, TimedPose};
-use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::planner::{Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::profile::{ProfileOptions, Trajectory, profile_path};
 use kinoplan::robot::kinematics::integrate_exact;
 use kinoplan::robot::{Platform, Robot};
-use kinoplan::scenario::GoalTolerance;
 
 /// A 14 m x 8 m room with a wall from the bottom, leaving a passage at the top.
 fn room() -> World {

@@ -12,8 +12,8 @@ use kinoplan::check::{CheckOptions, PathRequest, ViolationKind, check_path};
 use kinoplan::collision::CollisionChecker;
 use kinoplan::curves::{Curve, dubins_shortest, reeds_shepp_shortest};
 use kinoplan::path::TimedPose;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::{Platform, Robot};
-use kinoplan::scenario::GoalTolerance;
 use proptest::prelude::*;
 
 fn pose() -> impl Strategy<Value = Pose2> {

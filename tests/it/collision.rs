@@ -5,10 +5,11 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use kinoplan::collision::{
-    CollisionChecker, CollisionOptions, HitCause, MotionVerdict, PoseVerdict, Primitive,
+    CollisionChecker, CollisionOptions, HitCause, MotionVerdict, PoseVerdict,
 };
 use kinoplan::map::synthetic::{SplitMix64, structured_map};
 use kinoplan::map::{Cell, OccupancyGrid, PolygonObstacle, World};
+use kinoplan::motion::Primitive;
 use kinoplan::{Footprint, Pose2};
 
 use parry2d_f64::math::{Isometry, Vector};

@@ -5,7 +5,8 @@ use std::path::Path;
 
 use kinoplan::check::{CheckOptions, PathRequest, check_plan};
 use kinoplan::evidence::{PlanStatus, Sources, plan_and_record, record_plan};
-use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::planner::{Planner, PlannerConfig};
+use kinoplan::problem::Budget;
 use kinoplan::profile::{ProfileOptions, profile_path};
 use kinoplan::scenario::Scenario;
 

@@ -14,12 +14,13 @@ use std::f64::consts::PI;
 use crate::common::fuzz::{fuzz, robust};
 use kinoplan::Pose2;
 use kinoplan::check::{CheckOptions, PathRequest, check_path};
-use kinoplan::collision::{CollisionChecker, CollisionOptions, MotionVerdict, Primitive};
+use kinoplan::collision::{CollisionChecker, CollisionOptions, MotionVerdict};
 use kinoplan::map::{Cell, OccupancyGrid, PolygonObstacle, World};
+use kinoplan::motion::Primitive;
 use kinoplan::path::{Motion, Path, PathSample, TimedPose};
+use kinoplan::problem::GoalTolerance;
 use kinoplan::profile::{ProfileOptions, profile_path};
 use kinoplan::robot::Robot;
-use kinoplan::scenario::GoalTolerance;
 use proptest::prelude::*;
 
 /// The longest random path, poses.

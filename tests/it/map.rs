@@ -436,7 +436,7 @@ fn tpcap_polygons_with_repeated_vertices_load_and_degenerate_ones_are_refused() 
         s.start,
         s.goal,
         s.goal_tolerance,
-        &kinoplan::planner::Budget::default(),
+        &kinoplan::problem::Budget::default(),
     );
     assert_eq!(record.inputs.map.polygon_vertices_dropped, 5);
     let json = serde_json::to_value(&record).expect("json");

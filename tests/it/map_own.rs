@@ -10,9 +10,10 @@ use std::path::{Path, PathBuf};
 
 use kinoplan::Pose2;
 use kinoplan::collision::{
-    CollisionChecker, CollisionOptions, HitCause, MotionVerdict, PoseVerdict, Primitive,
+    CollisionChecker, CollisionOptions, HitCause, MotionVerdict, PoseVerdict,
 };
 use kinoplan::map::{Cell, load_ros_map};
+use kinoplan::motion::Primitive;
 use kinoplan::scenario::Scenario;
 
 fn maps_dir() -> PathBuf {

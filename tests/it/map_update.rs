@@ -7,12 +7,14 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use kinoplan::collision::{CollisionChecker, CollisionOptions, Primitive};
+use kinoplan::collision::{CollisionChecker, CollisionOptions};
 use kinoplan::map::synthetic::{SplitMix64, structured_map};
 use kinoplan::map::{Cell, CellRegion, OccupancyGrid, PolygonObstacle, World, load_ros_map};
-use kinoplan::planner::{Budget, Plan, PlanError, Planner, PlannerConfig};
+use kinoplan::motion::Primitive;
+use kinoplan::planner::{Plan, PlanError, Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::{Robot, load_robot};
-use kinoplan::scenario::GoalTolerance;
 use kinoplan::{Footprint, Pose2};
 
 fn robot(name: &str) -> Robot {

@@ -13,16 +13,18 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use kinoplan::Pose2;
 use kinoplan::check::{CheckOptions, ViolationKind, check_path, check_path_in_world};
 use kinoplan::collision::{
-    CollisionChecker, CollisionOptions, HitCause, MotionVerdict, PoseVerdict, Primitive,
+    CollisionChecker, CollisionOptions, HitCause, MotionVerdict, PoseVerdict,
 };
 use kinoplan::curves::{CurveModel, steer};
 use kinoplan::geom::angle_diff;
 use kinoplan::map::{Cell, OccupancyGrid, World};
+use kinoplan::motion::Primitive;
 use kinoplan::path::{Path, TimedPose};
-use kinoplan::planner::{Budget, Plan, Planner, PlannerConfig};
+use kinoplan::planner::{Plan, Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::profile::{ProfileOptions, profile_path};
 use kinoplan::robot::Robot;
-use kinoplan::scenario::GoalTolerance;
 
 /// One ulp of f64 at 1e9: 2^(29 - 52).
 const ULP_1E9: f64 = 1.0 / (1u64 << 23) as f64;

@@ -10,9 +10,10 @@ use kinoplan::geom::angle_diff;
 use kinoplan::map::PolygonObstacle;
 use kinoplan::map::World;
 use kinoplan::path::Motion;
-use kinoplan::planner::{Budget, PlanError, Planner, PlannerConfig};
+use kinoplan::planner::{PlanError, Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
-use kinoplan::scenario::GoalTolerance;
 
 fn robot(name: &str) -> kinoplan::Robot {
     load_robot(
@@ -60,7 +61,7 @@ fn recheck(robot: &kinoplan::Robot, world: &World, plan: &kinoplan::planner::Pla
                     "a car rotated in place at {i}"
                 );
                 assert!(a.pose.distance_m(&b.pose) < 1e-9);
-                let prim = kinoplan::collision::Primitive::Rotate {
+                let prim = kinoplan::motion::Primitive::Rotate {
                     angle_rad: angle_diff(b.pose.theta, a.pose.theta),
                 };
                 assert!(
@@ -83,7 +84,7 @@ fn recheck(robot: &kinoplan::Robot, world: &World, plan: &kinoplan::planner::Pla
                 let ds = b.s_m - a.s_m;
                 assert!(ds > 0.0 && ds <= 0.05 + 1e-9, "step {ds} at {i}");
                 let signed = ds * a.motion.sign();
-                let prim = kinoplan::collision::Primitive::Arc {
+                let prim = kinoplan::motion::Primitive::Arc {
                     curvature_per_m: kappa,
                     length_m: signed,
                 };
@@ -418,7 +419,7 @@ fn a_custom_validator_is_honoured_on_every_motion() {
     let w = world([-1.0, -1.0, 22.0, 12.0], vec![]);
     let forbidden = |x: f64, y: f64| (9.5..=12.5).contains(&x) && y < 8.5;
     let validator =
-        kinoplan::lattice::FnValidator(move |start: &Pose2, p: &kinoplan::collision::Primitive| {
+        kinoplan::collision::FnValidator(move |start: &Pose2, p: &kinoplan::motion::Primitive| {
             let n = 50;
             (0..=n).all(|k| {
                 let q = p.pose_at(start, p.signed_extent() * k as f64 / n as f64);
@@ -625,7 +626,8 @@ fn the_heuristic_cache_is_bounded() {
 // --- The pipeline (Planner::solve): search -> profile -> independent check -> status. ---
 
 use kinoplan::check::{CheckOptions, PathRequest, check_plan};
-use kinoplan::planner::{PlanStatus, PlanningProblem, StageTimings};
+use kinoplan::planner::{PlanStatus, StageTimings};
+use kinoplan::problem::PlanningProblem;
 use kinoplan::profile::{ProfileOptions, profile_path};
 
 #[test]

@@ -10,9 +10,10 @@ use kinoplan::Pose2;
 use kinoplan::check::{CheckOptions, check_plan};
 use kinoplan::lattice::{FnHeuristic, Heuristic, HeuristicMode};
 use kinoplan::map::{Cell, OccupancyGrid, World};
-use kinoplan::planner::{Budget, Plan, Planner, PlannerConfig};
+use kinoplan::planner::{Plan, Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::{Robot, load_robot};
-use kinoplan::scenario::GoalTolerance;
 
 fn amr() -> Robot {
     load_robot(&Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/robots/warehouse-amr.toml"))

@@ -3,7 +3,8 @@
 
 use std::path::Path;
 
-use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::planner::{Planner, PlannerConfig};
+use kinoplan::problem::Budget;
 use kinoplan::scenario::Scenario;
 
 /// (scenario file, expected outcome: Ok((length_m, cusps)) or Err((label, kind)))

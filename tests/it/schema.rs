@@ -352,7 +352,8 @@ fn records_are_byte_identical_across_runs_and_threads_apart_from_ms_fields() {
 fn library_records_of_every_outcome_validate() {
     use kinoplan::check::{CheckOptions, PathRequest, check_plan};
     use kinoplan::evidence::{PlanStatus, Sources, record_failure, record_plan};
-    use kinoplan::planner::{Budget, PlanError, Planner, PlannerConfig};
+    use kinoplan::planner::{PlanError, Planner, PlannerConfig};
+    use kinoplan::problem::Budget;
     use kinoplan::profile::{ProfileError, ProfileOptions, profile_path};
     use kinoplan::scenario::Scenario;
 

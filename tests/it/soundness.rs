@@ -8,9 +8,10 @@ use kinoplan::Pose2;
 use kinoplan::check::{
     CheckOptions, IndependentVerdict, ViolationKind, check_motion_independent, check_path,
 };
-use kinoplan::collision::{CollisionChecker, CollisionOptions, Primitive};
+use kinoplan::collision::{CollisionChecker, CollisionOptions};
 use kinoplan::map::World;
 use kinoplan::map::synthetic::structured_map;
+use kinoplan::motion::Primitive;
 use kinoplan::path::TimedPose;
 use kinoplan::robot::Robot;
 

@@ -34,9 +34,11 @@ use kinoplan::panel::{
     GenerateOptions, GeneratorRecord, MAX_GENERATED_PAIRS, PANEL_SCHEMA, Panel, PanelHeader,
     PanelProblem, generate_pairs,
 };
-use kinoplan::planner::{Budget, Planner, PlannerConfig};
+use kinoplan::planner::{Planner, PlannerConfig};
+use kinoplan::problem::Budget;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
-use kinoplan::scenario::{GoalTolerance, Scenario};
+use kinoplan::scenario::Scenario;
 
 use crate::cli_err;
 use crate::common::{CliError, Output, read_text, stdout_error};

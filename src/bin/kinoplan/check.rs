@@ -6,8 +6,9 @@ use std::process::ExitCode;
 use kinoplan::check::{CheckOptions, PathRequest, check_path, load_path_any};
 use kinoplan::collision::{CollisionChecker, CollisionOptions};
 use kinoplan::map::World;
+use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
-use kinoplan::scenario::{GoalTolerance, Scenario};
+use kinoplan::scenario::Scenario;
 
 use crate::cli_err;
 use crate::common::{CliError, Output};

@@ -5,7 +5,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use kinoplan::evidence::{self, EvidenceRecord, PlanStatus, Sources};
-use kinoplan::planner::{Budget, Planner};
+use kinoplan::planner::Planner;
+use kinoplan::problem::Budget;
 use kinoplan::scenario::{Scenario, ScenarioOverrides};
 
 use crate::cli_err;

@@ -5,8 +5,9 @@ use crate::capi::plan::kp_plan_of_outcome;
 use crate::capi::status::boundary;
 use crate::check::CheckOptions;
 use crate::geom::Pose2;
-use crate::lattice::GoalTolerance;
-use crate::planner::{Budget, PlanStatus, PlanningProblem};
+use crate::planner::PlanStatus;
+use crate::problem::GoalTolerance;
+use crate::problem::{Budget, PlanningProblem};
 use crate::profile::{ProfileOptions, profile_path};
 
 fn plan_check(plan: *const KpPlan) -> KpPlanCheck {

@@ -14,9 +14,10 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use kinoplan::check::{IndependentVerdict, check_motion_independent, check_pose_independent};
-use kinoplan::collision::{CollisionChecker, CollisionOptions, MotionVerdict, Primitive};
+use kinoplan::collision::{CollisionChecker, CollisionOptions, MotionVerdict};
 use kinoplan::map::synthetic::SplitMix64;
 use kinoplan::map::{Cell, OccupancyGrid, World};
+use kinoplan::motion::Primitive;
 use kinoplan::{Footprint, Pose2};
 use rayon::prelude::*;
 
