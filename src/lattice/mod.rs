@@ -1,7 +1,7 @@
 //! The search lattice: motion primitives per platform, their costs, the heuristics, analytic
 //! expansion, and the [`SearchProblem`] the planner hands to [`crate::search::astar`].
 //!
-//! Entry points: [`LatticeSpec`], [`CostModel`], [`LatticeProblem`], [`MotionValidator`],
+//! Entry points: [`LatticeSpec`], [`CostModel`], [`LatticeProblem`] (with its [`LatticeRoles`]), [`MotionValidator`],
 //! [`ObstacleHeuristic`], [`Heuristic`] (a pluggable cost-to-go, [`FnHeuristic`] for closures,
 //! combined per [`HeuristicMode`]). Motions are [`Primitive`]s of [`crate::motion`] (signed
 //! lengths and angles).
@@ -157,6 +157,18 @@ impl CostModel {
     }
 }
 
+/// What a lattice search asks of its caller: which motions are free, a sound 2D lower bound
+/// on the remaining length, and whether to stop.
+#[derive(Clone, Copy)]
+pub struct LatticeRoles<'a> {
+    /// Motion validity.
+    pub validator: &'a dyn MotionValidator,
+    /// The obstacle-aware 2D lower bound.
+    pub heuristic2d: &'a ObstacleHeuristic,
+    /// Returns true to stop (time budget, cancellation).
+    pub stop: &'a dyn Fn() -> bool,
+}
+
 /// The lattice search problem for one query.
 pub struct LatticeProblem<'a> {
     /// The lattice.
@@ -171,9 +183,9 @@ pub struct LatticeProblem<'a> {
     pub goal: Pose2,
     /// Goal tolerance.
     pub tolerance: GoalTolerance,
-    /// Maximum number of gear changes (cusps); `None` = unlimited.
+    /// Maximum number of gear changes (cusps); `None` = unlimited. Set after construction.
     pub max_gear_changes: Option<u32>,
-    /// Try analytic expansion at all.
+    /// Try analytic expansion at all. Set after construction.
     pub analytic: bool,
     /// Weight on the heuristic (>= 1; 1 keeps it admissible). Set after construction.
     pub heuristic_weight: f64,
@@ -191,31 +203,28 @@ pub struct LatticeProblem<'a> {
 }
 
 impl<'a> LatticeProblem<'a> {
-    /// A problem; counters start at zero.
-    #[allow(clippy::too_many_arguments)]
+    /// A problem for `goal` within `tolerance`; unlimited gear changes, analytic expansion
+    /// on, heuristic weight 1, the built-in heuristic only (set the public fields to change
+    /// them); counters start at zero.
     pub fn new(
         spec: &'a LatticeSpec,
         costs: CostModel,
-        validator: &'a dyn MotionValidator,
-        heuristic2d: &'a ObstacleHeuristic,
+        roles: LatticeRoles<'a>,
         goal: Pose2,
         tolerance: GoalTolerance,
-        max_gear_changes: Option<u32>,
-        analytic: bool,
-        stop: &'a dyn Fn() -> bool,
     ) -> Self {
         Self {
             spec,
             costs,
-            validator,
-            heuristic2d,
+            validator: roles.validator,
+            heuristic2d: roles.heuristic2d,
             goal,
             tolerance,
-            max_gear_changes,
-            analytic,
+            max_gear_changes: None,
+            analytic: true,
             heuristic_weight: 1.0,
             custom_heuristic: None,
-            stop,
+            stop: roles.stop,
             motion_checks: 0,
             shots_tried: 0,
             since_shot: usize::MAX / 2,

@@ -65,7 +65,8 @@ use crate::collision::{
 use crate::failure::Label;
 use crate::geom::Pose2;
 use crate::lattice::{
-    CostModel, Heuristic, HeuristicMode, LatticeProblem, LatticeSpec, ObstacleHeuristic,
+    CostModel, Heuristic, HeuristicMode, LatticeProblem, LatticeRoles, LatticeSpec,
+    ObstacleHeuristic,
 };
 use crate::map::{Cell, CellRegion, World};
 use crate::motion::Primitive;

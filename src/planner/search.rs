@@ -214,18 +214,14 @@ impl Planner {
             extra: self.validator.as_deref(),
         };
         let t1 = Instant::now();
-        let max_gear_changes = self.config.max_gear_changes;
-        let mut problem = LatticeProblem::new(
-            &spec,
-            self.cost_model(),
-            &validator,
-            &h2d,
-            goal,
-            tolerance,
-            max_gear_changes,
-            self.config.analytic_expansion,
-            &stop,
-        );
+        let roles = LatticeRoles {
+            validator: &validator,
+            heuristic2d: &h2d,
+            stop: &stop,
+        };
+        let mut problem = LatticeProblem::new(&spec, self.cost_model(), roles, goal, tolerance);
+        problem.max_gear_changes = self.config.max_gear_changes;
+        problem.analytic = self.config.analytic_expansion;
         problem.heuristic_weight = self.config.heuristic_weight;
         problem.custom_heuristic = self
             .heuristic
