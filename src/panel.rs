@@ -43,6 +43,7 @@ pub const MAX_GENERATED_PAIRS: usize = 1_000_000;
 
 /// Why a panel could not be read or generated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PanelError {
     /// A line is not valid JSON or has a wrong or unknown key.
     #[error("{file}: line {line}: {message}")]

@@ -33,6 +33,7 @@ pub struct TimedPose {
 
 /// Why a path could not be read or built. Every variant names the place and the value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PathError {
     /// The text is not valid JSON, or has the wrong shape.
     #[error("{0}")]

@@ -26,6 +26,7 @@ use crate::robot::{Footprint, RobotError};
 
 /// Why a ROS value cannot be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RosError {
     /// The footprint string is not a list of points.
     #[error("footprint string {text:?}: {reason}; expected \"[[x, y], [x, y], ...]\" in metres")]

@@ -35,6 +35,7 @@ use crate::problem::GoalTolerance;
 
 /// Errors of scenario loading.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ScenarioError {
     /// The scenario file cannot be read.
     #[error("cannot read scenario {file}: {message}")]

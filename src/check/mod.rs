@@ -264,6 +264,7 @@ pub struct PathRequest {
 
 /// Why a check could not run (bad input, not an infeasible path).
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CheckError {
     /// The path has no poses.
     #[error("the path has no poses")]

@@ -14,6 +14,7 @@ use super::CheckOptions;
     Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, schemars::JsonSchema,
 )]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum ViolationKind {
     /// The first pose is not the requested start.
     StartMismatch,

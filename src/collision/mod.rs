@@ -116,6 +116,7 @@ impl Default for CollisionOptions {
 
 /// Errors of building a checker.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CollisionError {
     /// An option is out of range.
     #[error("collision option `{field}` = {value}: {reason}")]

@@ -167,6 +167,7 @@ impl CurveModel {
 
 /// Why a steering query cannot be answered.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum CurveError {
     /// The radius is not a finite positive number.
     #[error("radius_m {radius_m} is not a finite positive number of metres")]

@@ -135,6 +135,7 @@ fn too_large_message(width: &usize, height: &usize, max_cells: &usize) -> String
 /// Errors of map loading and map construction. Each names the file (or `<input>`), the field
 /// and the offending value.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum MapError {
     /// A file could not be read.
     #[error("cannot read map file {}: {message}", one_line(&.path.display().to_string()))]

@@ -5,6 +5,7 @@ use super::*;
 /// Why a pose cannot start or end a plan.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "problem", rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum PoseProblem {
     /// A coordinate is NaN or infinite.
     NotFinite,
@@ -61,6 +62,7 @@ impl std::fmt::Display for PoseProblem {
 
 /// The failures a navigation stack handles, one variant each.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlanError {
     /// A planner setting is out of range.
     #[error("planner setting `{field}` = {value}: {reason}")]

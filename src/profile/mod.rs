@@ -250,6 +250,7 @@ pub struct Trajectory {
 /// Why no profile was produced. Each variant names the place (path sample index and `s_m`)
 /// and the values.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ProfileError {
     /// The path is malformed.
     #[error("invalid path: {0}")]

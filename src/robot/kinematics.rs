@@ -133,6 +133,7 @@ pub struct Rollout {
 
 /// Why a rollout could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RolloutError {
     /// Fewer than two rows: the last row only marks the end time.
     #[error("need at least two command rows (the last one marks the end time), got {0}")]

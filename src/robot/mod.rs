@@ -22,6 +22,7 @@ pub use footprint::Footprint;
 /// An error in a robot description: a bad value, a missing or unknown key, or an unreadable
 /// file. Every variant names the key (and the file when one was read) and the value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RobotError {
     /// A key holds a value outside its valid range.
     #[error("{}`{key}` = {value}: {reason}", file_prefix(.file))]
