@@ -2,6 +2,49 @@
 
 use super::*;
 
+/// Which obstacle a pose overlaps. Written `occupied map cells` or `obstacle N` (a polygon,
+/// 0-based) in messages and records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ObstacleRef {
+    /// Occupied cells of the map.
+    MapCells,
+    /// Polygon obstacle `N` (0-based, in file order).
+    Polygon(usize),
+}
+
+impl std::fmt::Display for ObstacleRef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ObstacleRef::MapCells => f.write_str("occupied map cells"),
+            ObstacleRef::Polygon(i) => write!(f, "obstacle {i}"),
+        }
+    }
+}
+
+impl Serialize for ObstacleRef {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+/// Which search budget ran out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BudgetLimit {
+    /// [`PlannerConfig::max_expansions`] expansions.
+    MaxExpansions(usize),
+    /// [`PlannerConfig::time_budget_ms`] milliseconds (or the caller's deadline).
+    TimeBudgetMs(f64),
+}
+
+impl std::fmt::Display for BudgetLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BudgetLimit::MaxExpansions(n) => write!(f, "max_expansions = {n}"),
+            BudgetLimit::TimeBudgetMs(t) => write!(f, "time_budget_ms = {t}"),
+        }
+    }
+}
+
 /// Why a pose cannot start or end a plan.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "problem", rename_all = "snake_case")]
@@ -16,8 +59,8 @@ pub enum PoseProblem {
     },
     /// The footprint overlaps an obstacle.
     InCollision {
-        /// Which obstacle: `"map"` (occupied cells) or `"obstacle N"` (a polygon, 0-based).
-        obstacle: String,
+        /// Which obstacle.
+        obstacle: ObstacleRef,
         /// Penetration depth, metres, when known.
         depth_m: Option<f64>,
     },
@@ -113,8 +156,8 @@ pub enum PlanError {
     /// The expansion or time budget ran out.
     #[error("search budget exhausted: {budget} after {} expansions{}", .stats.expansions, reverse_hint(.reverse_would_help))]
     BudgetExhausted {
-        /// Which budget: `"max_expansions = N"` or `"time_budget_ms = T"`.
-        budget: String,
+        /// Which budget.
+        budget: BudgetLimit,
         /// Counters and timings of the search.
         stats: PlanStats,
         /// For a forward-only robot: whether a search that may reverse found a path.

@@ -80,7 +80,7 @@ mod search;
 pub mod solve;
 
 pub use config::PlannerConfig;
-pub use error::{PlanError, PoseProblem};
+pub use error::{BudgetLimit, ObstacleRef, PlanError, PoseProblem};
 
 use crate::problem::{Budget, GoalTolerance};
 pub use solve::{Failure, Metrics, Outcome, PlanStatus, StageTimings};
@@ -365,10 +365,7 @@ impl Planner {
                 HitCause::OutOfMap => PoseProblem::OutOfMap { depth_m },
                 HitCause::Unknown => PoseProblem::UnknownSpace,
                 HitCause::Obstacle => PoseProblem::InCollision {
-                    obstacle: polygon_index.map_or_else(
-                        || "occupied map cells".to_string(),
-                        |i| format!("obstacle {i}"),
-                    ),
+                    obstacle: polygon_index.map_or(ObstacleRef::MapCells, ObstacleRef::Polygon),
                     depth_m,
                 },
             }),

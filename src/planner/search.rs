@@ -183,7 +183,7 @@ impl Planner {
                 PlanError::Cancelled { stats }
             } else {
                 PlanError::BudgetExhausted {
-                    budget: format!("time_budget_ms = {}", self.config.time_budget_ms),
+                    budget: BudgetLimit::TimeBudgetMs(self.config.time_budget_ms),
                     stats,
                     reverse_would_help: None,
                 }
@@ -256,7 +256,7 @@ impl Planner {
             }
             SearchStatus::ExpansionBudget => {
                 return Err(PlanError::BudgetExhausted {
-                    budget: format!("max_expansions = {}", self.config.max_expansions),
+                    budget: BudgetLimit::MaxExpansions(self.config.max_expansions),
                     stats,
                     reverse_would_help: None,
                 });

@@ -484,7 +484,10 @@ fn a_passed_deadline_stops_before_searching_and_leaves_the_reverse_probe_unknown
                 stats,
                 reverse_would_help,
             } => {
-                assert!(budget.starts_with("time_budget_ms"), "{name}: {budget}");
+                assert!(
+                    matches!(budget, kinoplan::planner::BudgetLimit::TimeBudgetMs(_)),
+                    "{name}: {budget}"
+                );
                 assert_eq!(stats.expansions, 0, "{name}");
                 assert_eq!(*reverse_would_help, None, "{name}");
             }
