@@ -127,11 +127,10 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
-    cc.reset_stats();
+    let mut s = kinoplan::collision::CollisionStats::default();
     for (p, m) in &ms {
-        let _ = cc.check_motion(p, m);
+        s += cc.check_motion_counted(p, m).1;
     }
-    let s = cc.stats();
     eprintln!(
         "swept: {} of {} motions free, {:.2} steps/motion, {:.2} exact steps/motion",
         free_motions,

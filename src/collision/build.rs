@@ -1,7 +1,6 @@
 //! Building the checker from a world, and updating it after cells changed.
 
 use std::f64::consts::FRAC_1_SQRT_2;
-use std::sync::atomic::AtomicU64;
 
 use super::esdf::{self, DistanceField};
 use super::footprint::FootprintModel;
@@ -271,11 +270,6 @@ impl CollisionChecker {
             grid,
             polygons_local,
             blocked_grid_cells,
-            pose_checks: AtomicU64::new(0),
-            exact_pose_checks: AtomicU64::new(0),
-            motion_checks: AtomicU64::new(0),
-            motion_steps: AtomicU64::new(0),
-            exact_motion_steps: AtomicU64::new(0),
         })
     }
 

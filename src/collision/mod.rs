@@ -8,7 +8,9 @@
 //! - [`CollisionChecker::is_pose_free`] (fast, exact), [`CollisionChecker::check_pose`] (which
 //!   cause, which polygon, how deep), [`CollisionChecker::clearance_m`] (signed, exact).
 //! - [`CollisionChecker::check_motion`] with a [`Primitive`] -> [`MotionVerdict`].
-//! - [`CollisionChecker::stats`]: counters of the checks performed.
+//! - [`CollisionChecker::is_pose_free_counted`], [`CollisionChecker::check_motion_counted`]:
+//!   the same answers with the work each query did ([`CollisionStats`], per query: a checker
+//!   shared across threads keeps no shared counters).
 //! - [`CollisionChecker::update_cells`]: after grid cells of a [`crate::map::CellRegion`] changed (see
 //!   [`World::set_cells`]), brings the checker to exactly the state a rebuild would give, doing
 //!   only local work ([`CheckerUpdate`] reports it); [`CollisionChecker::has_same_state_as`]
@@ -67,7 +69,6 @@ mod sweep;
 pub mod validity;
 
 use std::f64::consts::FRAC_1_SQRT_2;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use build::{GridInfo, RejectField};
 use esdf::DistanceField;
@@ -221,7 +222,7 @@ pub enum PoseVerdict {
     },
 }
 
-/// Counters of the checks a checker performed (since construction or the last reset).
+/// The work of one query, or of many summed with `+=`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct CollisionStats {
     /// Pose checks asked for (`is_pose_free`, `check_pose`).
@@ -234,6 +235,16 @@ pub struct CollisionStats {
     pub motion_steps: u64,
     /// Steps that needed parry's exact distance.
     pub exact_motion_steps: u64,
+}
+
+impl std::ops::AddAssign for CollisionStats {
+    fn add_assign(&mut self, o: Self) {
+        self.pose_checks += o.pose_checks;
+        self.exact_pose_checks += o.exact_pose_checks;
+        self.motion_checks += o.motion_checks;
+        self.motion_steps += o.motion_steps;
+        self.exact_motion_steps += o.exact_motion_steps;
+    }
 }
 
 /// Footprint vs world checker. See the module docs.
@@ -258,11 +269,6 @@ pub struct CollisionChecker {
     /// module).
     world: World,
     runs: Option<RowRuns>,
-    pose_checks: AtomicU64,
-    exact_pose_checks: AtomicU64,
-    motion_checks: AtomicU64,
-    motion_steps: AtomicU64,
-    exact_motion_steps: AtomicU64,
 }
 
 impl CollisionChecker {
@@ -337,30 +343,6 @@ impl CollisionChecker {
     /// pieces).
     pub fn obstacle_part_count(&self) -> usize {
         self.obstacles.len()
-    }
-
-    /// A snapshot of the counters.
-    pub fn stats(&self) -> CollisionStats {
-        CollisionStats {
-            pose_checks: self.pose_checks.load(Ordering::Relaxed),
-            exact_pose_checks: self.exact_pose_checks.load(Ordering::Relaxed),
-            motion_checks: self.motion_checks.load(Ordering::Relaxed),
-            motion_steps: self.motion_steps.load(Ordering::Relaxed),
-            exact_motion_steps: self.exact_motion_steps.load(Ordering::Relaxed),
-        }
-    }
-
-    /// Sets all counters to zero.
-    pub fn reset_stats(&self) {
-        for c in [
-            &self.pose_checks,
-            &self.exact_pose_checks,
-            &self.motion_checks,
-            &self.motion_steps,
-            &self.exact_motion_steps,
-        ] {
-            c.store(0, Ordering::Relaxed);
-        }
     }
 
     /// A lower bound on the distance from a world point to the nearest obstacle or to the

@@ -1,12 +1,10 @@
 //! Pose checks: exact, fast (distance field first), with cause, and signed clearance.
 
-use std::sync::atomic::Ordering;
-
 use super::build::RejectField;
 use super::footprint::tf;
 use super::shapes::PartTag;
 use super::sweep::cause_of;
-use super::{CollisionChecker, HitCause, PoseVerdict};
+use super::{CollisionChecker, CollisionStats, HitCause, PoseVerdict};
 use crate::geom::Pose2;
 
 impl CollisionChecker {
@@ -55,7 +53,20 @@ impl CollisionChecker {
     /// Exact (agrees with [`CollisionChecker::is_pose_free_exact`]); a non-finite pose is not
     /// free.
     pub fn is_pose_free(&self, pose: &Pose2) -> bool {
-        self.pose_checks.fetch_add(1, Ordering::Relaxed);
+        self.is_pose_free_counted(pose).0
+    }
+
+    /// [`CollisionChecker::is_pose_free`] with the work it did: one pose check, and whether
+    /// parry's exact narrow phase had to decide (the distance field decides most poses).
+    pub fn is_pose_free_counted(&self, pose: &Pose2) -> (bool, CollisionStats) {
+        let mut n = CollisionStats {
+            pose_checks: 1,
+            ..CollisionStats::default()
+        };
+        (self.pose_free(pose, &mut n), n)
+    }
+
+    fn pose_free(&self, pose: &Pose2, n: &mut CollisionStats) -> bool {
         if !pose.is_finite() {
             return false;
         }
@@ -85,7 +96,7 @@ impl CollisionChecker {
         {
             return true;
         }
-        self.exact_pose_checks.fetch_add(1, Ordering::Relaxed);
+        n.exact_pose_checks += 1;
         self.exact_free(x, y, th, c, s)
     }
 
@@ -108,8 +119,6 @@ impl CollisionChecker {
 
     /// Which cause, which polygon, how deep: the pose-level verdict for error messages.
     pub fn check_pose(&self, pose: &Pose2) -> PoseVerdict {
-        self.pose_checks.fetch_add(1, Ordering::Relaxed);
-        self.exact_pose_checks.fetch_add(1, Ordering::Relaxed);
         if !pose.is_finite() {
             return PoseVerdict::Collision {
                 cause: HitCause::OutOfMap,

@@ -1,11 +1,10 @@
 //! The sound swept check of one motion (conservative advancement).
 
 use std::f64::consts::TAU;
-use std::sync::atomic::Ordering;
 
 use super::footprint::{MAX_COVER, tf};
 use super::shapes::PartTag;
-use super::{CollisionChecker, HitCause, MotionVerdict, Primitive};
+use super::{CollisionChecker, CollisionStats, HitCause, MotionVerdict, Primitive};
 use crate::geom::Pose2;
 
 impl CollisionChecker {
@@ -14,7 +13,26 @@ impl CollisionChecker {
     /// [`HitCause::OutOfMap`]. Arcs and rotations longer than a full turn are checked over
     /// one full turn (the poses repeat).
     pub fn check_motion(&self, start: &Pose2, primitive: &Primitive) -> MotionVerdict {
-        self.motion_checks.fetch_add(1, Ordering::Relaxed);
+        self.check_motion_counted(start, primitive).0
+    }
+
+    /// [`CollisionChecker::check_motion`] with the work it did: one motion check, its
+    /// conservative-advancement steps and how many of them needed parry's exact distance.
+    /// Per query, so a checker shared across threads counts nothing shared.
+    pub fn check_motion_counted(
+        &self,
+        start: &Pose2,
+        primitive: &Primitive,
+    ) -> (MotionVerdict, CollisionStats) {
+        let mut n = CollisionStats {
+            motion_checks: 1,
+            ..CollisionStats::default()
+        };
+        let verdict = self.sweep(start, primitive, &mut n);
+        (verdict, n)
+    }
+
+    fn sweep(&self, start: &Pose2, primitive: &Primitive, n: &mut CollisionStats) -> MotionVerdict {
         if !start.is_finite() || !primitive.is_finite() {
             return MotionVerdict::Hit {
                 at: 0.0,
@@ -156,9 +174,8 @@ impl CollisionChecker {
             }
             u = (u + step_of(keep.max(tol), v_max)).min(total);
         };
-        self.motion_steps.fetch_add(steps, Ordering::Relaxed);
-        self.exact_motion_steps
-            .fetch_add(exact_steps, Ordering::Relaxed);
+        n.motion_steps = steps;
+        n.exact_motion_steps = exact_steps;
         verdict
     }
 }

@@ -97,6 +97,7 @@ fn fast_pose_path_agrees_with_plain_parry_on_random_poses() {
     let cc = checker(&world, &study_footprint());
     let mut rng = SplitMix64::new(42);
     let mut colliding = 0;
+    let mut stats = kinoplan::collision::CollisionStats::default();
     let n = 4000;
     for _ in 0..n {
         let p = Pose2::new(
@@ -104,7 +105,9 @@ fn fast_pose_path_agrees_with_plain_parry_on_random_poses() {
             rng.range(-0.3, 20.3),
             rng.range(-PI, PI),
         );
-        let fast = cc.is_pose_free(&p);
+        let (fast, work) = cc.is_pose_free_counted(&p);
+        stats += work;
+        assert_eq!(fast, cc.is_pose_free(&p), "pose {p:?}");
         assert_eq!(fast, reference.is_free(&p), "pose {p:?}");
         assert_eq!(fast, cc.is_pose_free_exact(&p), "pose {p:?}");
         assert_eq!(fast, cc.check_pose(&p) == PoseVerdict::Free, "pose {p:?}");
@@ -117,14 +120,9 @@ fn fast_pose_path_agrees_with_plain_parry_on_random_poses() {
         colliding > n / 20 && colliding < n / 2,
         "colliding {colliding}"
     );
-    let stats = cc.stats();
-    // n fast checks plus n `check_pose` calls (always exact); most fast checks are decided
-    // by the distance field.
-    assert_eq!(stats.pose_checks, 2 * n as u64);
-    assert!(
-        stats.exact_pose_checks - (n as u64) < n as u64 / 2,
-        "{stats:?}"
-    );
+    // n counted fast checks; most are decided by the distance field.
+    assert_eq!(stats.pose_checks, n as u64);
+    assert!(stats.exact_pose_checks < n as u64 / 2, "{stats:?}");
 }
 
 #[test]
@@ -689,13 +687,18 @@ fn checker_is_send_and_sync_and_counts() {
     let world = World::from_grid(structured_map(1));
     let cc = checker(&world, &study_footprint());
     let start = Pose2::new(10.0, 10.0, 0.0);
-    let _ = cc.check_motion(&start, &Primitive::Rotate { angle_rad: 1.0 });
-    let _ = cc.check_motion(&start, &Primitive::Straight { length_m: 1.0 });
-    let s = cc.stats();
+    let mut s = kinoplan::collision::CollisionStats::default();
+    for p in [
+        Primitive::Rotate { angle_rad: 1.0 },
+        Primitive::Straight { length_m: 1.0 },
+    ] {
+        let (verdict, work) = cc.check_motion_counted(&start, &p);
+        assert_eq!(verdict, cc.check_motion(&start, &p));
+        s += work;
+    }
     assert_eq!(s.motion_checks, 2);
     assert!(s.motion_steps >= 2);
-    cc.reset_stats();
-    assert_eq!(cc.stats(), Default::default());
+    assert!(s.exact_motion_steps <= s.motion_steps);
 }
 
 #[test]
