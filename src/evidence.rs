@@ -12,7 +12,7 @@
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::check::{CheckError, PlanCheck};
 use crate::geom::Pose2;
@@ -32,7 +32,7 @@ pub use crate::planner::{Failure, Metrics, PlanStatus};
 pub const SCHEMA: &str = "kinoplan/evidence/v1";
 
 /// The map as used.
-#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct MapInputs {
     /// The map file, as given.
     pub path: Option<String>,
@@ -57,7 +57,7 @@ pub struct MapInputs {
 }
 
 /// The robot as used, with derived quantities.
-#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RobotInputs {
     /// The robot file, as given.
     pub path: Option<String>,

@@ -1,6 +1,6 @@
 //! The robot's footprint in its base frame: a simple polygon (convex or not) or a circle.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::RobotError;
 use crate::geom::polygon::{
@@ -12,7 +12,7 @@ use crate::geom::polygon::{
 ///
 /// Polygons are stored counter-clockwise. The reference point (origin of the base frame) need
 /// not lie inside the footprint.
-#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Footprint {
     /// A simple polygon, counter-clockwise vertices `[x_m, y_m]`.

@@ -13,7 +13,7 @@ pub mod kinematics;
 
 use std::f64::consts::FRAC_PI_2;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 pub use file::load_robot;
 pub(crate) use file::toml_error_sentence;
@@ -127,7 +127,7 @@ fn positive_opt(key: &str, value: Option<f64>) -> Result<(), RobotError> {
 
 /// Optional body limits of a differential drive, as velocity smoothers of navigation stacks
 /// have them. `None` means no limit beyond the wheels'.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct BodyLimits {
     /// Forward speed limit, m/s.
     pub max_speed_mps: Option<f64>,
@@ -146,7 +146,7 @@ pub struct BodyLimits {
 /// A differential-drive base: two driven wheels on one axle; it can spin in place.
 ///
 /// `v = r/2 (wR + wL)`, `omega = r/L (wR - wL)` (DESIGN §1).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct DiffDrive {
     /// Wheel radius r, metres.
     pub wheel_radius_m: f64,
@@ -237,7 +237,7 @@ impl DiffDrive {
 
 /// A car-like base (bicycle model, reference point at the rear-axle centre). It turns with
 /// radius at least `R_min = L / tan(delta_max)` and can never rotate in place.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Car {
     /// Wheelbase L, metres.
     pub wheelbase_m: f64,
@@ -344,7 +344,7 @@ fn min_opt(a: f64, b: Option<f64>) -> f64 {
 }
 
 /// The kinematic platform of a robot.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "model", rename_all = "kebab-case")]
 pub enum Platform {
     /// Differential drive (`model = "diff-drive"`).
@@ -393,7 +393,7 @@ impl Platform {
 }
 
 /// A robot: a name, a footprint and a kinematic platform with its limits.
-#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Robot {
     /// A human-readable name.
     pub name: String,
