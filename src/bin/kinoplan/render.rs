@@ -193,8 +193,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     }
     if let Some(r) = &args.robot {
         let robot = load_robot(r)?;
-        let v = serde_json::to_value(&robot)?;
-        let (shape, limits) = render::robot_view(&v);
+        let (shape, limits) = render::robot_view(&robot);
         scene.footprint = shape;
         scene.limits = limits;
     }

@@ -1,0 +1,153 @@
+//! What a picture shows: the [`Scene`] and its parts (footprint shape, trajectory samples,
+//! platform limits, check report), and the path facts the drawing needs ([`cusp_indices`]).
+
+use serde::Deserialize;
+
+use super::Raster;
+use crate::geom::Pose2;
+use crate::path::{Motion, PathSample};
+
+/// A footprint to draw: a polygon in the base frame, or a disk about the reference point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// Vertices `[x_m, y_m]` in the base frame.
+    Polygon(Vec<[f64; 2]>),
+    /// Radius, metres.
+    Circle(f64),
+}
+
+/// One trajectory sample as drawn in the plots.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+pub struct TimePoint {
+    /// Time, seconds.
+    pub t_s: f64,
+    /// Signed speed, m/s.
+    pub v_mps: f64,
+    /// Left wheel speed, rad/s (differential drive).
+    #[serde(default)]
+    pub wheel_left_radps: Option<f64>,
+    /// Right wheel speed, rad/s (differential drive).
+    #[serde(default)]
+    pub wheel_right_radps: Option<f64>,
+    /// Steering angle, radians (car).
+    #[serde(default)]
+    pub steer_rad: Option<f64>,
+}
+
+/// The platform limits drawn in the plots (each `None` when unknown).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Limits {
+    /// Forward speed limit, m/s.
+    pub max_speed_mps: Option<f64>,
+    /// Reverse speed limit (positive), m/s.
+    pub max_reverse_speed_mps: Option<f64>,
+    /// Steering limit, radians (car).
+    pub max_steer_rad: Option<f64>,
+    /// Wheel speed limit, rad/s (differential drive).
+    pub max_wheel_speed_radps: Option<f64>,
+}
+
+/// One violation of a check report, as in DESIGN §7.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct Violation {
+    /// The violation kind (`collision`, `curvature_exceeded`, ...).
+    pub kind: String,
+    /// The failure label.
+    #[serde(default)]
+    pub label: Option<String>,
+    /// Index into the path, when the violation is at a sample.
+    #[serde(default)]
+    pub index: Option<usize>,
+    /// Distance along the path, metres.
+    #[serde(default)]
+    pub s_m: Option<f64>,
+    /// The offending value.
+    #[serde(default)]
+    pub value: Option<f64>,
+    /// The limit it breaks.
+    #[serde(default)]
+    pub limit: Option<f64>,
+    /// One sentence.
+    #[serde(default)]
+    pub message: Option<String>,
+}
+
+/// A check report (the `check` of a plan record, or a `kinoplan check` answer): only the
+/// fields drawn are read.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct CheckReport {
+    /// Whether the path passed.
+    #[serde(default)]
+    pub feasible: Option<bool>,
+    /// The violations found, first first.
+    #[serde(default)]
+    pub violations: Vec<Violation>,
+}
+
+/// Everything a picture shows. Build one with [`Scene::from_record`] or by hand.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Scene {
+    /// Title line.
+    pub title: String,
+    /// Lines under the title (metrics, failure).
+    pub notes: Vec<String>,
+    /// World bounds `[min_x, min_y, max_x, max_y]`, metres.
+    pub bounds_m: [f64; 4],
+    /// The map raster, if any.
+    pub raster: Option<Raster>,
+    /// Polygon obstacles, vertices in metres.
+    pub obstacles_m: Vec<Vec<[f64; 2]>>,
+    /// The robot footprint.
+    pub footprint: Option<Shape>,
+    /// The path samples.
+    pub path: Vec<PathSample>,
+    /// Start pose.
+    pub start: Option<Pose2>,
+    /// Goal pose.
+    pub goal: Option<Pose2>,
+    /// Goal position tolerance, metres.
+    pub goal_tolerance_m: Option<f64>,
+    /// Trajectory samples, time order.
+    pub trajectory: Vec<TimePoint>,
+    /// Platform limits.
+    pub limits: Limits,
+    /// The check report, when there is one.
+    pub check: Option<CheckReport>,
+}
+
+impl Scene {
+    /// The first violation and the pose where it happens (by index, else by `s_m`).
+    pub fn first_violation(&self) -> Option<(&Violation, Option<Pose2>)> {
+        let v = self.check.as_ref()?.violations.first()?;
+        let pose = v
+            .index
+            .and_then(|i| self.path.get(i).map(|s| s.pose))
+            .or_else(|| {
+                let s = v.s_m?;
+                self.path
+                    .iter()
+                    .min_by(|a, b| (a.s_m - s).abs().total_cmp(&(b.s_m - s).abs()))
+                    .map(|p| p.pose)
+            });
+        Some((v, pose))
+    }
+}
+
+/// Indices of the path samples where the gear changes (forward <-> reverse, through any
+/// rotation), i.e. the cusps.
+pub fn cusp_indices(path: &[PathSample]) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut last: Option<Motion> = None;
+    for (i, s) in path.iter().enumerate() {
+        if s.motion == Motion::Rotate {
+            continue;
+        }
+        if let Some(m) = last
+            && m != s.motion
+        {
+            out.push(i);
+        }
+        last = Some(s.motion);
+    }
+    out
+}
