@@ -18,8 +18,8 @@ use super::{CheckReport, Limits, RenderError, Scene, Shape, TimePoint};
 use crate::evidence::{MapInputs, RobotInputs};
 use crate::geom::Pose2;
 use crate::path::PathSample;
+use crate::problem::GoalTolerance;
 use crate::robot::{Footprint, Platform, Robot};
-use crate::scenario::GoalTolerance;
 
 /// `failure` of a record.
 #[derive(Deserialize)]
@@ -193,7 +193,8 @@ mod tests {
 
     use super::*;
     use crate::evidence::{Sources, plan_and_record};
-    use crate::planner::{Budget, Planner, PlannerConfig};
+    use crate::planner::{Planner, PlannerConfig};
+    use crate::problem::Budget;
     use crate::scenario::Scenario;
 
     fn root() -> &'static Path {
