@@ -2,6 +2,7 @@
 //!
 //! Modules, bottom layer first (a module uses only the layers above it in this list):
 //!
+//! - [`text`]: message helpers (one-line echoes of user text, numbers, counts, byte sizes).
 //! - [`geom`]: poses in SE(2), normalised angles, heading bins.
 //! - [`failure`]: the failure labels of DESIGN §7 as a type, and the one failure value.
 //! - [`motion`]: one motion vocabulary: primitives (straight, arc, rotation), their closed
