@@ -28,23 +28,6 @@ pub(crate) fn number(v: f64) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn numbers_are_short() {
-        assert_eq!(super::number(1e-300), "1e-300");
-        assert_eq!(super::number(-2.5e12), "-2.5e12");
-        assert_eq!(super::number(0.05), "0.05");
-        assert_eq!(super::number(f64::NAN), "NaN");
-    }
-
-    #[test]
-    fn control_characters_are_escaped() {
-        assert_eq!(super::one_line("a\r\nb\0"), "a\\r\\nb\\u{0}");
-        assert_eq!(super::one_line("x_m, é"), "x_m, é");
-    }
-}
-
 /// A byte count in human units: `12 GB`, `3.5 TB` (powers of 1000).
 pub fn human_bytes(bytes: f64) -> String {
     let units = ["bytes", "kB", "MB", "GB", "TB", "PB", "EB"];
@@ -67,5 +50,22 @@ pub fn human_count(n: f64) -> String {
         format!("{n:.0}")
     } else {
         format!("{n:.2e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn numbers_are_short() {
+        assert_eq!(super::number(1e-300), "1e-300");
+        assert_eq!(super::number(-2.5e12), "-2.5e12");
+        assert_eq!(super::number(0.05), "0.05");
+        assert_eq!(super::number(f64::NAN), "NaN");
+    }
+
+    #[test]
+    fn control_characters_are_escaped() {
+        assert_eq!(super::one_line("a\r\nb\0"), "a\\r\\nb\\u{0}");
+        assert_eq!(super::one_line("x_m, é"), "x_m, é");
     }
 }

@@ -239,8 +239,7 @@ pub(super) fn cause_text(contact: Contact) -> String {
     }
 }
 
-/// The accuracy of [`Margins::min_clearance_m`], metres.
-
+/// The checker's reading of a motion primitive as a motion to sweep.
 pub(super) fn sweep_motion(p: &Primitive) -> SweepMotion {
     match *p {
         Primitive::Straight { length_m } => SweepMotion {

@@ -175,7 +175,7 @@ pub struct CheckStats {
 /// The verdict on a path or trajectory.
 #[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct FeasibilityReport {
-    /// Schema name, [`REPORT_SCHEMA`].
+    /// Schema name, [`super::REPORT_SCHEMA`].
     pub schema: &'static str,
     /// True when there is no violation.
     pub feasible: bool,

@@ -3,7 +3,7 @@
 //!
 //! Entry points: [`Planner`], [`PlannerConfig`], [`Plan`], [`PlanError`], [`Budget`]; the
 //! pipeline search -> velocity profile -> independent check is [`Planner::solve`]
-//! ([`PlanningProblem`] in, [`Outcome`] with its [`PlanStatus`] out; see [`solve`]).
+//! ([`PlanningProblem`](crate::problem::PlanningProblem) in, [`Outcome`] with its [`PlanStatus`] out; see [`solve`]).
 //! [`Planner::plan`] is the search alone.
 //!
 //! A [`Planner`] is built once per robot and world (it builds the collision checker and its
