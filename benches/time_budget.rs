@@ -17,7 +17,7 @@ use kinoplan::planner::{PlanError, Planner, PlannerConfig};
 use kinoplan::problem::Budget;
 use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::load_scenario;
 
 const SCENARIOS: [&str; 3] = [
     "parking-lot-gap-too-short",
@@ -43,7 +43,7 @@ fn main() {
     );
     let mut worst: f64 = 0.0;
     for name in SCENARIOS {
-        let scenario = Scenario::load(&root.join(format!("{name}.toml"))).expect("shipped");
+        let scenario = load_scenario(&root.join(format!("{name}.toml"))).expect("shipped");
         let base = PlannerConfig::from_toml_table(&scenario.planner).expect("shipped");
         for budget_ms in BUDGETS_MS {
             let config = PlannerConfig {

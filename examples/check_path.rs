@@ -12,7 +12,7 @@ use kinoplan::check::input::parse_path_any_json;
 use kinoplan::check::{CheckOptions, ViolationKind, check_path_in_world};
 use kinoplan::path::Path;
 use kinoplan::ros::{Stamp, nav_path_of_path};
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::load_scenario;
 
 /// The `nav_msgs/Path` JSON another tool would publish for these poses (untimed).
 fn nav_json(poses: &[Pose2]) -> Result<String, Box<dyn std::error::Error>> {
@@ -27,7 +27,7 @@ fn nav_json(poses: &[Pose2]) -> Result<String, Box<dyn std::error::Error>> {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let file = FsPath::new(env!("CARGO_MANIFEST_DIR"))
         .join("maps/scenarios/parking-lot-perpendicular.toml");
-    let scenario = Scenario::load(&file)?;
+    let scenario = load_scenario(&file)?;
     let (robot, world) = (&scenario.robot, &scenario.world);
     let options = CheckOptions::default();
 

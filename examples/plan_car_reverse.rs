@@ -10,12 +10,12 @@ use kinoplan::path::Motion;
 use kinoplan::planner::{Planner, PlannerConfig};
 use kinoplan::problem::Budget;
 use kinoplan::profile::{ProfileOptions, profile_path};
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::load_scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let file =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/scenarios/parking-lot-perpendicular.toml");
-    let scenario = Scenario::load(&file)?;
+    let scenario = load_scenario(&file)?;
     let car = *scenario.robot.as_car().expect("a car-like robot");
     assert!(car.reverse, "this robot file allows reverse (Reeds-Shepp)");
     let config = PlannerConfig::from_toml_table(&scenario.planner)?;

@@ -10,12 +10,12 @@ use kinoplan::path::Motion;
 use kinoplan::planner::{Planner, PlannerConfig};
 use kinoplan::problem::Budget;
 use kinoplan::profile::{ProfileOptions, profile_path};
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::load_scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let file =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/scenarios/office-turtlebot-room.toml");
-    let scenario = Scenario::load(&file)?;
+    let scenario = load_scenario(&file)?;
     let config = PlannerConfig::from_toml_table(&scenario.planner)?;
     let planner = Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?;
     let tol = scenario.goal_tolerance;

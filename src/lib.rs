@@ -32,7 +32,7 @@
 //! Plan for a car with reverse in a polygon world, smooth the velocity profile and re-check the
 //! result with the independent feasibility checker, in one call: [`planner::Planner::solve`],
 //! the pipeline the CLI and the C ABI use (no files needed; loaders such as
-//! [`robot::load_robot`], [`map::load_ros_map`] and [`scenario::Scenario::load`] read the same
+//! [`robot::load_robot`], [`map::load_ros_map`] and [`scenario::load_scenario`] read the same
 //! things from disk):
 //!
 //! ```

@@ -2,7 +2,7 @@
 //! extra polygon obstacles and opaque planner overrides — and TPCAP parking cases read as
 //! scenarios.
 //!
-//! Entry points: [`Scenario::load`] (TOML file), [`Scenario::from_toml_str`],
+//! Entry points: [`load_scenario`] (TOML file), [`Scenario::from_toml_str`],
 //! [`Scenario::with_overrides`] (a file's values replaced, as by the CLI's flags),
 //! [`Scenario::from_tpcap`] (a `CaseN.csv` plus a robot file).
 //!
@@ -212,23 +212,24 @@ fn pose(file: &str, field: &str, v: [f64; 3]) -> Result<Pose2, ScenarioError> {
     Ok(Pose2::new(v[0], v[1], v[2]).normalized())
 }
 
+/// Loads a scenario TOML file, its robot and its map (the crate's loaders are all
+/// `load_<what>(path)`, with `load_<what>_with` taking size limits).
+pub fn load_scenario(path: &Path) -> Result<Scenario, ScenarioError> {
+    load_scenario_with(path, &MapLimits::default())
+}
+
+/// [`load_scenario`] with other map size limits.
+pub fn load_scenario_with(path: &Path, limits: &MapLimits) -> Result<Scenario, ScenarioError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+        file: file.clone(),
+        message: e.to_string(),
+    })?;
+    let base = path.parent().unwrap_or_else(|| Path::new("."));
+    Scenario::from_toml_str_with(&text, path, base, limits)
+}
+
 impl Scenario {
-    /// Loads a scenario TOML file, its robot and its map.
-    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        Self::load_with(path, &MapLimits::default())
-    }
-
-    /// [`Scenario::load`] with other map size limits.
-    pub fn load_with(path: &Path, limits: &MapLimits) -> Result<Scenario, ScenarioError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        let base = path.parent().unwrap_or_else(|| Path::new("."));
-        Self::from_toml_str_with(&text, path, base, limits)
-    }
-
     /// Parses scenario text; `source` names it in errors and `base_dir` resolves its paths.
     pub fn from_toml_str(
         text: &str,

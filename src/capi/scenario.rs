@@ -9,7 +9,7 @@ use super::status::{Failure, boundary};
 use super::types::kp_pose;
 use super::*;
 use crate::planner::{Planner, PlannerConfig};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, load_scenario};
 
 /// A scenario file: robot, world, start, goal, tolerance and planner settings (opaque).
 pub struct KpScenario {
@@ -29,7 +29,7 @@ pub unsafe extern "C" fn kp_scenario_load(
         // SAFETY: the caller's contract.
         let slot = unsafe { out_slot(out, "out") }?;
         let path = unsafe { str_arg(path, "path") }?;
-        let scenario = Scenario::load(std::path::Path::new(path)).map_err(|e| {
+        let scenario = load_scenario(std::path::Path::new(path)).map_err(|e| {
             Failure::new(
                 KpStatus::KP_ERR_SCENARIO,
                 label::INVALID_INPUT,

@@ -195,7 +195,7 @@ mod tests {
     use crate::evidence::{Sources, plan_and_record};
     use crate::planner::{Planner, PlannerConfig};
     use crate::problem::Budget;
-    use crate::scenario::Scenario;
+    use crate::scenario::load_scenario;
 
     fn root() -> &'static Path {
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -231,7 +231,7 @@ mod tests {
 
     #[test]
     fn a_written_record_reads_back_into_the_same_scene_parts() {
-        let s = Scenario::load(&root().join("maps/scenarios/parking-lot-parallel.toml")).unwrap();
+        let s = load_scenario(&root().join("maps/scenarios/parking-lot-parallel.toml")).unwrap();
         let planner =
             Planner::new(s.robot.clone(), s.world.clone(), PlannerConfig::default()).unwrap();
         let sources = Sources {

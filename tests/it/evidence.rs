@@ -8,10 +8,10 @@ use kinoplan::evidence::{PlanStatus, Sources, plan_and_record, record_plan};
 use kinoplan::planner::{Planner, PlannerConfig};
 use kinoplan::problem::Budget;
 use kinoplan::profile::{ProfileOptions, profile_path};
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::{Scenario, load_scenario};
 
 fn scenario(name: &str) -> Scenario {
-    Scenario::load(
+    load_scenario(
         &Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("maps/scenarios")
             .join(name),

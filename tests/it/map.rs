@@ -8,7 +8,7 @@ use kinoplan::map::{
     Cell, MapError, OccupancyGrid, load_movingai, load_ros_map, parse_movingai, parse_pgm,
     parse_tpcap_case,
 };
-use kinoplan::scenario::{Scenario, ScenarioError};
+use kinoplan::scenario::{Scenario, ScenarioError, load_scenario};
 
 fn tmp_dir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("kinoplan-map-{tag}-{}", std::process::id()));
@@ -329,7 +329,7 @@ fn scenarios_resolve_paths_and_reject_unknown_keys() {
         format!("robot = \"{robot}\"\nstart = [10.5, -1.5, 0.0]\ngoal = [11.0, -1.8, 7.0]\n");
     let scen = |name: &str, text: &str| {
         let p = write(&d, name, text.as_bytes());
-        Scenario::load(&p)
+        load_scenario(&p)
     };
     let s = scen(
         "a.toml",

@@ -14,14 +14,14 @@ use kinoplan::collision::{
 };
 use kinoplan::map::{Cell, load_ros_map};
 use kinoplan::motion::Primitive;
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::{Scenario, load_scenario};
 
 fn maps_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("maps")
 }
 
 fn load(name: &str) -> (Scenario, CollisionChecker) {
-    let s = Scenario::load(&maps_dir().join("scenarios").join(name)).expect("scenario loads");
+    let s = load_scenario(&maps_dir().join("scenarios").join(name)).expect("scenario loads");
     let cc = CollisionChecker::new(&s.world, &s.robot.footprint, CollisionOptions::default())
         .expect("checker");
     (s, cc)

@@ -379,7 +379,7 @@ fn replanning_reuses_the_heuristic_table() {
 
 #[test]
 fn max_gear_changes_is_a_hard_budget() {
-    let s = kinoplan::scenario::Scenario::load(
+    let s = kinoplan::scenario::load_scenario(
         &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("maps/scenarios/narrow-street-three-point-turn.toml"),
     )

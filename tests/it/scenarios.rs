@@ -5,7 +5,7 @@ use std::path::Path;
 
 use kinoplan::planner::{Planner, PlannerConfig};
 use kinoplan::problem::Budget;
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::load_scenario;
 
 /// (scenario file, expected outcome: Ok((length_m, cusps)) or Err((label, kind)))
 type Expect = Result<(f64, usize), (&'static str, &'static str)>;
@@ -67,8 +67,7 @@ fn every_scenario_file_has_a_golden() {
 #[test]
 fn scenarios_match_their_goldens() {
     for (file, expect) in goldens() {
-        let s =
-            Scenario::load(&scenario_dir().join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let s = load_scenario(&scenario_dir().join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
         let config = PlannerConfig::from_toml_table(&s.planner).unwrap();
         let planner = Planner::new(s.robot.clone(), s.world.clone(), config).unwrap();
         let result = planner.plan(s.start, s.goal, s.goal_tolerance, &Budget::default());

@@ -355,10 +355,10 @@ fn library_records_of_every_outcome_validate() {
     use kinoplan::planner::{PlanError, Planner, PlannerConfig};
     use kinoplan::problem::Budget;
     use kinoplan::profile::{ProfileError, ProfileOptions, profile_path};
-    use kinoplan::scenario::Scenario;
+    use kinoplan::scenario::load_scenario;
 
     let v = validator();
-    let s = Scenario::load(&root().join("maps/scenarios/parking-lot-perpendicular.toml"))
+    let s = load_scenario(&root().join("maps/scenarios/parking-lot-perpendicular.toml"))
         .expect("the scenario loads");
     let planner = Planner::new(s.robot.clone(), s.world.clone(), PlannerConfig::default())
         .expect("a planner");

@@ -8,7 +8,7 @@ use kinoplan::collision::{CollisionChecker, CollisionOptions};
 use kinoplan::map::World;
 use kinoplan::problem::GoalTolerance;
 use kinoplan::robot::load_robot;
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::load_scenario_with;
 
 use crate::cli_err;
 use crate::common::{CliError, Output};
@@ -66,7 +66,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let limits = flags.map.limits();
     let scenario = match &args.scenario {
         Some(p) if is_tpcap(p) => Some(flags.tpcap(p, &format!("--scenario {}", p.display()))?),
-        Some(p) => Some(Scenario::load_with(p, &limits)?),
+        Some(p) => Some(load_scenario_with(p, &limits)?),
         None => None,
     };
     let robot = match (&flags.robot, &scenario) {

@@ -8,7 +8,7 @@ use kinoplan::Pose2;
 use kinoplan::evidence::Sources;
 use kinoplan::map::{MAX_MAP_CELLS, MapError, MapFormat, MapLimits, OccupancyGrid, load_map_file};
 use kinoplan::planner::{Planner, PlannerConfig};
-use kinoplan::scenario::Scenario;
+use kinoplan::scenario::{Scenario, load_scenario_with};
 
 use crate::cli_err;
 use crate::common::{CliError, check_search_cells, parse_max_cells, parse_pose};
@@ -119,7 +119,7 @@ pub fn load_scenario(
         let robot = robot.ok_or_else(|| tpcap_needs_robot(label, "a robot"))?;
         Ok(Scenario::from_tpcap(path, robot)?)
     } else {
-        Ok(Scenario::load_with(path, limits)?)
+        Ok(load_scenario_with(path, limits)?)
     }
 }
 
