@@ -155,10 +155,7 @@ use context::{Context, kind_of, sweep_motion};
 
 pub use crate::failure::Label;
 pub use input::{load_path_any, parse_path_any_json, parse_path_nav_msgs};
-pub use report::{CheckStats, FeasibilityReport, Margins, Violation, ViolationKind};
-
-/// The schema name of a serialised [`FeasibilityReport`].
-pub const REPORT_SCHEMA: &str = "kinoplan/check/v1";
+pub use report::{CheckStats, FeasibilityReport, Margins, REPORT_SCHEMA, Violation, ViolationKind};
 
 /// Tolerances and switches of the checker, with documented defaults (sized so that any path
 /// sampled from an exact curve passes at any step, while a 1 cm sideways jump on steps up to

@@ -8,6 +8,9 @@ use crate::geom::Pose2;
 
 use super::CheckOptions;
 
+/// The schema name of a serialised [`FeasibilityReport`].
+pub const REPORT_SCHEMA: &str = "kinoplan/check/v1";
+
 /// What breaks (DESIGN §7 kinds, plus `wheel_accel_exceeded`, `yaw_rate_exceeded` and
 /// `command_mismatch`).
 #[derive(
@@ -175,7 +178,7 @@ pub struct CheckStats {
 /// The verdict on a path or trajectory.
 #[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct FeasibilityReport {
-    /// Schema name, [`super::REPORT_SCHEMA`].
+    /// Schema name, [`REPORT_SCHEMA`].
     pub schema: &'static str,
     /// True when there is no violation.
     pub feasible: bool,
