@@ -37,11 +37,13 @@
 //! `geom::polygon` or the collision module's: the two verdicts share no code but the
 //! loaded map, so a bug in one cannot hide in the other.
 
+mod cells;
 mod planar;
 
 use crate::Footprint;
 use crate::map::World;
-use crate::map::runs::{RowRuns, RunTag};
+use crate::map::runs::RowRuns;
+use cells::{Found, GridView};
 use planar::{
     bbox, convex_hull, convex_polygon_distance_le, ear_clip, is_convex_ccw, place,
     point_in_polygon, polygon_boundary_distance, segment_distance, slice_x,
@@ -156,13 +158,6 @@ struct LocalPolygon {
     v: Vec<[f64; 2]>,
     bb: [f64; 4],
     index: usize,
-}
-
-struct GridView<'a> {
-    runs: &'a RowRuns,
-    /// Grid origin in the local frame.
-    g: [f64; 2],
-    h: f64,
 }
 
 /// The world in the checker's local frame.
@@ -502,80 +497,6 @@ impl<'a> Scene<'a> {
                         .all(|i| segment_distance(a, b, q.v[i], q.v[(i + 1) % q.v.len()]) > r)
             }
         })
-    }
-}
-
-impl GridView<'_> {
-    /// The grid rows whose band meets `[y0, y1]` (local).
-    fn rows_of(&self, y0: f64, y1: f64) -> std::ops::Range<usize> {
-        let h = self.runs.height();
-        let r0 = ((y0 - self.g[1]) / self.h).floor();
-        let r1 = ((y1 - self.g[1]) / self.h).floor() + 1.0;
-        let clamp = |v: f64| v.clamp(0.0, h as f64) as usize;
-        clamp(r0)..clamp(r1)
-    }
-
-    fn band(&self, row: usize) -> (f64, f64) {
-        (
-            self.g[1] + row as f64 * self.h,
-            self.g[1] + (row + 1) as f64 * self.h,
-        )
-    }
-
-    /// Records the runs of `row` whose cells overlap the open x-interval `(a, b)` by more than
-    /// [`EPS_M`].
-    fn collect(&self, row: usize, a: f64, b: f64, eps: f64, found: &mut Found) {
-        if a >= b {
-            return;
-        }
-        let w = self.runs.width() as f64;
-        let c0 = ((a - self.g[0]) / self.h).floor().clamp(0.0, w) as u32;
-        let c1 = (((b - self.g[0]) / self.h).floor() + 1.0).clamp(0.0, w) as u32;
-        for run in self.runs.runs_meeting(row, c0, c1) {
-            let x0 = self.g[0] + run.col0 as f64 * self.h;
-            let x1 = self.g[0] + run.col1 as f64 * self.h;
-            if b > x0 + eps && a < x1 - eps {
-                match run.tag {
-                    RunTag::Occupied => found.obstacle = true,
-                    RunTag::Unknown => found.unknown = true,
-                }
-                if found.obstacle {
-                    return;
-                }
-            }
-        }
-    }
-}
-
-#[derive(Default)]
-struct Found {
-    out: bool,
-    obstacle: bool,
-    polygon: Option<usize>,
-    unknown: bool,
-}
-
-impl Found {
-    fn polygon(&mut self, index: usize) {
-        self.obstacle = true;
-        self.polygon.get_or_insert(index);
-    }
-
-    /// Nothing more can change the reported contact.
-    fn blocked(&self) -> bool {
-        self.out || self.obstacle
-    }
-
-    fn contact(&self) -> Option<Contact> {
-        if self.out {
-            Some(Contact::OutOfMap)
-        } else if self.obstacle {
-            Some(Contact::Obstacle(self.polygon))
-        } else if self.unknown {
-            Some(Contact::Unknown)
-        } else {
-            None
-        }
     }
 }
 
