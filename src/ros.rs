@@ -12,6 +12,10 @@
 //!   values (header with `frame_id` and `stamp`, poses with position and orientation) that
 //!   serialise with serde to the JSON a ROS bridge reads (`rosbridge`, `ros2 topic pub` YAML).
 //!
+//! - [`import`]: a robot from ros2_control controller parameters and a URDF
+//!   ([`import::import_ros2_control`]), and [`commands`]: a trajectory's commands in the units
+//!   those controllers take.
+//!
 //! Conventions: ROS REP 103 (x forward, y left, z up; yaw counter-clockwise about +z), which is
 //! kinoplan's own (DESIGN §3), so the conversion is the identity on positions and headings.
 //! Yaw is the rotation about z of the quaternion's Z-Y-X (yaw-pitch-roll) decomposition,
@@ -23,6 +27,9 @@ use crate::geom::{Pose2, normalize_angle};
 use crate::path::Path;
 use crate::profile::Trajectory;
 use crate::robot::{Footprint, RobotError};
+
+pub mod commands;
+pub mod import;
 
 /// Why a ROS value cannot be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

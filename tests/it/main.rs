@@ -40,6 +40,7 @@ mod planner;
 mod planner_heuristic;
 mod profile;
 mod profile_toppra;
+mod ros_import;
 mod scenarios;
 mod schema;
 mod soundness;

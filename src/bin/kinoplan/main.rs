@@ -11,6 +11,7 @@ mod plan;
 mod problem;
 mod profile;
 mod render;
+mod robot;
 mod rollout;
 mod steer;
 
@@ -45,6 +46,8 @@ enum Command {
     Steer(steer::Args),
     /// Time-parameterise a path for a robot: a near time-optimal velocity profile.
     Profile(profile::Args),
+    /// Robot files: import one from ros2_control controller parameters and a URDF.
+    Robot(robot::Args),
 }
 
 fn run(cli: Cli) -> Result<ExitCode, CliError> {
@@ -56,6 +59,7 @@ fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Rollout(args) => rollout::run(args),
         Command::Steer(args) => steer::run(args),
         Command::Profile(args) => profile::run(args),
+        Command::Robot(args) => robot::run(args),
     }
 }
 

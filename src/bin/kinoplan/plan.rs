@@ -28,6 +28,8 @@ pub struct Args {
     /// Also write an SVG picture of the plan here (atomically).
     #[arg(long)]
     svg: Option<PathBuf>,
+    #[command(flatten)]
+    commands: crate::robot::CommandsArgs,
 }
 
 fn absolute(p: &Path) -> Result<PathBuf, CliError> {
@@ -124,6 +126,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         .as_ref()
         .map(|p| Output::new(Some(p.clone()), &svg_inputs))
         .transpose()?;
+    let commands_output = args.commands.output(&svg_inputs)?;
     let config = args.budget.config(&scenario.planner, &scenario.source)?;
     let planner = args.problem.map.bounded(
         Planner::new(scenario.robot.clone(), scenario.world.clone(), config)?,
@@ -154,10 +157,18 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         }
         None => None,
     };
-    // The record and its picture land together or not at all.
+    // The commands exist only for a planned trajectory (a failed plan writes none).
+    let commands = match (&commands_output, &record.trajectory) {
+        (Some(_), Some(t)) => Some(args.commands.csv(t, &scenario.robot)?),
+        _ => None,
+    };
+    // The record, its picture and its commands land together or not at all.
     let mut outputs: Vec<(&Output, &[u8])> = vec![(&output, text.as_bytes())];
     if let (Some(o), Some(svg)) = (&svg_output, &svg) {
         outputs.push((o, svg.as_bytes()));
+    }
+    if let (Some(o), Some(c)) = (&commands_output, &commands) {
+        outputs.push((o, c.as_bytes()));
     }
     crate::common::write_together(&outputs)?;
     if let Some(f) = &record.failure {

@@ -52,6 +52,8 @@ pub struct Args {
     /// Write to this file (atomically) instead of stdout.
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    commands: crate::robot::CommandsArgs,
 }
 
 /// Runs the subcommand: exit 0 with the trajectory JSON, 1 when the robot cannot drive the
@@ -75,6 +77,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         ..defaults
     };
     let output = Output::new(args.out.clone(), &[&args.robot, &args.path])?;
+    let commands_out = args.commands.output(&[&args.robot, &args.path])?;
     let started = Instant::now();
     let result = profile_path(&robot, &path, &options);
     let profile_ms = started.elapsed().as_secs_f64() * 1e3;
@@ -106,6 +109,11 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         profile_ms,
     })?;
     s.push('\n');
-    output.write(s.as_bytes())?;
+    if let Some(out) = &commands_out {
+        let csv = args.commands.csv(&trajectory, &robot)?;
+        crate::common::write_together(&[(&output, s.as_bytes()), (out, csv.as_bytes())])?;
+    } else {
+        output.write(s.as_bytes())?;
+    }
     Ok(ExitCode::SUCCESS)
 }
