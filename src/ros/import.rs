@@ -8,9 +8,9 @@
 //! `kinoplan robot import`.
 //!
 //! Rules (never a silent choice):
-//! - A value given by both files that disagrees by more than [`AGREE_M`] (lengths) or
-//!   [`AGREE_RAD`] (angles) is an error naming both sources, unless the caller says which to
-//!   prefer ([`Prefer`]); the choice is then recorded as a note.
+//! - A length given by both files that disagrees by more than [`AGREE_M`] is an error naming
+//!   both sources, unless the caller says which to prefer ([`Prefer`]); the choice is then
+//!   recorded as a note.
 //! - A multiplier other than 1 (`wheel_separation_multiplier`, the wheel radius multipliers)
 //!   is applied, because the controller drives with the product, and recorded as a note;
 //!   different left and right radius multipliers are an error (kinoplan's model has one wheel
@@ -42,8 +42,6 @@ use urdf::Urdf;
 
 /// Two lengths closer than this (metres) agree.
 pub const AGREE_M: f64 = 1e-4;
-/// Two angles closer than this (radians) agree.
-pub const AGREE_RAD: f64 = 1e-4;
 
 /// Which source wins when the controller parameters and the URDF disagree.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

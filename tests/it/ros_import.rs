@@ -175,7 +175,7 @@ fn ackermann_car_steering_limit_combines_the_two_wheels() {
         a.max_steer_rad,
         b.max_steer_rad
     );
-    let mut a2 = a.clone();
+    let mut a2 = *a;
     a2.max_steer_rad = b.max_steer_rad;
     assert_eq!(&a2, b);
     same_footprint(&imported.robot.footprint, &mine.footprint);

@@ -3,8 +3,8 @@
 use super::params::Node;
 use super::urdf::Urdf;
 use super::{
-    AGREE_M, AGREE_RAD, ControllerJoints, ControllerKind, FootprintSource, ImportError, Prefer,
-    Sheet, Val, reconcile,
+    AGREE_M, ControllerJoints, ControllerKind, FootprintSource, ImportError, Prefer, Sheet, Val,
+    reconcile,
 };
 use crate::robot::Footprint;
 
@@ -518,7 +518,6 @@ fn max_steer(
             "the steering limits give no positive tightest radius",
         ));
     }
-    let _ = AGREE_RAD;
     Ok((
         Val::Num((l / r).atan()),
         format!(

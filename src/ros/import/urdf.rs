@@ -42,6 +42,9 @@ pub(super) enum Shape {
     Mesh(String),
 }
 
+/// A circle in the plane: centre and radius.
+pub(super) type Circle = ([f64; 2], f64);
+
 /// One `<collision>` of a link.
 #[derive(Debug, Clone)]
 pub(super) struct Collision {
@@ -310,7 +313,7 @@ impl Urdf {
         &self,
         base: &str,
         link: &str,
-    ) -> Result<(Vec<[f64; 2]>, Vec<([f64; 2], f64)>), ImportError> {
+    ) -> Result<(Vec<[f64; 2]>, Vec<Circle>), ImportError> {
         let at = self.pose_in(base, link)?;
         let shapes = &self.links[link];
         if shapes.is_empty() {
