@@ -91,25 +91,8 @@ pub fn command_table(
         CommandForm::WheelJoints => "wheel-joints",
         CommandForm::Steering => "steering",
     };
-    let mut held = trajectory.hold_commands(robot);
-    if let Some(last) = trajectory.samples.last() {
-        let stop = match robot.platform {
-            Platform::DiffDrive(_) => Command::Wheels {
-                wheel_left_radps: 0.0,
-                wheel_right_radps: 0.0,
-            },
-            Platform::Car(_) => Command::Steer {
-                v_mps: 0.0,
-                steer_rad: last.steer_rad.unwrap_or(0.0),
-            },
-        };
-        if held.last().is_none_or(|c| c.t_s < last.t_s) {
-            held.push(crate::robot::kinematics::TimedCommand {
-                t_s: last.t_s,
-                command: stop,
-            });
-        }
-    }
+    // The last row (the end, commanding zero) is part of the hold commands.
+    let held = trajectory.hold_commands(robot);
     let mut columns = vec!["t_s".to_string()];
     let mut rows = Vec::with_capacity(held.len());
     match (form, &robot.platform) {

@@ -357,6 +357,66 @@ pub(crate) fn reconcile(
     })
 }
 
+/// The files of a request, read.
+fn read(request: &ImportRequest) -> Result<(ParamFile, Option<Urdf>), ImportError> {
+    let file = ParamFile::parse(&request.params_text, &request.params_origin)?;
+    let urdf = match &request.urdf {
+        Some((text, origin)) => Some(Urdf::parse(text, origin)?),
+        None => None,
+    };
+    Ok((file, urdf))
+}
+
+/// The rules applied to one request: the controller's node, its family, the base frame,
+/// the values found (and missing), the robot section's name, the joints and the driven
+/// axle's midpoint in the base frame.
+struct Ruled<'f> {
+    node: &'f Node,
+    kind: ControllerKind,
+    base: String,
+    sheet: Sheet,
+    section: &'static str,
+    joints: ControllerJoints,
+    axle: [f64; 2],
+}
+
+fn apply_rules<'f>(
+    request: &ImportRequest,
+    file: &'f ParamFile,
+    urdf: Option<&Urdf>,
+) -> Result<Ruled<'f>, ImportError> {
+    let (node, kind) = choose_controller(file, request.controller.as_deref())?;
+    let base = request
+        .base_frame
+        .clone()
+        .or_else(|| node.string("base_frame_id").map(str::to_string))
+        .unwrap_or_else(|| "base_link".to_string());
+    let mut sheet = Sheet {
+        set: request.set.clone(),
+        ..Sheet::default()
+    };
+    let ctx = platform::Context {
+        node,
+        origin: &file.origin,
+        urdf,
+        base: &base,
+        prefer: request.prefer,
+    };
+    let (section, joints, axle) = match kind {
+        ControllerKind::DiffDrive => platform::diff_drive(&ctx, &mut sheet)?,
+        _ => platform::car(&ctx, kind, &mut sheet)?,
+    };
+    Ok(Ruled {
+        node,
+        kind,
+        base,
+        sheet,
+        section,
+        joints,
+        axle,
+    })
+}
+
 /// The joints the controller of `request` commands, its traction wheel radius and steered
 /// track (for [`crate::ros::commands`]), and its geometry (`diff_drive.wheel_radius_m`,
 /// `diff_drive.track_width_m` or `car.wheelbase_m`, when the files give them) to compare with
@@ -365,71 +425,31 @@ pub(crate) fn reconcile(
 pub fn controller_joints(
     request: &ImportRequest,
 ) -> Result<(ControllerJoints, Vec<(String, f64)>), ImportError> {
-    let file = ParamFile::parse(&request.params_text, &request.params_origin)?;
-    let urdf = match &request.urdf {
-        Some((text, origin)) => Some(Urdf::parse(text, origin)?),
-        None => None,
-    };
-    let (node, kind) = choose_controller(&file, request.controller.as_deref())?;
-    let base = request
-        .base_frame
-        .clone()
-        .or_else(|| node.string("base_frame_id").map(str::to_string))
-        .unwrap_or_else(|| "base_link".to_string());
-    let mut sheet = Sheet {
-        set: request.set.clone(),
-        ..Sheet::default()
-    };
-    let ctx = platform::Context {
-        node,
-        origin: &file.origin,
-        urdf: urdf.as_ref(),
-        base: &base,
-        prefer: request.prefer,
-    };
-    let (_, joints, _) = match kind {
-        ControllerKind::DiffDrive => platform::diff_drive(&ctx, &mut sheet)?,
-        _ => platform::car(&ctx, kind, &mut sheet)?,
-    };
+    let (file, urdf) = read(request)?;
+    let ruled = apply_rules(request, &file, urdf.as_ref())?;
     let geometry = [
         "diff_drive.wheel_radius_m",
         "diff_drive.track_width_m",
         "car.wheelbase_m",
     ]
     .iter()
-    .filter_map(|k| sheet.num(k).map(|v| (k.to_string(), v)))
+    .filter_map(|k| ruled.sheet.num(k).map(|v| (k.to_string(), v)))
     .collect();
-    Ok((joints, geometry))
+    Ok((ruled.joints, geometry))
 }
 
 /// Imports the robot `request` describes.
 pub fn import_ros2_control(request: &ImportRequest) -> Result<ImportedRobot, ImportError> {
-    let file = ParamFile::parse(&request.params_text, &request.params_origin)?;
-    let urdf = match &request.urdf {
-        Some((text, origin)) => Some(Urdf::parse(text, origin)?),
-        None => None,
-    };
-    let (node, kind) = choose_controller(&file, request.controller.as_deref())?;
-    let base = request
-        .base_frame
-        .clone()
-        .or_else(|| node.string("base_frame_id").map(str::to_string))
-        .unwrap_or_else(|| "base_link".to_string());
-    let mut sheet = Sheet {
-        set: request.set.clone(),
-        ..Sheet::default()
-    };
-    let ctx = platform::Context {
+    let (file, urdf) = read(request)?;
+    let Ruled {
         node,
-        origin: &file.origin,
-        urdf: urdf.as_ref(),
-        base: &base,
-        prefer: request.prefer,
-    };
-    let (section, joints, axle) = match kind {
-        ControllerKind::DiffDrive => platform::diff_drive(&ctx, &mut sheet)?,
-        _ => platform::car(&ctx, kind, &mut sheet)?,
-    };
+        kind,
+        base,
+        mut sheet,
+        section,
+        joints,
+        axle,
+    } = apply_rules(request, &file, urdf.as_ref())?;
     for (k, _) in &request.set {
         let known = sheet.entries.iter().any(|e| &e.0 == k) || sheet.missing.contains(k);
         if !known {

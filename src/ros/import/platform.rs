@@ -6,6 +6,8 @@ use super::{
     AGREE_M, ControllerJoints, ControllerKind, FootprintSource, ImportError, Prefer, Sheet, Val,
     reconcile,
 };
+use nalgebra::Vector3;
+
 use crate::robot::Footprint;
 
 /// What every rule reads.
@@ -47,9 +49,35 @@ impl Context<'_> {
     }
 }
 
-/// The mean of `xs`.
-fn mean(xs: &[f64]) -> f64 {
-    xs.iter().sum::<f64>() / xs.len() as f64
+/// A joint's position in the base frame.
+type Position = Vector3<f64>;
+
+/// The positions in the base frame of two groups of joints the controller names (`a_key`
+/// names the first group in the error when either is empty).
+fn joint_groups(
+    ctx: &Context,
+    u: &Urdf,
+    a: &[String],
+    b: &[String],
+    a_key: &str,
+) -> Result<(Vec<Position>, Vec<Position>), ImportError> {
+    if a.is_empty() || b.is_empty() {
+        return Err(ImportError::new(
+            ctx.origin,
+            &ctx.node.qualified(a_key),
+            "",
+            "the URDF cannot be matched without the controller's joint names",
+        ));
+    }
+    let pos = |j: &String| u.joint_pose_in(ctx.base, j).map(|p| p.translation.vector);
+    let pa = a.iter().map(pos).collect::<Result<_, _>>()?;
+    let pb = b.iter().map(pos).collect::<Result<_, _>>()?;
+    Ok((pa, pb))
+}
+
+/// The mean of one coordinate of `points`.
+fn mean_of(points: &[Vector3<f64>], coord: fn(&Vector3<f64>) -> f64) -> f64 {
+    points.iter().map(coord).sum::<f64>() / points.len() as f64
 }
 
 /// The smallest velocity limit of `joints` in the URDF, when every one has one.
@@ -105,19 +133,9 @@ pub(super) fn diff_drive(
     let mut urdf_radius = None;
     let mut axle = [0.0, 0.0];
     if let Some(u) = ctx.urdf {
-        if left.is_empty() || right.is_empty() {
-            return Err(ImportError::new(
-                ctx.origin,
-                &node.qualified("left_wheel_names"),
-                "",
-                "the URDF cannot be matched without the controller's wheel joint names (left_wheel_names, right_wheel_names)",
-            ));
-        }
-        let pos = |j: &String| u.joint_pose_in(ctx.base, j).map(|p| p.translation.vector);
-        let ly: Vec<_> = left.iter().map(pos).collect::<Result<_, _>>()?;
-        let ry: Vec<_> = right.iter().map(pos).collect::<Result<_, _>>()?;
-        let yl = mean(&ly.iter().map(|p| p.y).collect::<Vec<_>>());
-        let yr = mean(&ry.iter().map(|p| p.y).collect::<Vec<_>>());
+        let (ly, ry) = joint_groups(ctx, u, &left, &right, "left_wheel_names")?;
+        let yl = mean_of(&ly, |p| p.y);
+        let yr = mean_of(&ry, |p| p.y);
         let sep = yl - yr;
         if sep <= 0.0 {
             return Err(ImportError::new(
@@ -137,8 +155,10 @@ pub(super) fn diff_drive(
                 u.origin, left[0], right[0], ctx.base
             ),
         ));
-        let xs: Vec<f64> = ly.iter().chain(ry.iter()).map(|p| p.x).collect();
-        axle = [mean(&xs), 0.5 * (yl + yr)];
+        axle = [
+            0.5 * (mean_of(&ly, |p| p.x) + mean_of(&ry, |p| p.x)),
+            0.5 * (yl + yr),
+        ];
         let mut radii = Vec::new();
         for j in left.iter().chain(right.iter()) {
             if let Some(r) = u.wheel_radius(j)? {
@@ -203,32 +223,18 @@ pub(super) fn diff_drive(
     let lin_v = on("linear.x.has_velocity_limits")?;
     let lin_a = on("linear.x.has_acceleration_limits")?;
     let ang_v = on("angular.z.has_velocity_limits")?;
-    let vmax = if lin_v {
-        ctx.num(&["linear.x.max_velocity"])?
-    } else {
-        None
+    let gated = |on: bool, keys: &[&str]| -> Result<Option<(f64, String)>, ImportError> {
+        if on { ctx.num(keys) } else { Ok(None) }
     };
-    let vmin = if lin_v {
-        ctx.num(&["linear.x.min_velocity"])?
-    } else {
-        None
-    };
-    let amax = if lin_a {
-        ctx.num(&["linear.x.max_acceleration"])?
-    } else {
-        None
-    };
-    let dmax = if lin_a {
-        ctx.num(&["linear.x.max_deceleration", "linear.x.min_acceleration"])?
-            .map(|(v, s)| (v.abs(), s))
-    } else {
-        None
-    };
-    let wmax = if ang_v {
-        ctx.num(&["angular.z.max_velocity"])?
-    } else {
-        None
-    };
+    let vmax = gated(lin_v, &["linear.x.max_velocity"])?;
+    let vmin = gated(lin_v, &["linear.x.min_velocity"])?;
+    let amax = gated(lin_a, &["linear.x.max_acceleration"])?;
+    let dmax = gated(
+        lin_a,
+        &["linear.x.max_deceleration", "linear.x.min_acceleration"],
+    )?
+    .map(|(v, s)| (v.abs(), s));
+    let wmax = gated(ang_v, &["angular.z.max_velocity"])?;
 
     let wheel_limit = velocity_limit(
         ctx,
@@ -329,22 +335,9 @@ pub(super) fn car(
     let mut steer_rate = None;
     let mut first_left = true;
     if let Some(u) = ctx.urdf {
-        if traction.is_empty() || steering.is_empty() {
-            return Err(ImportError::new(
-                ctx.origin,
-                &node.qualified("traction_joints_names"),
-                "",
-                "the URDF cannot be matched without the controller's traction and steering joint names",
-            ));
-        }
-        let pos = |j: &String| u.joint_pose_in(ctx.base, j).map(|p| p.translation.vector);
-        let tp: Vec<_> = traction.iter().map(pos).collect::<Result<_, _>>()?;
-        let sp: Vec<_> = steering.iter().map(pos).collect::<Result<_, _>>()?;
-        axle = [
-            mean(&tp.iter().map(|p| p.x).collect::<Vec<_>>()),
-            mean(&tp.iter().map(|p| p.y).collect::<Vec<_>>()),
-        ];
-        let front = mean(&sp.iter().map(|p| p.x).collect::<Vec<_>>());
+        let (tp, sp) = joint_groups(ctx, u, &traction, &steering, "traction_joints_names")?;
+        axle = [mean_of(&tp, |p| p.x), mean_of(&tp, |p| p.y)];
+        let front = mean_of(&sp, |p| p.x);
         urdf_wheelbase = Some((
             front - axle[0],
             format!(
