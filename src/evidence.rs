@@ -32,8 +32,24 @@ pub const SCHEMA: &str = "kinoplan/evidence/v1";
 /// The map as used.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct MapInputs {
-    /// The map file, as given.
+    /// The map file, as given (relative to the directory `kinoplan plan` ran in, or
+    /// absolute).
     pub path: Option<String>,
+    /// The map file as an absolute path, resolved when `kinoplan plan` wrote the record (null
+    /// in older records and in those of the library, which does not look at files:
+    /// [`MapInputs::locate`] fills it).
+    #[serde(default)]
+    pub absolute_path: Option<String>,
+    /// The map file relative to the directory of the record file, so that the record and its
+    /// map can move together (null when the record went to stdout, and in older records).
+    #[serde(default)]
+    pub path_from_record: Option<String>,
+    /// The digest of the grid as loaded ([`crate::map::OccupancyGrid::digest`]), written by
+    /// `kinoplan plan`: `render` refuses to draw the plan over a map that has changed since
+    /// (null for polygon-only worlds, in older records and in the library's, where
+    /// [`MapInputs::locate`] fills it; a bench does not spend its time on it).
+    #[serde(default)]
+    pub digest: Option<String>,
     /// Width in cells (grid maps).
     pub width_cells: Option<usize>,
     /// Height in cells (grid maps).
@@ -52,6 +68,44 @@ pub struct MapInputs {
     pub polygon_vertices_dropped: usize,
     /// Whether unknown cells count as free.
     pub allow_unknown: bool,
+}
+
+impl MapInputs {
+    /// Fills the fields that tie a record to its map file: `digest` from `grid`,
+    /// `absolute_path` from `map_file` and `path_from_record` from `map_file` relative to
+    /// `record_dir`, the directory the record is written to (when there is one). Both paths
+    /// are absolute and canonical (the caller resolves them: the library touches no files).
+    pub fn locate(
+        &mut self,
+        map_file: &std::path::Path,
+        record_dir: Option<&std::path::Path>,
+        grid: &crate::map::OccupancyGrid,
+    ) {
+        self.digest = Some(grid.digest());
+        self.absolute_path = Some(map_file.display().to_string());
+        self.path_from_record = record_dir
+            .and_then(|d| relative_path(map_file, d))
+            .map(|p| p.display().to_string());
+    }
+}
+
+/// `path` relative to the directory `dir` (both absolute and canonical): `..` for each
+/// component of `dir` past their common prefix, then the rest of `path`. `None` when they
+/// share no root (another drive).
+fn relative_path(path: &std::path::Path, dir: &std::path::Path) -> Option<std::path::PathBuf> {
+    let (p, d): (Vec<_>, Vec<_>) = (path.components().collect(), dir.components().collect());
+    let common = p.iter().zip(&d).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        return None;
+    }
+    let mut out = std::path::PathBuf::new();
+    for _ in common..d.len() {
+        out.push("..");
+    }
+    for c in &p[common..] {
+        out.push(c);
+    }
+    Some(out)
 }
 
 /// The robot as used, with derived quantities.
@@ -165,6 +219,9 @@ fn map_inputs(world: &World, map_path: Option<String>) -> MapInputs {
     let grid = world.grid();
     MapInputs {
         path: map_path,
+        absolute_path: None,
+        path_from_record: None,
+        digest: None,
         width_cells: grid.map(|g| g.width()),
         height_cells: grid.map(|g| g.height()),
         resolution_m: grid.map(|g| g.resolution_m()),

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use crate::geom::{Pose2, normalize_angle};
 use crate::path::Path;
 use crate::profile::Trajectory;
-use crate::robot::{Footprint, RobotError};
+use crate::robot::{Footprint, Nav2Defect, RobotError, nav2_points};
 
 /// Why a ROS value cannot be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -90,9 +90,10 @@ pub enum RosError {
     },
 }
 
-/// Parses the footprint string of Nav2's costmap parameter `footprint`: a JSON-style list of at
-/// least three `[x, y]` points in the robot base frame, metres (either winding; a repeated
-/// closing point is dropped).
+/// Parses the footprint string of Nav2's costmap parameter `footprint`: a list of at least
+/// three `[x, y]` points in the robot base frame, metres (either winding; a repeated closing
+/// point is dropped), read as Nav2 reads it: `.5`, `+0.5`, a trailing comma or none between
+/// points are accepted.
 ///
 /// ```
 /// use kinoplan::ros::parse_footprint;
@@ -101,31 +102,21 @@ pub enum RosError {
 /// assert!(parse_footprint("[[0.3, 0.2], [0.3]]").is_err());
 /// ```
 pub fn parse_footprint(text: &str) -> Result<Footprint, RosError> {
-    let trimmed = text.trim();
-    let raw: Vec<Vec<f64>> =
-        serde_json::from_str(trimmed).map_err(|e| RosError::FootprintSyntax {
+    let points = nav2_points(text).map_err(|d| match d {
+        Nav2Defect::Syntax(reason) => RosError::FootprintSyntax {
             text: text.to_string(),
-            reason: e.to_string(),
-        })?;
-    let mut points = Vec::with_capacity(raw.len());
-    for (index, p) in raw.iter().enumerate() {
-        match p.as_slice() {
-            [x, y] => points.push([*x, *y]),
-            _ => {
-                return Err(RosError::FootprintPoint {
-                    text: text.to_string(),
-                    index,
-                    len: p.len(),
-                });
-            }
-        }
-    }
-    if points.len() < 3 {
-        return Err(RosError::FootprintTooFew {
+            reason,
+        },
+        Nav2Defect::Point { index, len } => RosError::FootprintPoint {
             text: text.to_string(),
-            count: points.len(),
-        });
-    }
+            index,
+            len,
+        },
+        Nav2Defect::TooFew(count) => RosError::FootprintTooFew {
+            text: text.to_string(),
+            count,
+        },
+    })?;
     Footprint::polygon(points).map_err(|source| RosError::FootprintInvalid {
         text: text.to_string(),
         source,

@@ -360,7 +360,7 @@ impl Scenario {
                         ),
                         MapError::ResolutionMissing { .. } => bad_resolution(
                             "(missing)".to_string(),
-                            "a MovingAI map needs its resolution in metres per cell",
+                            "a MovingAI map needs its resolution in metres per cell (`map_resolution_m` in a scenario, --map-resolution-m on the command line)",
                         ),
                         MapError::BadResolution { resolution_m, .. } => bad_resolution(
                             resolution_m.to_string(),

@@ -163,11 +163,20 @@ impl<'a> Context<'a> {
         );
         if let SweepVerdict::Hit { at, pose, contact } = verdict {
             let pose = Pose2::new(pose[0], pose[1], pose[2]).normalized();
-            // The deepest penetration found on the rest of the motion.
+            // The deepest penetration on the rest of the motion: clearances sampled so that
+            // no footprint point moves more than PENETRATION_STEP_M between two samples (the
+            // clearance changes no faster than the points move), at most 8192 of them.
             let extent = primitive.signed_extent();
+            let speed = self.body.max_speed(sweep_motion(primitive).shape);
+            let travel = (extent - at).abs() * speed;
+            let samples = if travel.is_finite() {
+                ((travel / PENETRATION_STEP_M).ceil() as usize).clamp(8, 8192)
+            } else {
+                8
+            };
             let mut depth = self.checker.clearance_m(&pose);
-            for k in 1..=8 {
-                let u = at + (extent - at) * k as f64 / 8.0;
+            for k in 1..=samples {
+                let u = at + (extent - at) * k as f64 / samples as f64;
                 let p = primitive.pose_at(&a, u).normalized();
                 depth = depth.min(self.checker.clearance_m(&p));
             }
@@ -186,18 +195,23 @@ impl<'a> Context<'a> {
                 "m",
                 Some(pose),
                 format!(
-                    "the motion from pose {i} to pose {} {} at ({:.3}, {:.3}, {:.4}), s = {s_at:.3} m (deepest penetration found {:.4} m)",
+                    "the motion from pose {i} to pose {} {} from ({:.3}, {:.3}, {:.4}) on, s = {s_at:.3} m, up to {:.4} m deep (clearance {:.4} m)",
                     i + 1,
                     cause_text(contact),
                     pose.x,
                     pose.y,
                     pose.theta,
-                    -depth
+                    -depth,
+                    depth
                 ),
             );
         }
     }
 }
+
+/// The largest travel of a footprint point between two clearance samples when a swept hit's
+/// depth is measured, metres: the reported depth is within half of it of the true one.
+const PENETRATION_STEP_M: f64 = 0.002;
 
 /// The checker's primitive for a reconstructed motion.
 pub(super) fn primitive_of(step: &Step) -> Option<Primitive> {

@@ -235,8 +235,24 @@ impl FeasibilityReport {
             }
         );
         for v in &self.violations {
+            // A run's message is its first member's; its value is the run's worst.
+            let worst = match v.kind {
+                _ if v.count == 1 || v.worst_index == v.index => String::new(),
+                ViolationKind::Collision
+                | ViolationKind::OutOfMap
+                | ViolationKind::UnknownSpace => {
+                    format!(
+                        "; the run's deepest, {:.4} m (clearance {:.4} m), from pose {}",
+                        -v.value, v.value, v.worst_index
+                    )
+                }
+                _ => format!(
+                    "; the run's worst, {:.4} {} (limit {:.4}), at pose {}",
+                    v.value, v.unit, v.limit, v.worst_index
+                ),
+            };
             s.push_str(&format!(
-                "  {} {} at pose {} (s = {:.3} m){}: {}\n",
+                "  {} {} at pose {} (s = {:.3} m){}: {}{worst}\n",
                 v.label.name(),
                 v.kind,
                 v.index,

@@ -349,6 +349,59 @@ impl OccupancyGrid {
         self.cell(c as usize, r as usize)
     }
 
+    /// A digest of the grid as loaded (size, resolution, origin and every cell):
+    /// `"fnv1a64:"` and 16 hex digits of the FNV-1a 64-bit hash. Equal grids have equal digests
+    /// on every platform; a plan record keeps it so that a changed map is noticed.
+    pub fn digest(&self) -> String {
+        use std::hash::Hasher as _;
+        let mut h = fnv::FnvHasher::default();
+        h.write(b"kinoplan/grid/v1");
+        for v in [self.width as u64, self.height as u64] {
+            h.write(&v.to_le_bytes());
+        }
+        for v in [self.resolution_m, self.origin_m[0], self.origin_m[1]] {
+            h.write(&v.to_bits().to_le_bytes());
+        }
+        let bytes: Vec<u8> = self
+            .cells
+            .iter()
+            .map(|c| match c {
+                Cell::Free => 0,
+                Cell::Occupied => 1,
+                Cell::Unknown => 2,
+            })
+            .collect();
+        h.write(&bytes);
+        format!("fnv1a64:{:016x}", h.finish())
+    }
+
+    /// The occupied cell `[col, row]` inside the world rectangle `rect_m` (`[min_x, min_y,
+    /// max_x, max_y]`) whose centre has the largest `depth` (for example how deep it lies
+    /// inside a footprint, [`crate::robot::Footprint::depth_m`]), among those deeper than
+    /// minus half a cell diagonal (cells that can overlap); ties go to the lowest row, then
+    /// column. `None` when there is none.
+    pub fn deepest_occupied_cell(
+        &self,
+        rect_m: [f64; 4],
+        depth: impl Fn([f64; 2]) -> f64,
+    ) -> Option<[usize; 2]> {
+        let region = CellRegion::covering_m(self, rect_m)?;
+        let reach = -std::f64::consts::FRAC_1_SQRT_2 * self.resolution_m;
+        let mut best: Option<([usize; 2], f64)> = None;
+        for row in region.row0..region.row_end() {
+            for col in region.col0..region.col_end() {
+                if self.cells[row * self.width + col] != Cell::Occupied {
+                    continue;
+                }
+                let d = depth(self.cell_center_m(col as i64, row as i64));
+                if d >= reach && best.is_none_or(|(_, b)| d > b) {
+                    best = Some(([col, row], d));
+                }
+            }
+        }
+        best.map(|(c, _)| c)
+    }
+
     /// Numbers of (occupied, free, unknown) cells.
     pub fn counts(&self) -> (usize, usize, usize) {
         let mut n = (0, 0, 0);

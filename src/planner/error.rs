@@ -63,6 +63,12 @@ pub enum PoseProblem {
         obstacle: ObstacleRef,
         /// Penetration depth, metres, when known.
         depth_m: Option<f64>,
+        /// Where: for map cells, the occupied cell `[col, row]` (row 0 at the bottom) whose
+        /// centre lies deepest inside the footprint, when found.
+        cell: Option<[usize; 2]>,
+        /// Where, in the world frame, metres: that cell's centre, or the centre of a polygon
+        /// obstacle's bounds.
+        at_m: Option<[f64; 2]>,
     },
     /// The footprint overlaps unknown space, which is not allowed.
     UnknownSpace,
@@ -85,8 +91,21 @@ impl std::fmt::Display for PoseProblem {
             PoseProblem::OutOfMap { depth_m } => {
                 write!(f, "puts the footprint outside the map{}", depth(depth_m))
             }
-            PoseProblem::InCollision { obstacle, depth_m } => {
-                write!(f, "puts the footprint into {obstacle}{}", depth(depth_m))
+            PoseProblem::InCollision {
+                obstacle,
+                depth_m,
+                cell,
+                at_m,
+            } => {
+                write!(f, "puts the footprint into {obstacle}{}", depth(depth_m))?;
+                match (cell, at_m) {
+                    (Some([c, r]), Some([x, y])) => write!(
+                        f,
+                        ", deepest into cell (col {c}, row {r}) centred at ({x:.3}, {y:.3}) m"
+                    ),
+                    (None, Some([x, y])) => write!(f, ", centred at ({x:.3}, {y:.3}) m"),
+                    _ => Ok(()),
+                }
             }
             PoseProblem::UnknownSpace => {
                 f.write_str("puts the footprint into unknown space (allow_unknown is off)")

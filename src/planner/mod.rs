@@ -343,6 +343,48 @@ impl Planner {
         }
     }
 
+    /// Where the footprint at `pose` meets an obstacle, for messages: the occupied cell
+    /// deepest inside it and that cell's centre, or the centre of polygon obstacle
+    /// `polygon`'s bounds.
+    fn obstacle_spot(
+        &self,
+        pose: &Pose2,
+        polygon: Option<usize>,
+    ) -> (Option<[usize; 2]>, Option<[f64; 2]>) {
+        if let Some(i) = polygon {
+            let at = self.world.polygons().get(i).map(|p| {
+                let v = p.vertices_m();
+                let fold = |k: usize, f: fn(f64, f64) -> f64, init: f64| {
+                    v.iter().map(|q| q[k]).fold(init, f)
+                };
+                [
+                    0.5 * (fold(0, f64::min, f64::INFINITY) + fold(0, f64::max, f64::NEG_INFINITY)),
+                    0.5 * (fold(1, f64::min, f64::INFINITY) + fold(1, f64::max, f64::NEG_INFINITY)),
+                ]
+            });
+            return (None, at);
+        }
+        let Some(grid) = self.world.grid() else {
+            return (None, None);
+        };
+        let r = self.robot.footprint.max_radius_m();
+        let (sin, cos) = pose.theta.sin_cos();
+        let depth = |p: [f64; 2]| {
+            let (dx, dy) = (p[0] - pose.x, p[1] - pose.y);
+            self.robot
+                .footprint
+                .depth_m([cos * dx + sin * dy, -sin * dx + cos * dy])
+        };
+        let rect = [pose.x - r, pose.y - r, pose.x + r, pose.y + r];
+        match grid.deepest_occupied_cell(rect, depth) {
+            Some([c, row]) => (
+                Some([c, row]),
+                Some(grid.cell_center_m(c as i64, row as i64)),
+            ),
+            None => (None, None),
+        }
+    }
+
     /// Why `pose` cannot start or end a plan, if it cannot.
     pub fn pose_problem(&self, pose: &Pose2) -> Option<PoseProblem> {
         if !pose.is_finite() {
@@ -364,10 +406,15 @@ impl Planner {
             } => Some(match cause {
                 HitCause::OutOfMap => PoseProblem::OutOfMap { depth_m },
                 HitCause::Unknown => PoseProblem::UnknownSpace,
-                HitCause::Obstacle => PoseProblem::InCollision {
-                    obstacle: polygon_index.map_or(ObstacleRef::MapCells, ObstacleRef::Polygon),
-                    depth_m,
-                },
+                HitCause::Obstacle => {
+                    let (cell, at_m) = self.obstacle_spot(pose, polygon_index);
+                    PoseProblem::InCollision {
+                        obstacle: polygon_index.map_or(ObstacleRef::MapCells, ObstacleRef::Polygon),
+                        depth_m,
+                        cell,
+                        at_m,
+                    }
+                }
             }),
         }
     }

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::{BodyLimits, Car, DiffDrive, Footprint, Platform, Robot, RobotError};
+use super::{BodyLimits, Car, DiffDrive, Footprint, Platform, Robot, RobotError, nav2_points};
 use crate::text::one_line;
 
 #[derive(Deserialize)]
@@ -14,6 +14,10 @@ struct RawRobot {
     model: String,
     footprint_m: Option<Vec<[f64; 2]>>,
     footprint_radius_m: Option<f64>,
+    /// Nav2's costmap parameter, a string `"[[x, y], ...]"`.
+    footprint: Option<String>,
+    /// Nav2's costmap parameter for a circular robot, metres.
+    robot_radius: Option<f64>,
     car: Option<RawCar>,
     diff_drive: Option<RawDiffDrive>,
 }
@@ -85,6 +89,74 @@ pub(crate) fn toml_error_sentence(text: &str, err: &toml::de::Error) -> String {
     }
 }
 
+/// The footprint from exactly one of its four keys: `footprint_m` (a polygon),
+/// `footprint_radius_m` (a circle), or Nav2's own parameters, `footprint` (the string
+/// `"[[x, y], ...]"`, read as Nav2 reads it) and `robot_radius`. As in Nav2, `footprint = "[]"`
+/// next to `robot_radius` means the circle; any other pair is refused as ambiguous.
+fn footprint_of(
+    polygon_m: Option<Vec<[f64; 2]>>,
+    radius_m: Option<f64>,
+    nav2: Option<String>,
+    robot_radius: Option<f64>,
+) -> Result<Footprint, RobotError> {
+    let nav2 = nav2.filter(|t| !(robot_radius.is_some() && t.trim() == "[]"));
+    let given: Vec<&str> = [
+        ("footprint_m", polygon_m.is_some()),
+        ("footprint_radius_m", radius_m.is_some()),
+        ("footprint", nav2.is_some()),
+        ("robot_radius", robot_radius.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(k, given)| given.then_some(k))
+    .collect();
+    if given.len() > 1 {
+        return Err(RobotError::invalid(
+            given[1],
+            format!("(given with {})", given[0]),
+            "give one footprint: footprint_m or footprint (polygon), footprint_radius_m or robot_radius (circle)",
+        ));
+    }
+    let rekey = |e: RobotError, key: &str| match e {
+        RobotError::InvalidValue {
+            file,
+            key: old,
+            value,
+            reason,
+        } => RobotError::InvalidValue {
+            file,
+            key: old
+                .replacen("footprint_radius_m", key, 1)
+                .replacen("footprint_m", key, 1),
+            value,
+            reason,
+        },
+        other => other,
+    };
+    if let Some(poly) = polygon_m {
+        Footprint::polygon(poly)
+    } else if let Some(r) = radius_m {
+        Footprint::circle(r)
+    } else if let Some(text) = nav2 {
+        let echo = format!("{:?}", one_line(&text));
+        let points = nav2_points(&text)
+            .map_err(|d| RobotError::invalid("footprint", echo.clone(), &d.reason()))?;
+        Footprint::polygon(points).map_err(|e| match e {
+            RobotError::InvalidValue { reason, value, .. } => {
+                RobotError::invalid("footprint", echo.clone(), &format!("{reason} ({value})"))
+            }
+            other => other,
+        })
+    } else if let Some(r) = robot_radius {
+        Footprint::circle(r).map_err(|e| rekey(e, "robot_radius"))
+    } else {
+        Err(RobotError::invalid(
+            "footprint_m",
+            "(missing)",
+            "a footprint is required: footprint_m (polygon) or footprint_radius_m (circle), or Nav2's footprint string or robot_radius",
+        ))
+    }
+}
+
 impl Robot {
     /// Parses and validates a robot description. `origin` names the source (a file path)
     /// in error messages.
@@ -116,24 +188,12 @@ impl Robot {
     }
 
     fn from_raw(raw: RawRobot) -> Result<Robot, RobotError> {
-        let footprint = match (raw.footprint_m, raw.footprint_radius_m) {
-            (Some(poly), None) => Footprint::polygon(poly)?,
-            (None, Some(r)) => Footprint::circle(r)?,
-            (Some(_), Some(_)) => {
-                return Err(RobotError::invalid(
-                    "footprint_radius_m",
-                    "(given with footprint_m)",
-                    "give either footprint_m (polygon) or footprint_radius_m (circle), not both",
-                ));
-            }
-            (None, None) => {
-                return Err(RobotError::invalid(
-                    "footprint_m",
-                    "(missing)",
-                    "a footprint polygon footprint_m or a radius footprint_radius_m is required",
-                ));
-            }
-        };
+        let footprint = footprint_of(
+            raw.footprint_m,
+            raw.footprint_radius_m,
+            raw.footprint,
+            raw.robot_radius,
+        )?;
         let platform = match raw.model.as_str() {
             "car" => {
                 if raw.diff_drive.is_some() {

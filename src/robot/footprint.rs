@@ -157,6 +157,20 @@ impl Footprint {
         }
     }
 
+    /// How deep the base-frame point `p` lies inside the footprint, metres: its distance to
+    /// the outline, positive inside (or on it), negative outside.
+    pub fn depth_m(&self, p: [f64; 2]) -> f64 {
+        match self {
+            Footprint::Circle { radius_m } => radius_m - p[0].hypot(p[1]),
+            Footprint::Polygon { vertices_m: v } => {
+                let d = (0..v.len())
+                    .map(|i| point_segment_distance(p, v[i], v[(i + 1) % v.len()]))
+                    .fold(f64::INFINITY, f64::min);
+                if contains_point(v, p) { d } else { -d }
+            }
+        }
+    }
+
     /// Axis-aligned bounds in the base frame: `[min_x, min_y, max_x, max_y]`, metres.
     pub fn bounds_m(&self) -> [f64; 4] {
         match self {
@@ -164,6 +178,160 @@ impl Footprint {
             Footprint::Polygon { vertices_m } => bounds_of(vertices_m),
         }
     }
+}
+
+/// What is wrong with a Nav2 footprint string ([`nav2_points`]).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Nav2Defect {
+    /// Not a list of lists of numbers: where and why.
+    Syntax(String),
+    /// Point `index` (0-based) has `len` numbers instead of 2.
+    Point { index: usize, len: usize },
+    /// Fewer than three points.
+    TooFew(usize),
+}
+
+impl Nav2Defect {
+    /// One clause saying what is wrong (the caller names the string).
+    pub(crate) fn reason(&self) -> String {
+        match self {
+            Nav2Defect::Syntax(why) => {
+                format!("{why}; expected \"[[x, y], [x, y], ...]\" in metres")
+            }
+            Nav2Defect::Point { index, len } => {
+                format!("point {index} has {len} coordinates, expected 2 ([x, y])")
+            }
+            Nav2Defect::TooFew(count) => format!(
+                "{count} points; a polygon footprint needs at least 3 (Nav2 uses robot_radius when the footprint is empty)"
+            ),
+        }
+    }
+}
+
+/// The length of the number that starts `text` as C++'s stream extraction of a float reads
+/// it: an optional sign, digits with an optional decimal point (at least one digit), an
+/// optional exponent. Zero when no number starts there.
+fn number_len(text: &[u8]) -> usize {
+    let digits = |from: usize| {
+        text[from..]
+            .iter()
+            .take_while(|c| c.is_ascii_digit())
+            .count()
+    };
+    let mut i = usize::from(matches!(text.first(), Some(b'+' | b'-')));
+    let int = digits(i);
+    i += int;
+    let mut frac = 0;
+    if text.get(i) == Some(&b'.') {
+        frac = digits(i + 1);
+        i += 1 + frac;
+    }
+    if int + frac == 0 {
+        return 0;
+    }
+    if matches!(text.get(i), Some(b'e' | b'E')) {
+        let sign = usize::from(matches!(text.get(i + 1), Some(b'+' | b'-')));
+        let exp = digits(i + 1 + sign);
+        if exp > 0 {
+            i += 1 + sign + exp;
+        }
+    }
+    i
+}
+
+/// The points of a Nav2 footprint string (the costmap parameter `footprint`), read as Nav2's
+/// own parser (`nav2_util::parseVVF`) reads them: lists nested two deep, numbers inside the
+/// inner lists, and commas and blanks as separators anywhere (so `.5`, `+0.5`, `5.`, `1e-1`,
+/// a trailing comma and a missing comma between points are all accepted). Unlike Nav2, any
+/// whitespace separates (a TOML multi-line string works) and nothing but separators may follow
+/// the closing bracket. Needs at least three `[x, y]` points.
+pub(crate) fn nav2_points(text: &str) -> Result<Vec<[f64; 2]>, Nav2Defect> {
+    let bytes = text.as_bytes();
+    let mut lists: Vec<Vec<f64>> = Vec::new();
+    let mut current: Vec<f64> = Vec::new();
+    let (mut depth, mut closed, mut i) = (0usize, false, 0usize);
+    let at = |i: usize| {
+        let c = text[i..].chars().next().unwrap_or(' ');
+        format!("character {} ({c:?})", text[..i].chars().count() + 1)
+    };
+    while i < bytes.len() {
+        let c = bytes[i];
+        if c == b',' || c.is_ascii_whitespace() {
+            i += 1;
+            continue;
+        }
+        if closed {
+            return Err(Nav2Defect::Syntax(format!(
+                "{}: text after the closing ]",
+                at(i)
+            )));
+        }
+        match c {
+            b'[' => {
+                if depth == 2 {
+                    return Err(Nav2Defect::Syntax(format!(
+                        "{}: lists nested deeper than [[x, y]]",
+                        at(i)
+                    )));
+                }
+                depth += 1;
+                current.clear();
+                i += 1;
+            }
+            b']' => {
+                if depth == 0 {
+                    return Err(Nav2Defect::Syntax(format!("{}: more ] than [", at(i))));
+                }
+                depth -= 1;
+                if depth == 1 {
+                    lists.push(std::mem::take(&mut current));
+                }
+                closed = depth == 0;
+                i += 1;
+            }
+            _ => {
+                let n = number_len(&bytes[i..]);
+                if depth != 2 {
+                    return Err(Nav2Defect::Syntax(format!(
+                        "{}: {} outside a point [x, y]",
+                        at(i),
+                        if n > 0 { "a number" } else { "a character" }
+                    )));
+                }
+                let value = std::str::from_utf8(&bytes[i..i + n])
+                    .ok()
+                    .filter(|_| n > 0)
+                    .and_then(|s| s.parse::<f64>().ok())
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| Nav2Defect::Syntax(format!("{}: not a finite number", at(i))))?;
+                current.push(value);
+                i += n;
+            }
+        }
+    }
+    if !closed {
+        return Err(Nav2Defect::Syntax(if depth == 0 {
+            "no list".to_string()
+        } else {
+            "unterminated list (a ] is missing)".to_string()
+        }));
+    }
+    let mut points = Vec::with_capacity(lists.len());
+    for (index, p) in lists.iter().enumerate() {
+        match p.as_slice() {
+            [x, y] => points.push([*x, *y]),
+            _ => {
+                return Err(Nav2Defect::Point {
+                    index,
+                    len: p.len(),
+                });
+            }
+        }
+    }
+    if points.len() < 3 {
+        return Err(Nav2Defect::TooFew(points.len()));
+    }
+    Ok(points)
 }
 
 #[cfg(test)]
@@ -240,5 +408,47 @@ mod tests {
         assert!(Footprint::polygon(vec![[0.0, 0.0], [f64::NAN, 0.0], [2.0, 1.0]]).is_err());
         assert!(Footprint::circle(0.0).is_err());
         assert!(Footprint::circle(f64::INFINITY).is_err());
+    }
+
+    #[test]
+    fn nav2_strings_are_read_as_nav2_reads_them() {
+        let square = vec![[0.5, 0.3], [0.5, -0.3], [-0.5, -0.3], [-0.5, 0.3]];
+        for text in [
+            "[[0.5, 0.3], [0.5, -0.3], [-0.5, -0.3], [-0.5, 0.3]]",
+            "[[.5, .3], [+0.5, -.3], [-.5, -0.3], [-5e-1, 3E-1]]",
+            "[[0.5, 0.3], [0.5, -0.3], [-0.5, -0.3], [-0.5, 0.3],]",
+            "[[0.5,0.3,],[0.5,-0.3],[-0.5,-0.3],[-0.5,0.3]],",
+            "[[0.5 0.3] [0.5 -0.3] [-0.5 -0.3] [-0.5 0.3]]",
+            " [\n  [0.5, 0.3],\n  [0.5, -0.3],\n\t[-0.5, -0.3],\n  [-0.5, 0.3]\n] ",
+            "[[0.5, 0.3], [0.5,, -0.3], [-0.5, -0.3], [-0.5, 0.3]]",
+        ] {
+            assert_eq!(nav2_points(text), Ok(square.clone()), "{text}");
+        }
+        assert_eq!(
+            nav2_points("[[5., 1], [0, 1], [0, 0]]"),
+            Ok(vec![[5.0, 1.0], [0.0, 1.0], [0.0, 0.0]])
+        );
+    }
+
+    #[test]
+    fn nav2_strings_nav2_refuses_are_refused_with_the_place() {
+        let syntax = |t: &str| match nav2_points(t) {
+            Err(Nav2Defect::Syntax(why)) => why,
+            other => panic!("{t}: {other:?}"),
+        };
+        assert!(syntax("[[1, 2], [3, 4], [5, 6]").contains("unterminated"));
+        assert!(syntax("[1, 2], [3, 4], [5, 6]]").contains("character 2 ('1')"));
+        assert!(syntax("[[[1, 2]], [3, 4], [5, 6]]").contains("deeper"));
+        assert!(syntax("[[1, 2]]]").contains("more ] than ["));
+        assert!(syntax("[[1, a], [3, 4], [5, 6]]").contains("character 6 ('a')"));
+        assert!(syntax("[[1, nan], [3, 4], [5, 6]]").contains("not a finite number"));
+        assert!(syntax("[[1, 1e999], [3, 4], [5, 6]]").contains("not a finite number"));
+        assert!(syntax("[[1, 2], [3, 4], [5, 6]] [[7, 8]]").contains("after the closing"));
+        assert!(syntax("").contains("no list"));
+        assert_eq!(nav2_points("[]"), Err(Nav2Defect::TooFew(0)));
+        assert_eq!(
+            nav2_points("[[1, 2], [3], [5, 6]]"),
+            Err(Nav2Defect::Point { index: 1, len: 1 })
+        );
     }
 }

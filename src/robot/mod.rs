@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 pub use file::load_robot;
 pub(crate) use file::toml_error_sentence;
 pub use footprint::Footprint;
+pub(crate) use footprint::{Nav2Defect, nav2_points};
 
 /// An error in a robot description: a bad value, a missing or unknown key, or an unreadable
 /// file. Every variant names the key (and the file when one was read) and the value.

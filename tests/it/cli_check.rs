@@ -126,6 +126,59 @@ fn wall_crossing_exits_1_with_the_violation_and_a_text_summary() {
     );
 }
 
+/// Issue 20: the message of a run gave the first motion's "deepest penetration found 0.0050
+/// m" next to the run's clearance -0.13 m, and a long motion through a thin wall reported a
+/// depth its coarse samples had nearly missed.
+#[test]
+fn a_collision_gives_one_depth_explained() {
+    let f = Fixture::new();
+    let run = |path: &str| {
+        kinoplan(
+            &[
+                "check",
+                "--robot",
+                &robot(),
+                "--map",
+                &f.p("map.yaml"),
+                "--path",
+                path,
+                "--format",
+                "text",
+            ],
+            None,
+        )
+    };
+    // The footprint (radius 0.105 m) is deepest, 0.105 + 0.025 m, with its centre on the
+    // middle of the 5 cm wall.
+    let out = run(&f.p("wall.csv"));
+    assert_eq!(code(&out), 1);
+    let err = stderr(&out);
+    assert!(
+        err.contains("up to 0.0050 m deep (clearance -0.0050 m); the run's deepest, 0.1300 m (clearance -0.1300 m), from pose 60"),
+        "{err}"
+    );
+    assert!(err.contains("margins: clearance -0.1300 m"), "{err}");
+    let r = report(&out);
+    assert!((r["violations"][0]["value"].as_f64().unwrap() + 0.13).abs() < 1e-3);
+    // One 6 m motion straight through the wall.
+    let jump = f.write("jump.csv", "x_m,y_m,theta_rad\n2.0,2.5,0\n8.0,2.5,0\n");
+    let out = run(&jump);
+    let err = stderr(&out);
+    let v = report(&out)["violations"][0].clone();
+    assert!(
+        (v["value"].as_f64().unwrap() + 0.13).abs() <= 1e-3,
+        "{}",
+        v["message"]
+    );
+    assert!(
+        v["message"]
+            .as_str()
+            .unwrap()
+            .contains("from (4.895, 2.500, 0.0000) on"),
+        "{err}"
+    );
+}
+
 #[test]
 fn scenario_gives_robot_map_and_start_goal() {
     let f = Fixture::new();

@@ -206,3 +206,65 @@ fn every_shipped_robot_loads() {
     assert!((tpcap.min_turn_radius_m() - 3.006).abs() < 5e-4);
     assert_eq!(tpcap.footprint.bounds_m(), [-0.929, -0.971, 3.76, 0.971]);
 }
+
+const CAR_POLYGON: &str = "footprint_m = [[-0.9, -0.85], [3.6, -0.85], [3.6, 0.85], [-0.9, 0.85]]";
+
+/// Issue 20: Nav2's own footprint parameters (`footprint = "[[x, y], ...]"`, `robot_radius`)
+/// in a robot file gave `unknown field 'footprint'`.
+#[test]
+fn nav2_footprint_parameters_are_accepted_in_robot_files() {
+    let reference = kinoplan::Robot::from_toml_str(CAR, "car.toml").unwrap();
+    for string in [
+        "[[-0.9, -0.85], [3.6, -0.85], [3.6, 0.85], [-0.9, 0.85]]",
+        "[[-.9, -.85], [+3.6, -0.85], [3.6, .85], [-0.9, 0.85],]",
+        "[[-0.9 -0.85] [3.6 -0.85] [3.6 0.85] [-0.9 0.85]]",
+    ] {
+        let text = CAR.replace(CAR_POLYGON, &format!("footprint = \"{string}\""));
+        let r = kinoplan::Robot::from_toml_str(&text, "nav2.toml")
+            .unwrap_or_else(|e| panic!("{string}: {e}"));
+        assert_eq!(r.footprint, reference.footprint, "{string}");
+    }
+    let circle = CAR.replace(CAR_POLYGON, "robot_radius = 0.9");
+    let r = kinoplan::Robot::from_toml_str(&circle, "nav2.toml").unwrap();
+    assert_eq!(r.footprint, kinoplan::Footprint::circle(0.9).unwrap());
+    // As in Nav2, an empty footprint next to robot_radius means the circle.
+    let both = CAR.replace(CAR_POLYGON, "footprint = \"[]\"\nrobot_radius = 0.9");
+    let r = kinoplan::Robot::from_toml_str(&both, "nav2.toml").unwrap();
+    assert_eq!(r.footprint, kinoplan::Footprint::circle(0.9).unwrap());
+}
+
+#[test]
+fn bad_nav2_footprint_parameters_name_file_key_and_value() {
+    let err = |line: &str| {
+        let text = CAR.replace(CAR_POLYGON, line);
+        kinoplan::Robot::from_toml_str(&text, "nav2.toml")
+            .unwrap_err()
+            .to_string()
+    };
+    let e = err("footprint = \"[[0.3, 0.2], [0.3, -0.2], [-0.3, -0.2]\"");
+    assert!(
+        e.starts_with("nav2.toml: `footprint` = \"[[0.3") && e.contains("unterminated"),
+        "{e}"
+    );
+    let e = err("footprint = \"[[0.3, 0.2], [0.3, x], [-0.3, -0.2]]\"");
+    assert!(
+        e.contains("`footprint`") && e.contains("character 20 ('x')"),
+        "{e}"
+    );
+    let e = err("footprint = \"[[0.3, 0.2], [0.3, -0.2]]\"");
+    assert!(e.contains("2 points") && e.contains("robot_radius"), "{e}");
+    let e = err("footprint = \"[[0, 0], [1, 1], [1, 0], [0, 1]]\"");
+    assert!(
+        e.contains("`footprint`") && e.contains("intersects itself"),
+        "{e}"
+    );
+    let e = err("robot_radius = -1.0");
+    assert!(e.contains("`robot_radius` = -1"), "{e}");
+    let e = err(&format!("{CAR_POLYGON}\nrobot_radius = 0.9"));
+    assert!(
+        e.contains("`robot_radius` = (given with footprint_m)"),
+        "{e}"
+    );
+    let e = err("footprint = \"[[0.3, 0.2], [0.3, -0.2], [-0.3, -0.2]]\"\nrobot_radius = 0.9");
+    assert!(e.contains("`robot_radius` = (given with footprint)"), "{e}");
+}

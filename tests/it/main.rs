@@ -17,6 +17,7 @@ mod cli_bad_inputs;
 mod cli_bench;
 mod cli_check;
 mod cli_plan;
+mod cli_plan_files;
 mod cli_profile;
 mod cli_render;
 mod cli_robot_files;

@@ -313,7 +313,13 @@ fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
 
-fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result<Job, CliError> {
+fn job_of_scenario(
+    args: &Args,
+    index: usize,
+    id: String,
+    mut s: Scenario,
+) -> Result<Job, CliError> {
+    args.budget.tuning.apply_to_scenario(&mut s)?;
     let config = args.budget.config(&s.planner, &s.source)?;
     let sources = sources(&s, Some(&s.source));
     let planner = Planner::new(s.robot, s.world, config)
@@ -380,7 +386,9 @@ fn panel_jobs(
             )));
         };
         let (map_path, robot_path) = (absolute(&base.join(map)), absolute(&base.join(robot)));
-        let allow = p.allow_unknown.unwrap_or(false);
+        let allow = (args.budget.tuning.allow_unknown)
+            .or(p.allow_unknown)
+            .unwrap_or(false);
         let key = (
             map_path.clone(),
             p.map_resolution_m.map(f64::to_bits),
@@ -407,7 +415,9 @@ fn panel_jobs(
             planner,
             start: pose(start),
             goal: pose(goal),
-            tolerance: p.goal_tolerance.unwrap_or_default(),
+            tolerance: (args.budget.tuning)
+                .goal_tolerance(p.goal_tolerance.unwrap_or_default())
+                .map_err(at)?,
             sources: Sources {
                 scenario: Some(panel_path.display().to_string()),
                 map: Some(map_path.display().to_string()),

@@ -106,7 +106,8 @@ fn load_problem(args: &Args) -> Result<(Scenario, Sources), CliError> {
 /// bad input.
 pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let t0 = Instant::now();
-    let (scenario, sources) = load_problem(&args)?;
+    let (mut scenario, sources) = load_problem(&args)?;
+    args.budget.tuning.apply_to_scenario(&mut scenario)?;
     let mut inputs: Vec<&Path> = vec![&scenario.robot_path];
     if let Some(s) = &args.scenario {
         inputs.push(s);
@@ -138,6 +139,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         tolerance,
         &Budget::default(),
     );
+    crate::problem::locate_map(&mut record, &scenario, args.out.as_deref());
     record.stats.total_ms = t0.elapsed().as_secs_f64() * 1e3;
     let mut text = serde_json::to_string_pretty(&record)?;
     text.push('\n');

@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use kinoplan::evidence::MapInputs;
 use kinoplan::map::OccupancyGrid;
 use kinoplan::path::{Path as KPath, load_path};
 use kinoplan::render::{self, CheckReport, Raster, RenderOptions, Scene};
@@ -99,7 +100,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         ));
     }
     let mut scene = Scene::default();
-    let mut record_map: Option<PathBuf> = None;
+    let mut record_map: Option<(PathBuf, MapInputs)> = None;
     let mut record_res = None;
     if let Some(p) = &args.plan {
         let v = read_json(p, "plan record")?;
@@ -107,25 +108,26 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         let (map, res) = render::record_map_source(&v);
         record_res = res;
         if let Some(m) = map {
-            let mp = PathBuf::from(&m);
-            let beside = p.parent().map(|d| d.join(&mp));
-            record_map = Some(if mp.exists() {
-                mp
-            } else {
-                match beside.filter(|b| b.exists()) {
-                    Some(b) => b,
-                    None if args.map.map.is_none() => {
-                        return Err(cli_err!(
-                            "{}: inputs.map.path {m} does not exist (from here or beside the record); give the map with --map",
-                            p.display()
-                        ));
-                    }
-                    None => mp,
+            let inputs: MapInputs = serde_json::from_value(v["inputs"]["map"].clone())
+                .map_err(|e| cli_err!("{}: inputs.map: {e}", p.display()))?;
+            match crate::problem::record_map_file(p, &inputs) {
+                Some(found) => record_map = Some((found, inputs)),
+                None if args.map.map.is_none() => {
+                    return Err(cli_err!(
+                        "{}: inputs.map.path {m} does not exist (from here or beside the record); give the map with --map",
+                        p.display()
+                    ));
                 }
-            });
+                None => {}
+            }
         }
     }
-    let map_file = args.map.map.clone().or(record_map);
+    let checked = record_map.as_ref().filter(|_| args.map.map.is_none());
+    let map_file = args
+        .map
+        .map
+        .clone()
+        .or_else(|| record_map.as_ref().map(|(f, _)| f.clone()));
     let inputs: Vec<&Path> = [
         &args.plan,
         &args.map.map,
@@ -142,6 +144,9 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     if let Some(m) = &map_file {
         let resolution_m = args.map.map_resolution_m.or(record_res);
         let grid = load_grid(m, resolution_m, &args.map.limits()).map_err(|e| flag_error(m, e))?;
+        if let (Some(record), Some((_, inputs))) = (&args.plan, checked) {
+            crate::problem::check_map_digest(record, inputs, m, &grid)?;
+        }
         if args.plan.is_none() {
             scene.bounds_m = grid.bounds_m();
             scene.title = format!("map {}", m.display());
