@@ -278,7 +278,8 @@ impl Path {
             .windows(2)
             .filter(|w| w[0].motion == Motion::Rotate)
             .map(|w| angle_diff(w[1].pose.theta, w[0].pose.theta).abs())
-            .sum()
+            // (not `sum()`: the sum of no f64 is -0.0, which a record would print)
+            .fold(0.0, |a, b| a + b)
     }
 
     /// The largest absolute curvature of any translation, 1/m.

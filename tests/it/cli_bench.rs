@@ -272,3 +272,102 @@ fn bad_usage_exits_2() {
         stderr(&out)
     );
 }
+
+/// A 12 x 8-cell MovingAI map with a wall in column 5 (rows 2-5 from the top), and a
+/// scenario file naming it `map_name`: two free problems and one that starts in the wall.
+fn movingai_room(dir: &Path, map_name: &str) -> PathBuf {
+    let rows = [
+        "............",
+        "............",
+        ".....@......",
+        ".....@......",
+        ".....@......",
+        ".....@......",
+        "............",
+        "............",
+    ];
+    std::fs::write(
+        dir.join("room.map"),
+        format!(
+            "type octile\nheight 8\nwidth 12\nmap\n{}\n",
+            rows.join("\n")
+        ),
+    )
+    .unwrap();
+    let scen = dir.join("room.scen");
+    std::fs::write(
+        &scen,
+        format!(
+            "version 1\n0\t{map_name}\t12\t8\t1\t4\t10\t4\t9.8\n1\t{map_name}\t12\t8\t5\t3\t0\t0\t5.8\n\
+             2\t{map_name}\t12\t8\t0\t0\t11\t7\t13.9\n"
+        ),
+    )
+    .unwrap();
+    scen
+}
+
+/// Issue 20: MovingAI `.scen` files, the standard problem sets for MovingAI maps, had no
+/// reader; `bench --panel X.scen --robot R --map-resolution-m H` runs them.
+#[test]
+fn movingai_scenario_files_run_as_panels() {
+    let dir = tempfile::tempdir().unwrap();
+    movingai_room(dir.path(), "room.map");
+    let burger = cli::root().join("maps/robots/turtlebot3-burger.toml");
+    let burger = burger.to_str().unwrap();
+    let bench = |extra: &[&str]| {
+        let mut args = vec!["bench", "--panel", "room.scen", "--json", "out.json"];
+        args.extend_from_slice(extra);
+        run(&args, 1, dir.path())
+    };
+    let out = bench(&["--robot", burger, "--map-resolution-m", "0.5"]);
+    // One problem starts in the wall: exit 1, the others planned.
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    let rows = results(&dir.path().join("out.json"));
+    let summary: Vec<(String, String)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r["id"].as_str().unwrap().into(),
+                r["status"].as_str().unwrap().into(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        summary,
+        [
+            ("b0-0".to_string(), "planned".to_string()),
+            ("b1-1".to_string(), "rejected".to_string()),
+            ("b2-2".to_string(), "planned".to_string()),
+        ]
+    );
+    assert_eq!(rows[1]["label"], "state_error");
+    // Around the wall: longer than the straight 4.5 m between the cell centres.
+    assert!(rows[0]["length_m"].as_f64().unwrap() > 4.5);
+    // --map replaces the file the scenario names.
+    movingai_room(dir.path(), "elsewhere/room.map");
+    let out = bench(&[
+        "--robot",
+        burger,
+        "--map-resolution-m",
+        "0.5",
+        "--map",
+        "room.map",
+    ]);
+    assert_eq!(code(&out), 1, "{}", stderr(&out));
+    assert_eq!(results(&dir.path().join("out.json")).len(), 3);
+    // Without the robot or the resolution: exit 2 naming the flag.
+    for (extra, needle) in [
+        (vec!["--map-resolution-m", "0.5"], "needs --robot"),
+        (vec!["--robot", burger], "needs --map-resolution-m"),
+        (
+            vec!["--robot", burger, "--map-resolution-m", "0"],
+            "--map-resolution-m 0",
+        ),
+    ] {
+        let out = bench(&extra);
+        let err = stderr(&out);
+        assert_eq!(code(&out), 2, "{extra:?}: {err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}

@@ -175,8 +175,6 @@ fn planner_settings_goal_tolerance_and_unknown_space_have_flags() {
         "false",
         "--sample-step-m",
         "0.02",
-        "--seed",
-        "7",
         "--goal-tolerance-position-m",
         "0.1",
         "--goal-tolerance-heading-rad",
@@ -197,7 +195,6 @@ fn planner_settings_goal_tolerance_and_unknown_space_have_flags() {
         ("analytic_expansion", serde_json::json!(false)),
         ("accept_first_solution", serde_json::json!(false)),
         ("sample_step_m", serde_json::json!(0.02)),
-        ("seed", serde_json::json!(7)),
     ] {
         assert_eq!(cfg[k], v, "{k}");
     }
@@ -309,5 +306,19 @@ fn a_state_error_names_the_cell_or_the_obstacle() {
     assert!(
         m.contains("into obstacle 0") && m.contains("centred at (6.500, 5.000) m"),
         "{m}"
+    );
+}
+
+/// Issue 20: a car's plan (no rotation in place) had `"rotation_rad": -0.0` in its metrics.
+#[test]
+fn metrics_have_no_negative_zero() {
+    let out = kinoplan(&["plan", "maps/scenarios/parking-lot-parallel.toml"], None);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let metrics = serde_json::to_string(&r["metrics"]).unwrap();
+    assert!(metrics.contains("\"rotation_rad\":0.0"), "{metrics}");
+    assert!(
+        !metrics.contains("-0.0,") && !metrics.contains("-0.0}"),
+        "{metrics}"
     );
 }

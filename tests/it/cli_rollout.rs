@@ -285,3 +285,32 @@ fn readme_main_command_closes_the_square() {
             .any(|r| (r[1] - 1.0).abs() < 1e-9 && (r[2] - 1.0).abs() < 1e-9)
     );
 }
+
+/// Issue 20: the CSV printed `-0.00000000000026567636979279996`; each value is now the
+/// shortest text that reads back to the same number (an exponent for tiny ones).
+#[test]
+fn csv_values_are_shortest_round_trip_forms() {
+    let out = kinoplan(
+        &[
+            "rollout",
+            "--robot",
+            "maps/robots/turtlebot3-burger.toml",
+            "--commands",
+            "examples/data/burger-square.csv",
+        ],
+        None,
+    );
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let text = stdout(&out);
+    let mut tiny = 0;
+    for field in text.lines().skip(1).flat_map(|l| l.split(',')) {
+        let v: f64 = field.parse().unwrap();
+        assert_eq!(format!("{v:?}"), field, "round trip");
+        assert!(field.len() <= 24, "{field}");
+        tiny += usize::from(v != 0.0 && v.abs() < 1e-9);
+    }
+    assert!(
+        tiny > 0,
+        "the square's rounding residues are there, written short"
+    );
+}

@@ -143,7 +143,17 @@ fn batch_answers_in_order_with_error_lines_and_exit_2() {
     assert_eq!(v.len(), 7);
     assert_eq!(v[0]["length_m"], 5.0);
     assert_eq!(v[1]["length_m"], 5.0);
-    assert_eq!(v[1]["segments"][1]["gear"], "reverse");
+    // Straight lines: the words' empty arcs are left out (issue 20).
+    assert_eq!(v[0]["word"], "LSL");
+    assert_eq!(
+        v[0]["segments"],
+        serde_json::json!([{"steer": "straight", "gear": "forward", "length_m": 5.0}])
+    );
+    assert_eq!(v[1]["word"], "LpSmLp");
+    assert_eq!(
+        v[1]["segments"],
+        serde_json::json!([{"steer": "straight", "gear": "reverse", "length_m": 5.0}])
+    );
     for (i, needle) in [
         (2, "bicycle"),
         (3, "radius_m -2"),

@@ -52,7 +52,8 @@ pub const BENCH_SCHEMA: &str = "kinoplan/bench/v1";
 pub struct Args {
     /// Scenario files (TOML) to run.
     scenarios: Vec<PathBuf>,
-    /// A panel file (JSON Lines, `kinoplan/panel/v1`) instead of scenario files.
+    /// A panel file (JSON Lines, `kinoplan/panel/v1`), or a MovingAI scenario file (`.scen`,
+    /// with --robot and --map-resolution-m; --map replaces its map), instead of scenario files.
     #[arg(long)]
     panel: Option<PathBuf>,
     /// Run only slice `i` of `n` (1-based): the problems whose index k has k mod n = i - 1.
@@ -71,7 +72,7 @@ pub struct Args {
     generate: bool,
     #[command(flatten)]
     map: MapArgs,
-    /// Robot of the generated panel.
+    /// Robot of the generated panel, of a MovingAI scenario and of TPCAP cases.
     #[arg(long)]
     robot: Option<PathBuf>,
     /// Start/goal pairs to generate.
@@ -428,6 +429,45 @@ fn panel_jobs(
     Ok(jobs)
 }
 
+/// True when `path` names a MovingAI scenario file (`.scen`).
+fn is_scen(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("scen"))
+}
+
+/// A MovingAI scenario file as a panel ([`Panel::from_movingai_scen`]): `--robot` and
+/// `--map-resolution-m` are required; `--map` replaces the map file of every line.
+fn scen_panel(args: &Args, path: &Path) -> Result<Panel, CliError> {
+    let Some(robot) = &args.robot else {
+        return Err(cli_err!(
+            "--panel {}: a MovingAI scenario needs --robot (the robot to plan for)",
+            path.display()
+        ));
+    };
+    let Some(resolution_m) = args.map.map_resolution_m else {
+        return Err(cli_err!(
+            "--panel {}: a MovingAI scenario needs --map-resolution-m (metres per cell of its maps)",
+            path.display()
+        ));
+    };
+    if !(resolution_m.is_finite() && resolution_m > 0.0) {
+        return Err(cli_err!(
+            "--map-resolution-m {resolution_m}: must be a positive number of metres per cell"
+        ));
+    }
+    let text = read_text(path, "MovingAI scenario file")?;
+    let robot = absolute(robot).display().to_string();
+    let mut panel =
+        Panel::from_movingai_scen(&text, &path.display().to_string(), &robot, resolution_m)?;
+    if let Some(m) = &args.map.map {
+        let m = absolute(m).display().to_string();
+        for p in &mut panel.problems {
+            p.map = Some(m.clone());
+        }
+    }
+    Ok(panel)
+}
+
 fn run_job(job: &Job) -> Row {
     let t0 = Instant::now();
     let record = evidence::plan_and_record(
@@ -569,8 +609,12 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             ));
         }
         (Some(p), true) => {
-            let text = read_text(p, "panel file")?;
-            let panel = Panel::parse(&text, &p.display().to_string())?;
+            let panel = if is_scen(p) {
+                scen_panel(&args, p)?
+            } else {
+                let text = read_text(p, "panel file")?;
+                Panel::parse(&text, &p.display().to_string())?
+            };
             panel_jobs(&args, p, &panel, &select(panel.problems.len()))?
         }
         (None, false) => {

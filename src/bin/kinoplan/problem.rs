@@ -252,7 +252,8 @@ pub struct BudgetArgs {
 }
 
 /// The `[planner]` keys a user tunes, the unknown-space policy and the goal tolerance, as
-/// flags: each overrides the scenario's (or panel problem's) value of the same name.
+/// flags: each overrides the scenario's (or panel problem's) value of the same name. (`seed`
+/// is not among them: the search uses no randomness, and `bench --seed` seeds its generator.)
 #[derive(clap::Args)]
 pub struct PlannerArgs {
     /// Treat unknown map cells as free (`allow_unknown`; `--allow-unknown=false` to refuse
@@ -300,9 +301,6 @@ pub struct PlannerArgs {
     /// at most 0.05).
     #[arg(long, allow_hyphen_values = true)]
     pub sample_step_m: Option<f64>,
-    /// Seed recorded with the plan (`seed`, default 0).
-    #[arg(long, allow_hyphen_values = true)]
-    pub seed: Option<u64>,
 }
 
 impl PlannerArgs {
@@ -340,9 +338,6 @@ impl PlannerArgs {
         }
         if let Some(v) = self.sample_step_m {
             c.sample_step_m = Some(v);
-        }
-        if let Some(v) = self.seed {
-            c.seed = v;
         }
     }
 

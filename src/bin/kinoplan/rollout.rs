@@ -115,10 +115,12 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         }
         Format::Csv => {
             let mut s = String::from("t_s,x_m,y_m,theta_rad,v_mps,omega_radps\n");
+            // `{:?}`: the shortest text that reads back to the same f64, with an exponent
+            // for tiny and huge values (`{}` writes 5.3e-13 as 0.00000000000053...).
             for p in &result.samples {
                 let _ = writeln!(
                     s,
-                    "{},{},{},{},{},{}",
+                    "{:?},{:?},{:?},{:?},{:?},{:?}",
                     p.t_s, p.pose.x, p.pose.y, p.pose.theta, p.v_mps, p.omega_radps
                 );
             }

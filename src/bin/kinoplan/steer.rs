@@ -4,7 +4,10 @@
 //! `{"model","radius_m","from":[x,y,theta],"to":[x,y,theta]}` object a line; `-` reads
 //! stdin). Each answer is one JSON line
 //! `{"model","radius_m","length_m","word","segments":[{"steer","gear","length_m"}]}`, plus
-//! `"samples"` with `--sample-step-m`. In batch mode a bad line is answered by
+//! `"samples"` with `--sample-step-m`. `segments` lists the segments that move the robot:
+//! those shorter than [`EMPTY_SEGMENT_M`] are left out (a 1 m reverse straight is the
+//! Reeds-Shepp word `LpSmLp` with two empty arcs: its answer has `"word":"LpSmLp"`, the
+//! family the solver chose, and one segment). In batch mode a bad line is answered by
 //! `{"error":"line N: ..."}` in its place and the exit code is 2 once every line is answered.
 
 use std::fmt::Write as _;
@@ -18,6 +21,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::cli_err;
 use crate::common::{CliError, Output, parse_pose, read_text};
+
+/// Segments shorter than this (metres) are left out of an answer's `segments`.
+pub const EMPTY_SEGMENT_M: f64 = 1e-9;
 
 /// Most samples one answer may carry (guards memory against a tiny `--sample-step-m`).
 const MAX_SAMPLES: f64 = 1_000_000.0;
@@ -83,7 +89,7 @@ struct Answer<'a> {
     radius_m: f64,
     length_m: f64,
     word: &'a str,
-    segments: &'a [Segment],
+    segments: Vec<&'a Segment>,
     #[serde(skip_serializing_if = "Option::is_none")]
     samples: Option<Vec<SampleOut>>,
 }
@@ -128,7 +134,11 @@ fn answer(
         radius_m,
         length_m,
         word: &curve.word,
-        segments: &curve.segments,
+        segments: curve
+            .segments
+            .iter()
+            .filter(|s| s.length_m >= EMPTY_SEGMENT_M)
+            .collect(),
         samples,
     };
     serde_json::to_string(&a).map_err(|e| format!("cannot render the answer: {e}"))
