@@ -261,10 +261,12 @@ pub(crate) fn nav2_points(text: &str) -> Result<Vec<[f64; 2]>, Nav2Defect> {
             continue;
         }
         if closed {
-            return Err(Nav2Defect::Syntax(format!(
-                "{}: text after the closing ]",
-                at(i)
-            )));
+            let what = if c == b']' {
+                "more ] than ["
+            } else {
+                "text after the closing ]"
+            };
+            return Err(Nav2Defect::Syntax(format!("{}: {what}", at(i))));
         }
         match c {
             b'[' => {

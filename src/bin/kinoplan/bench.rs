@@ -387,9 +387,11 @@ fn panel_jobs(
             )));
         };
         let (map_path, robot_path) = (absolute(&base.join(map)), absolute(&base.join(robot)));
-        let allow = (args.budget.tuning.allow_unknown)
-            .or(p.allow_unknown)
-            .unwrap_or(false);
+        let tuning = &args.budget.tuning;
+        let tolerance = tuning
+            .goal_tolerance(p.goal_tolerance.unwrap_or_default())
+            .map_err(at)?;
+        let allow = tuning.allow_unknown.or(p.allow_unknown).unwrap_or(false);
         let key = (
             map_path.clone(),
             p.map_resolution_m.map(f64::to_bits),
@@ -416,9 +418,7 @@ fn panel_jobs(
             planner,
             start: pose(start),
             goal: pose(goal),
-            tolerance: (args.budget.tuning)
-                .goal_tolerance(p.goal_tolerance.unwrap_or_default())
-                .map_err(at)?,
+            tolerance,
             sources: Sources {
                 scenario: Some(panel_path.display().to_string()),
                 map: Some(map_path.display().to_string()),
