@@ -8,6 +8,7 @@ use crate::motion::{StepReading as Step, read_step};
 use crate::path::TimedPose;
 use crate::robot::Robot;
 
+use super::CLEARANCE_ACCURACY_M;
 use super::collide::{Body, Contact, Motion as SweepMotion, MotionShape, Scene, SweepVerdict};
 use super::report::{CheckStats, Collector, FeasibilityReport, Margins, ViolationKind, min_opt};
 use super::{CheckError, CheckOptions, PathRequest, REPORT_SCHEMA, reading_for, validate_input};
@@ -163,23 +164,16 @@ impl<'a> Context<'a> {
         );
         if let SweepVerdict::Hit { at, pose, contact } = verdict {
             let pose = Pose2::new(pose[0], pose[1], pose[2]).normalized();
-            // The deepest penetration on the rest of the motion: clearances sampled so that
-            // no footprint point moves more than PENETRATION_STEP_M between two samples (the
-            // clearance changes no faster than the points move), at most 8192 of them.
+            // The deepest penetration on the rest of the motion, within a millimetre (branch
+            // and bound on the clearance, which changes no faster than the fastest point).
             let extent = primitive.signed_extent();
             let speed = self.body.max_speed(sweep_motion(primitive).shape);
-            let travel = (extent - at).abs() * speed;
-            let samples = if travel.is_finite() {
-                ((travel / PENETRATION_STEP_M).ceil() as usize).clamp(8, 8192)
-            } else {
-                8
+            let clearance_at = |u: f64| {
+                self.checker
+                    .clearance_m(&primitive.pose_at(&a, u).normalized())
             };
-            let mut depth = self.checker.clearance_m(&pose);
-            for k in 1..=samples {
-                let u = at + (extent - at) * k as f64 / samples as f64;
-                let p = primitive.pose_at(&a, u).normalized();
-                depth = depth.min(self.checker.clearance_m(&p));
-            }
+            let depth = min_along(clearance_at, at, extent, speed, PENETRATION_EVALUATIONS)
+                .min(self.checker.clearance_m(&pose));
             let depth = depth.min(0.0);
             self.margins.min_clearance_m = min_opt(self.margins.min_clearance_m, depth);
             let s_at = match primitive {
@@ -209,9 +203,47 @@ impl<'a> Context<'a> {
     }
 }
 
-/// The largest travel of a footprint point between two clearance samples when a swept hit's
-/// depth is measured, metres: the reported depth is within half of it of the true one.
-const PENETRATION_STEP_M: f64 = 0.002;
+/// The most clearance queries spent on the depth of one swept hit ([`min_along`]).
+const PENETRATION_EVALUATIONS: usize = 128;
+
+/// The smallest value of `clearance` over the motion parameters between `u0` and `u1`, within
+/// [`CLEARANCE_ACCURACY_M`] of the true minimum when `rate` bounds how fast it changes per unit
+/// of the parameter: branch and bound (an interval with end values `ca`, `cb` and length `d`
+/// holds nothing below `(ca + cb - rate d) / 2`), with at most `budget` evaluations (past it,
+/// the smallest value found).
+fn min_along(clearance: impl Fn(f64) -> f64, u0: f64, u1: f64, rate: f64, budget: usize) -> f64 {
+    let (c0, c1) = (clearance(u0), clearance(u1));
+    let mut best = c0.min(c1);
+    if !(rate.is_finite() && (u1 - u0).is_finite()) {
+        return best;
+    }
+    let bound = |(a, b, ca, cb): (f64, f64, f64, f64)| 0.5 * (ca + cb - rate * (b - a).abs());
+    let mut open = vec![(u0, u1, c0, c1)];
+    for _ in 2..budget {
+        let Some((k, lb)) = open
+            .iter()
+            .map(|&iv| bound(iv))
+            .enumerate()
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+        else {
+            break;
+        };
+        // (A NaN bound ends the refinement too.)
+        if !(lb < best - CLEARANCE_ACCURACY_M) {
+            break;
+        }
+        let (a, b, ca, cb) = open.swap_remove(k);
+        let m = 0.5 * (a + b);
+        let cm = clearance(m);
+        best = best.min(cm);
+        open.extend(
+            [(a, m, ca, cm), (m, b, cm, cb)]
+                .into_iter()
+                .filter(|&iv| bound(iv) < best - CLEARANCE_ACCURACY_M),
+        );
+    }
+    best
+}
 
 /// The checker's primitive for a reconstructed motion.
 pub(super) fn primitive_of(step: &Step) -> Option<Primitive> {

@@ -214,15 +214,15 @@ fn bad_planner_flags_name_the_flag_and_value() {
     for (args, expected) in [
         (
             vec!["--heading-bins", "2"],
-            "--heading-bins 2: must be between 4 and 720",
+            "--heading-bins 2 (planner setting `heading_bins`): must be between 4 and 720",
         ),
         (
             vec!["--heuristic-weight", "0.5"],
-            "--heuristic-weight 0.5: must be a finite number >= 1",
+            "--heuristic-weight 0.5 (planner setting `heuristic_weight`): must be a finite number >= 1",
         ),
         (
             vec!["--lattice-cell-m", "-1"],
-            "--lattice-cell-m -1: must be a positive number of metres",
+            "--lattice-cell-m -1 (planner setting `lattice_cell_m`): must be a positive number of metres",
         ),
         (
             vec!["--goal-tolerance-position-m", "-0.1"],

@@ -394,7 +394,10 @@ impl BudgetArgs {
                 field,
                 value,
                 reason,
-            } => cli_err!("--{} {value}: {reason}", field.replace('_', "-")),
+            } => cli_err!(
+                "--{} {value} (planner setting `{field}`): {reason}",
+                field.replace('_', "-")
+            ),
             other => other.into(),
         })?;
         Ok(c)
