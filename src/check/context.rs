@@ -229,7 +229,7 @@ fn min_along(clearance: impl Fn(f64) -> f64, u0: f64, u1: f64, rate: f64, budget
             break;
         };
         // (A NaN bound ends the refinement too.)
-        if !(lb < best - CLEARANCE_ACCURACY_M) {
+        if lb.is_nan() || lb >= best - CLEARANCE_ACCURACY_M {
             break;
         }
         let (a, b, ca, cb) = open.swap_remove(k);
