@@ -52,7 +52,8 @@ pub const BENCH_SCHEMA: &str = "kinoplan/bench/v1";
 pub struct Args {
     /// Scenario files (TOML) to run.
     scenarios: Vec<PathBuf>,
-    /// A panel file (JSON Lines, `kinoplan/panel/v1`) instead of scenario files.
+    /// A panel file (JSON Lines, `kinoplan/panel/v1`), or a MovingAI scenario file (`.scen`,
+    /// with --robot and --map-resolution-m; --map replaces its map), instead of scenario files.
     #[arg(long)]
     panel: Option<PathBuf>,
     /// Run only slice `i` of `n` (1-based): the problems whose index k has k mod n = i - 1.
@@ -71,7 +72,7 @@ pub struct Args {
     generate: bool,
     #[command(flatten)]
     map: MapArgs,
-    /// Robot of the generated panel.
+    /// Robot of the generated panel, of a MovingAI scenario and of TPCAP cases.
     #[arg(long)]
     robot: Option<PathBuf>,
     /// Start/goal pairs to generate.
@@ -313,7 +314,13 @@ fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
 
-fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result<Job, CliError> {
+fn job_of_scenario(
+    args: &Args,
+    index: usize,
+    id: String,
+    mut s: Scenario,
+) -> Result<Job, CliError> {
+    args.budget.tuning.apply_to_scenario(&mut s)?;
     let config = args.budget.config(&s.planner, &s.source)?;
     let sources = sources(&s, Some(&s.source));
     let planner = Planner::new(s.robot, s.world, config)
@@ -380,7 +387,11 @@ fn panel_jobs(
             )));
         };
         let (map_path, robot_path) = (absolute(&base.join(map)), absolute(&base.join(robot)));
-        let allow = p.allow_unknown.unwrap_or(false);
+        let tuning = &args.budget.tuning;
+        let tolerance = tuning
+            .goal_tolerance(p.goal_tolerance.unwrap_or_default())
+            .map_err(at)?;
+        let allow = tuning.allow_unknown.or(p.allow_unknown).unwrap_or(false);
         let key = (
             map_path.clone(),
             p.map_resolution_m.map(f64::to_bits),
@@ -407,7 +418,7 @@ fn panel_jobs(
             planner,
             start: pose(start),
             goal: pose(goal),
-            tolerance: p.goal_tolerance.unwrap_or_default(),
+            tolerance,
             sources: Sources {
                 scenario: Some(panel_path.display().to_string()),
                 map: Some(map_path.display().to_string()),
@@ -416,6 +427,45 @@ fn panel_jobs(
         });
     }
     Ok(jobs)
+}
+
+/// True when `path` names a MovingAI scenario file (`.scen`).
+fn is_scen(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("scen"))
+}
+
+/// A MovingAI scenario file as a panel ([`Panel::from_movingai_scen`]): `--robot` and
+/// `--map-resolution-m` are required; `--map` replaces the map file of every line.
+fn scen_panel(args: &Args, path: &Path) -> Result<Panel, CliError> {
+    let Some(robot) = &args.robot else {
+        return Err(cli_err!(
+            "--panel {}: a MovingAI scenario needs --robot (the robot to plan for)",
+            path.display()
+        ));
+    };
+    let Some(resolution_m) = args.map.map_resolution_m else {
+        return Err(cli_err!(
+            "--panel {}: a MovingAI scenario needs --map-resolution-m (metres per cell of its maps)",
+            path.display()
+        ));
+    };
+    if !(resolution_m.is_finite() && resolution_m > 0.0) {
+        return Err(cli_err!(
+            "--map-resolution-m {resolution_m}: must be a positive number of metres per cell"
+        ));
+    }
+    let text = read_text(path, "MovingAI scenario file")?;
+    let robot = absolute(robot).display().to_string();
+    let mut panel =
+        Panel::from_movingai_scen(&text, &path.display().to_string(), &robot, resolution_m)?;
+    if let Some(m) = &args.map.map {
+        let m = absolute(m).display().to_string();
+        for p in &mut panel.problems {
+            p.map = Some(m.clone());
+        }
+    }
+    Ok(panel)
 }
 
 fn run_job(job: &Job) -> Row {
@@ -559,8 +609,12 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
             ));
         }
         (Some(p), true) => {
-            let text = read_text(p, "panel file")?;
-            let panel = Panel::parse(&text, &p.display().to_string())?;
+            let panel = if is_scen(p) {
+                scen_panel(&args, p)?
+            } else {
+                let text = read_text(p, "panel file")?;
+                Panel::parse(&text, &p.display().to_string())?
+            };
             panel_jobs(&args, p, &panel, &select(panel.problems.len()))?
         }
         (None, false) => {
