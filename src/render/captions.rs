@@ -1,14 +1,16 @@
-//! The text around the map: the document head with the title and notes, the legend row, and
-//! the line that names the first violation (or the check's verdict).
+//! The text around the map: the document head with the title, the notes and the line that
+//! names the first violation (or the check's verdict), and the legend of what is drawn.
 
 use std::fmt::Write as _;
 
-use super::layout::Layout;
-use super::svg::esc;
-use super::{Scene, colour};
+use super::layout::{Layout, LineStyle};
+use super::svg::{CHAR_EM, esc};
+use super::{Raster, Scene, colour, cusp_indices};
+use crate::path::Motion;
 
-/// Opens the SVG document: size, font, white background, the title and the notes.
-pub(super) fn header(o: &mut String, scene: &Scene, layout: &Layout) {
+/// Opens the SVG document: size, font, white background, the title, the notes and the check
+/// line.
+pub(super) fn header(o: &mut String, layout: &Layout) {
     let (width, height, margin) = (layout.width, layout.height, layout.margin);
     let _ = writeln!(
         o,
@@ -16,23 +18,32 @@ pub(super) fn header(o: &mut String, scene: &Scene, layout: &Layout) {
 width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\" \
 font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\" font-size=\"13\">"
     );
-    let _ = writeln!(
-        o,
-        "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{margin}\" y=\"22\" font-size=\"16\" font-weight=\"bold\">{}</text>",
-        esc(&scene.title)
-    );
-    for (i, n) in layout.notes.iter().enumerate() {
+    let _ = writeln!(o, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+    for l in &layout.header {
+        let (class, attrs) = match l.style {
+            LineStyle::Title => (
+                "title",
+                " font-size=\"16\" font-weight=\"bold\"".to_string(),
+            ),
+            LineStyle::Note => ("note", " fill=\"#333\"".to_string()),
+            LineStyle::Violation => (
+                "check",
+                format!(" fill=\"{}\" font-weight=\"bold\"", colour::VIOLATION),
+            ),
+            LineStyle::Verdict => ("check", format!(" fill=\"{}\"", colour::START)),
+        };
         let _ = writeln!(
             o,
-            "<text x=\"{margin}\" y=\"{:.0}\" fill=\"#333\">{}</text>",
-            42.0 + 18.0 * i as f64,
-            esc(n)
+            "<text class=\"{class}\" x=\"{margin}\" y=\"{:.0}\"{attrs}>{}</text>",
+            l.y,
+            esc(&l.text)
         );
     }
 }
 
 /// How a legend entry is drawn.
-enum Swatch {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Swatch {
     /// A line of a colour, with extra attributes (a dash pattern).
     Line(&'static str, &'static str),
     /// A ring of a colour.
@@ -41,34 +52,84 @@ enum Swatch {
     Box(&'static str),
 }
 
-/// The legend entries, in order.
-const ENTRIES: [(&str, Swatch); 8] = [
-    ("forward", Swatch::Line(colour::FORWARD, "")),
-    (
+/// One legend entry: a label and its swatch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Entry {
+    /// The label.
+    pub(super) label: &'static str,
+    /// How it is drawn.
+    pub(super) swatch: Swatch,
+}
+
+impl Entry {
+    /// The room the entry takes in its row, pixels (swatch, label, gap).
+    pub(super) fn width_px(&self) -> f64 {
+        34.0 + 13.0 * CHAR_EM * self.label.chars().count() as f64
+    }
+}
+
+/// The legend entries of what the picture draws: each motion present in the path, start,
+/// goal, cusp footprints, the first violation, and the occupied and unknown cells that the
+/// shown part of the map (`cells`) or its polygon obstacles hold.
+pub(super) fn legend_entries(scene: &Scene, cells: Option<&Raster>) -> Vec<Entry> {
+    let path = &scene.path;
+    // a run is drawn for the motion of every sample but the last
+    let drawn = |m: Motion| path.len() > 1 && path[..path.len() - 1].iter().any(|s| s.motion == m);
+    let (occupied, unknown) = cells.map_or((0, 0), |c| {
+        let (_, o, u) = c.counts();
+        (o, u)
+    });
+    let mut out = Vec::new();
+    let mut add = |on: bool, label: &'static str, swatch: Swatch| {
+        if on {
+            out.push(Entry { label, swatch });
+        }
+    };
+    add(
+        drawn(Motion::Forward),
+        "forward",
+        Swatch::Line(colour::FORWARD, ""),
+    );
+    add(
+        drawn(Motion::Reverse),
         "reverse",
         Swatch::Line(colour::REVERSE, " stroke-dasharray=\"8,4\""),
-    ),
-    ("rotate in place", Swatch::Ring(colour::ROTATE)),
-    ("start", Swatch::Line(colour::START, "")),
-    ("goal", Swatch::Line(colour::GOAL, "")),
-    (
+    );
+    add(
+        drawn(Motion::Rotate),
+        "rotate in place",
+        Swatch::Ring(colour::ROTATE),
+    );
+    add(
+        scene.start.is_some(),
+        "start",
+        Swatch::Line(colour::START, ""),
+    );
+    add(scene.goal.is_some(), "goal", Swatch::Line(colour::GOAL, ""));
+    add(
+        scene.footprint.is_some() && !cusp_indices(path).is_empty(),
         "cusp footprint",
         Swatch::Line("black", " stroke-dasharray=\"5,3\""),
-    ),
-    ("occupied", Swatch::Box(colour::OCCUPIED)),
-    ("unknown", Swatch::Box(colour::UNKNOWN)),
-];
+    );
+    add(
+        matches!(scene.first_violation(), Some((_, Some(_)))),
+        "first violation",
+        Swatch::Box(colour::VIOLATION),
+    );
+    add(
+        occupied > 0 || !scene.obstacles_m.is_empty(),
+        "occupied",
+        Swatch::Box(colour::OCCUPIED),
+    );
+    add(unknown > 0, "unknown", Swatch::Box(colour::UNKNOWN));
+    out
+}
 
-/// The legend row under the map (the path entries only when there is a path or a start).
-pub(super) fn legend(o: &mut String, scene: &Scene, layout: &Layout) {
-    let y = layout.legend_y;
-    let mut lx = layout.margin;
-    for (label, swatch) in &ENTRIES {
-        let path_item = !matches!(*label, "occupied" | "unknown");
-        if path_item && scene.path.is_empty() && scene.start.is_none() {
-            continue;
-        }
-        let svg = match swatch {
+/// The legend rows under the map: `<g class="legend" data-label="...">` per entry.
+pub(super) fn legend(o: &mut String, layout: &Layout) {
+    for p in &layout.legend {
+        let (lx, y) = (p.x, p.y);
+        let svg = match p.entry.swatch {
             Swatch::Line(c, dash) => format!(
                 "<line x1=\"{lx:.1}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\" stroke=\"{c}\" stroke-width=\"3\"{dash}/>",
                 lx + 20.0
@@ -84,19 +145,17 @@ pub(super) fn legend(o: &mut String, scene: &Scene, layout: &Layout) {
         };
         let _ = writeln!(
             o,
-            "<g class=\"legend\">{svg}<text x=\"{:.1}\" y=\"{:.1}\">{}</text></g>",
+            "<g class=\"legend\" data-label=\"{0}\">{svg}<text x=\"{1:.1}\" y=\"{2:.1}\">{0}</text></g>",
+            esc(p.entry.label),
             lx + 26.0,
             y + 4.0,
-            esc(label)
         );
-        lx += 34.0 + 7.5 * label.chars().count() as f64;
     }
 }
 
-/// The line above the map naming the first violation, else the check's verdict (nothing
-/// without a check report).
-pub(super) fn check_line(o: &mut String, scene: &Scene, layout: &Layout) {
-    let (margin, y) = (layout.margin, layout.view.top - 6.0);
+/// The check line: the first violation (`true`), else the check's verdict (`false`); `None`
+/// without a check report.
+pub(super) fn check_text(scene: &Scene) -> Option<(String, bool)> {
     if let Some((v, _)) = scene.first_violation() {
         let text = format!(
             "first violation: {}{}{}",
@@ -109,24 +168,13 @@ pub(super) fn check_line(o: &mut String, scene: &Scene, layout: &Layout) {
                 .map(|m| format!(": {m}"))
                 .unwrap_or_default()
         );
-        let _ = writeln!(
-            o,
-            "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{}\" font-weight=\"bold\">{}</text>",
-            margin,
-            y,
-            colour::VIOLATION,
-            esc(&text)
-        );
-    } else if let Some(c) = &scene.check {
-        let _ = writeln!(
-            o,
-            "<text x=\"{margin:.1}\" y=\"{y:.1}\" fill=\"{}\">check: {}</text>",
-            colour::START,
-            if c.feasible == Some(false) {
-                "infeasible"
-            } else {
-                "feasible"
-            }
-        );
+        return Some((text, true));
     }
+    let c = scene.check.as_ref()?;
+    let verdict = if c.feasible == Some(false) {
+        "infeasible"
+    } else {
+        "feasible"
+    };
+    Some((format!("check: {verdict}"), false))
 }

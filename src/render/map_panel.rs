@@ -1,12 +1,13 @@
-//! The map panel: the raster and polygon obstacles, the path coloured by motion with its
-//! footprints, start and goal, the first violation, and the scale bar.
+//! The map panel: the map cells and polygon obstacles, the path coloured by motion with its
+//! footprints, start and goal, the first violation, the metre ticks on the frame, and the
+//! scale bar under them.
 
 use std::fmt::Write as _;
 
 use base64::Engine as _;
 
 use super::layout::{Layout, footprint_radius_m};
-use super::svg::{View, arrow_svg, esc, fmt_tick, footprint_svg, nice_below};
+use super::svg::{View, arrow_svg, esc, fmt_tick, footprint_svg, nice_below, ticks_every};
 use super::{
     Raster, RenderError, RenderOptions, Scene, Shape, colour, cusp_indices, motion_colour,
 };
@@ -23,16 +24,21 @@ pub(super) fn map_panel(
     let (map_w, map_h) = (layout.map_w, layout.map_h);
     let _ = writeln!(
         o,
-        "<g id=\"map\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{map_w:.1}\" height=\"{map_h:.1}\" fill=\"white\" stroke=\"#888\"/>",
-        view.left, view.top
+        "<g id=\"map\" data-frame-m=\"{:.3} {:.3} {:.3} {:.3}\"><rect id=\"map-frame\" x=\"{:.1}\" y=\"{:.1}\" width=\"{map_w:.1}\" height=\"{map_h:.1}\" fill=\"white\" stroke=\"#888\"/>",
+        layout.frame_m[0],
+        layout.frame_m[1],
+        layout.frame_m[2],
+        layout.frame_m[3],
+        view.left,
+        view.top
     );
     let _ = writeln!(
         o,
         "<clipPath id=\"map-clip\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{map_w:.1}\" height=\"{map_h:.1}\"/></clipPath><g clip-path=\"url(#map-clip)\">",
         view.left, view.top
     );
-    if let Some(r) = &scene.raster {
-        raster_image(o, view, r)?;
+    if let Some(r) = &layout.cells {
+        map_cells(o, view, r)?;
     }
     obstacles(o, view, &scene.obstacles_m);
     let path = &scene.path;
@@ -47,26 +53,98 @@ pub(super) fn map_panel(
     start_and_goal(o, view, scene);
     violation_marker(o, view, scene);
     let _ = writeln!(o, "</g>");
+    ticks(o, layout);
     scale_bar(o, layout);
     let _ = writeln!(o, "</g>");
     Ok(())
 }
 
-/// The map raster as an embedded PNG.
-fn raster_image(o: &mut String, view: &View, r: &Raster) -> Result<(), RenderError> {
-    let png = r.to_png()?;
-    let data = base64::engine::general_purpose::STANDARD.encode(png);
+/// Rectangles `[col, row, width, height]` (cells, row 0 at the bottom) covering the cells of
+/// value `v`: runs along a row, merged with the same run in the rows above.
+fn cell_rects(r: &Raster, v: u8) -> Vec<[usize; 4]> {
+    let mut done: Vec<[usize; 4]> = Vec::new();
+    // rectangles still growing upwards, keyed by their column span
+    let mut open: Vec<[usize; 4]> = Vec::new();
+    for row in 0..r.height {
+        let line = &r.cells[row * r.width..(row + 1) * r.width];
+        let mut runs = Vec::new();
+        let mut c = 0;
+        while c < r.width {
+            if line[c] == v {
+                let start = c;
+                while c < r.width && line[c] == v {
+                    c += 1;
+                }
+                runs.push((start, c - start));
+            } else {
+                c += 1;
+            }
+        }
+        let mut next = Vec::with_capacity(runs.len());
+        for (start, len) in runs {
+            match open.iter().position(|q| q[0] == start && q[2] == len) {
+                Some(k) => {
+                    let mut q = open.swap_remove(k);
+                    q[3] += 1;
+                    next.push(q);
+                }
+                None => next.push([start, row, len, 1]),
+            }
+        }
+        done.append(&mut open);
+        open = next;
+    }
+    done.append(&mut open);
+    done.sort_unstable_by_key(|q| (q[1], q[0]));
+    done
+}
+
+/// `<g id="raster">`: the occupied and unknown cells of the shown part of the map as
+/// rectangles, or as one pixelated PNG when they need more than [`super::MAX_CELL_RECTS`].
+fn map_cells(o: &mut String, view: &View, r: &Raster) -> Result<(), RenderError> {
+    let occupied = cell_rects(r, 1);
+    let unknown = cell_rects(r, 2);
+    let attrs = format!(
+        "id=\"raster\" data-cells=\"{}x{}\" data-downsample=\"{}\"",
+        r.width, r.height, r.factor
+    );
     let (x0, y1) = view.px(r.origin_m[0], r.origin_m[1] + r.height as f64 * r.cell_m);
+    if occupied.len() + unknown.len() > super::MAX_CELL_RECTS {
+        let png = r.to_png()?;
+        let data = base64::engine::general_purpose::STANDARD.encode(png);
+        let _ = writeln!(
+            o,
+            "<g {attrs} data-drawn=\"png\"><image x=\"{x0:.2}\" y=\"{y1:.2}\" width=\"{:.2}\" height=\"{:.2}\" preserveAspectRatio=\"none\" \
+style=\"image-rendering:pixelated\" href=\"data:image/png;base64,{data}\"/></g>",
+            r.width as f64 * r.cell_m * view.scale,
+            r.height as f64 * r.cell_m * view.scale,
+        );
+        return Ok(());
+    }
     let _ = writeln!(
         o,
-        "<image id=\"raster\" x=\"{x0:.2}\" y=\"{y1:.2}\" width=\"{:.2}\" height=\"{:.2}\" preserveAspectRatio=\"none\" \
-style=\"image-rendering:pixelated\" data-cells=\"{}x{}\" data-downsample=\"{}\" href=\"data:image/png;base64,{data}\"/>",
-        r.width as f64 * r.cell_m * view.scale,
-        r.height as f64 * r.cell_m * view.scale,
-        r.width,
-        r.height,
-        r.factor
+        "<g {attrs} data-drawn=\"rects\" shape-rendering=\"crispEdges\">"
     );
+    let px = r.cell_m * view.scale;
+    for (rects, class, fill) in [
+        (&unknown, "unknown", colour::UNKNOWN),
+        (&occupied, "occupied", colour::OCCUPIED),
+    ] {
+        let _ = writeln!(o, "<g fill=\"{fill}\">");
+        for q in rects {
+            // the top-left corner: row q[1] + q[3] is the top edge
+            let x = x0 + q[0] as f64 * px;
+            let y = y1 + (r.height - q[1] - q[3]) as f64 * px;
+            let _ = writeln!(
+                o,
+                "<rect class=\"{class}\" x=\"{x:.2}\" y=\"{y:.2}\" width=\"{:.2}\" height=\"{:.2}\"/>",
+                q[2] as f64 * px,
+                q[3] as f64 * px
+            );
+        }
+        let _ = writeln!(o, "</g>");
+    }
+    let _ = writeln!(o, "</g>");
     Ok(())
 }
 
@@ -277,20 +355,74 @@ fn violation_marker(o: &mut String, view: &View, scene: &Scene) {
     );
 }
 
-/// `<g id="scale-bar">`: a round length, bottom left inside the map.
+/// `<g id="ticks">`: metre ticks outside the frame, labelled every [`Layout::tick_m`] along the
+/// bottom (x_m) and the left (y_m), short unlabelled ones between.
+fn ticks(o: &mut String, layout: &Layout) {
+    let view = &layout.view;
+    let f = layout.frame_m;
+    let (left, top) = (view.left, view.top);
+    let (right, bottom) = (left + layout.map_w, top + layout.map_h);
+    let _ = writeln!(
+        o,
+        "<g id=\"ticks\" data-step-m=\"{}\" stroke=\"#555\" font-size=\"11\" fill=\"#333\">",
+        layout.tick_m
+    );
+    if let Some(minor) = layout.minor_tick_m {
+        let mut d = String::new();
+        for x in ticks_every(f[0], f[2], minor) {
+            let (px, _) = view.px(x, 0.0);
+            let _ = write!(d, "M{px:.1},{bottom:.1} v3 ");
+        }
+        for y in ticks_every(f[1], f[3], minor) {
+            let (_, py) = view.px(0.0, y);
+            let _ = write!(d, "M{left:.1},{py:.1} h-3 ");
+        }
+        let _ = writeln!(o, "<path class=\"minor\" d=\"{}\"/>", d.trim_end());
+    }
+    for x in ticks_every(f[0], f[2], layout.tick_m) {
+        let (px, _) = view.px(x, 0.0);
+        let _ = writeln!(
+            o,
+            "<line class=\"tick x\" data-value-m=\"{x}\" x1=\"{px:.1}\" y1=\"{bottom:.1}\" x2=\"{px:.1}\" y2=\"{:.1}\"/>\
+<text x=\"{px:.1}\" y=\"{:.1}\" text-anchor=\"middle\" stroke=\"none\">{}</text>",
+            bottom + 6.0,
+            bottom + 17.0,
+            fmt_tick(x)
+        );
+    }
+    for y in ticks_every(f[1], f[3], layout.tick_m) {
+        let (_, py) = view.px(0.0, y);
+        let _ = writeln!(
+            o,
+            "<line class=\"tick y\" data-value-m=\"{y}\" x1=\"{:.1}\" y1=\"{py:.1}\" x2=\"{left:.1}\" y2=\"{py:.1}\"/>\
+<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\" stroke=\"none\">{}</text>",
+            left - 6.0,
+            left - 8.0,
+            py + 4.0,
+            fmt_tick(y)
+        );
+    }
+    let _ = writeln!(
+        o,
+        "<text x=\"{right:.1}\" y=\"{:.1}\" text-anchor=\"end\" stroke=\"none\">x_m</text>\
+<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\" stroke=\"none\">y_m</text></g>",
+        bottom + 31.0,
+        left - 8.0,
+        top - 11.0
+    );
+}
+
+/// `<g id="scale-bar">`: a round length under the tick labels, outside the map.
 fn scale_bar(o: &mut String, layout: &Layout) {
     let view = &layout.view;
     let bar_m = nice_below(layout.w_m / 5.0);
     let bar_px = bar_m * view.scale;
-    let (bx, by) = (view.left + 12.0, view.top + layout.map_h - 14.0);
+    let (bx, by) = (view.left, layout.scale_y);
     let _ = writeln!(
         o,
-        "<g id=\"scale-bar\" data-length-m=\"{bar_m}\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"24\" fill=\"white\" fill-opacity=\"0.85\"/>\
+        "<g id=\"scale-bar\" data-length-m=\"{bar_m}\">\
 <path d=\"M{bx:.1},{:.1} V{by:.1} H{:.1} V{:.1}\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\
 <text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" font-size=\"12\">{} m</text></g>",
-        bx - 6.0,
-        by - 20.0,
-        bar_px + 12.0,
         by - 6.0,
         bx + bar_px,
         by - 6.0,

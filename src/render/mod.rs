@@ -4,23 +4,31 @@
 //! read back from its JSON), [`Raster::from_grid`] (an occupancy grid as an embedded PNG),
 //! [`render_svg`] (the picture), [`RenderOptions`].
 //!
-//! The picture has a header (status, metrics, failure), the map panel (free, occupied and
-//! unknown cells, polygon obstacles, the path coloured by motion, the footprint outline every
-//! so often and at every cusp, start and goal with their headings, the first violation of a
-//! failed check, a scale bar, a legend) and, when a trajectory is present, two plots against
-//! time: the speed with its forward and reverse limits, and the steering angle (car) or the
-//! two wheel speeds (differential drive) with their limits.
+//! The picture has a header (title with the scenario, map, robot and status; metrics;
+//! failure; the first violation of a failed check, all wrapped to the picture's width), the
+//! map panel (by default the box around the manoeuvre, [`RenderOptions::crop_margin_m`]:
+//! occupied and unknown cells, polygon obstacles, the path coloured by motion, the footprint
+//! outline every so often and at every cusp, start and goal with their headings, the first
+//! violation; metre ticks on the frame), a scale bar under the frame, a legend of what is
+//! drawn and, when a trajectory is present, two plots against time: the speed with its forward
+//! and reverse limits, and the steering angle (car) or the two wheel speeds (differential
+//! drive) with their limits.
 //!
-//! The map raster is embedded as one indexed PNG (a `data:` URI); grids larger than
-//! [`RenderOptions::max_raster_side_px`] are downsampled by an integer factor, a block being
-//! occupied when any of its cells is, else unknown when any is, else free, so thin walls
-//! survive. The library writes a string; reading and writing files is the caller's business.
+//! The cells of the shown part of the map are drawn as rectangles (runs of equal cells merged),
+//! crisp at any zoom; past [`MAX_CELL_RECTS`] they are one indexed PNG (a `data:` URI) drawn
+//! pixelated. Either way a part larger than [`RenderOptions::max_raster_side_px`] cells a side
+//! is downsampled by an integer factor, a block being occupied when any of its cells is, else
+//! unknown when any is, else free, so thin walls survive. The library writes a string; reading
+//! and writing files is the caller's business.
 //!
 //! Element names the tests and tools rely on: the full path is the `<polyline id="path">`
 //! with one point per path sample; motion runs are `<polyline class="run forward|reverse">`;
 //! in-place rotations are `<circle class="run rotate">`; footprints are `class="footprint"`;
-//! the first violation is `<g id="violation">`; the plots are `<g id="speed-plot">` and
-//! `<g id="command-plot">`, their limit lines `class="limit"`.
+//! the map cells are `<g id="raster">` (`data-drawn="rects"` with `<rect class="occupied">`
+//! and `class="unknown"`, or `"png"` with one `<image>`); the frame is `<rect id="map-frame">`,
+//! its ticks `<g id="ticks">`; the scale bar `<g id="scale-bar">`; legend entries
+//! `<g class="legend" data-label>`; the first violation is `<g id="violation">`; the plots are
+//! `<g id="speed-plot">` and `<g id="command-plot">`, their limit lines `class="limit"`.
 //!
 //! The code, one concern a file: `scene` (what is drawn), `record` (a plan record read into
 //! the record's own types), `raster` (the map as a PNG), `layout` (scale and placement),
@@ -89,6 +97,14 @@ pub fn motion_colour(motion: Motion) -> &'static str {
     }
 }
 
+/// The default margin around the manoeuvre in the map panel, metres.
+pub const DEFAULT_FRAME_MARGIN_M: f64 = 2.0;
+
+/// At most this many rectangles draw the occupied and unknown cells of the shown part of the
+/// map as vector shapes (crisp at any zoom, in every viewer); a map needing more is embedded as
+/// one PNG drawn with `image-rendering: pixelated` instead, which keeps the file small.
+pub const MAX_CELL_RECTS: usize = 20_000;
+
 /// Settings of the picture.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RenderOptions {
@@ -102,8 +118,10 @@ pub struct RenderOptions {
     pub footprints: usize,
     /// Height of each time plot, pixels (default 170; 0 = no plots).
     pub plot_height_px: f64,
-    /// When set, the map panel shows only the box around the path, start, goal and their
-    /// footprints, grown by this margin (metres), instead of the whole world.
+    /// When set (the default, [`DEFAULT_FRAME_MARGIN_M`]), the map panel shows only the box
+    /// around the path, start, goal and their footprints, grown by this margin (metres), so a
+    /// manoeuvre fills the picture; `None` shows the whole world. A scene with nothing to frame
+    /// (a map alone) shows the whole world either way.
     pub crop_margin_m: Option<f64>,
 }
 
@@ -114,7 +132,7 @@ impl Default for RenderOptions {
             max_raster_side_px: 1600,
             footprints: 10,
             plot_height_px: 170.0,
-            crop_margin_m: None,
+            crop_margin_m: Some(DEFAULT_FRAME_MARGIN_M),
         }
     }
 }
@@ -124,10 +142,9 @@ impl Default for RenderOptions {
 pub fn render_svg(scene: &Scene, options: &RenderOptions) -> Result<String, RenderError> {
     let layout = layout::Layout::new(scene, options)?;
     let mut o = String::with_capacity(64 * 1024);
-    captions::header(&mut o, scene, &layout);
+    captions::header(&mut o, &layout);
     map_panel::map_panel(&mut o, scene, options, &layout)?;
-    captions::legend(&mut o, scene, &layout);
-    captions::check_line(&mut o, scene, &layout);
+    captions::legend(&mut o, &layout);
     if layout.has_plots {
         plots::plots(&mut o, scene, &layout);
     }

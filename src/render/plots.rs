@@ -5,15 +5,24 @@
 use std::fmt::Write as _;
 
 use super::layout::Layout;
-use super::svg::{esc, fmt_tick, ticks};
+use super::svg::{CHAR_EM, esc, fmt_tick, ticks};
 use super::{Scene, TimePoint, colour};
 
 /// One line of a plot.
 struct Series<'a> {
     label: &'a str,
     colour: &'a str,
+    /// The line's look: extra attributes (width, dashes, opacity).
+    style: &'a str,
     points: Vec<(f64, f64)>,
 }
+
+/// A plain line.
+const SOLID: &str = "stroke-width=\"1.8\"";
+/// The left wheel: wide and pale, under the right one.
+const WIDE_PALE: &str = "stroke-width=\"5\" stroke-opacity=\"0.45\"";
+/// The right wheel: thin and dashed, over the left one, so both show where they coincide.
+const THIN_DASHED: &str = "stroke-width=\"1.8\" stroke-dasharray=\"7,4\"";
 
 /// Where a plot goes and what it shows: its title row at `(x0, y0)`, `w` wide, axes `h`
 /// high, time from 0 to `t_max` seconds.
@@ -157,16 +166,16 @@ fn limit_lines(o: &mut String, a: &Axes, limits: &[(f64, String)]) {
     }
 }
 
-/// The series, last first, each with its legend entry (right to left along the title row).
+/// The series, first first (a later one is drawn over an earlier one), each with its legend
+/// entry (right to left along the title row, last first).
 fn series_lines(o: &mut String, frame: &Frame<'_>, a: &Axes, series: &[Series<'_>]) {
-    let y0 = frame.y0;
-    let mut legend_x = frame.x0 + frame.w - 10.0 - 10.0;
-    for s in series.iter().rev() {
+    for s in series {
         let _ = write!(
             o,
-            "<polyline class=\"series\" data-label=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\" points=\"",
+            "<polyline class=\"series\" data-label=\"{}\" fill=\"none\" stroke=\"{}\" {} points=\"",
             esc(s.label),
-            s.colour
+            s.colour,
+            s.style
         );
         for &(t, v) in &s.points {
             if v.is_finite() && t.is_finite() {
@@ -174,17 +183,22 @@ fn series_lines(o: &mut String, frame: &Frame<'_>, a: &Axes, series: &[Series<'_
             }
         }
         let _ = writeln!(o, "\"/>");
-        let lw = 12.0 + 7.0 * s.label.chars().count() as f64;
+    }
+    let y0 = frame.y0;
+    let mut legend_x = frame.x0 + frame.w - 10.0 - 10.0;
+    for s in series.iter().rev() {
+        let lw = 22.0 + 12.0 * CHAR_EM * s.label.chars().count() as f64;
         legend_x -= lw + 16.0;
         let _ = writeln!(
             o,
-            "<line x1=\"{legend_x:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{}\" stroke-width=\"2\"/>\
+            "<line x1=\"{legend_x:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{}\" {}/>\
 <text x=\"{:.1}\" y=\"{:.1}\" font-size=\"12\">{}</text>",
             y0 + 10.0,
-            legend_x + 14.0,
+            legend_x + 22.0,
             y0 + 10.0,
             s.colour,
-            legend_x + 18.0,
+            s.style,
+            legend_x + 26.0,
             y0 + 14.0,
             esc(s.label)
         );
@@ -229,6 +243,7 @@ pub(super) fn plots(o: &mut String, scene: &Scene, layout: &Layout) {
     let speed = Series {
         label: "v_mps",
         colour: colour::FORWARD,
+        style: SOLID,
         points: tr.iter().map(|p| (p.t_s, p.v_mps)).collect(),
     };
     plot(o, &frame, &[speed], &speed_limits);
@@ -239,6 +254,7 @@ pub(super) fn plots(o: &mut String, scene: &Scene, layout: &Layout) {
         let steer = Series {
             label: "steer_rad",
             colour: colour::ROTATE,
+            style: SOLID,
             points: points_of(tr, |p| p.steer_rad),
         };
         let limits = symmetric_limits("max_steer_rad", lim.max_steer_rad);
@@ -249,11 +265,13 @@ pub(super) fn plots(o: &mut String, scene: &Scene, layout: &Layout) {
             Series {
                 label: "wheel_left_radps",
                 colour: colour::START,
+                style: WIDE_PALE,
                 points: points_of(tr, |p| p.wheel_left_radps),
             },
             Series {
                 label: "wheel_right_radps",
                 colour: colour::REVERSE,
+                style: THIN_DASHED,
                 points: points_of(tr, |p| p.wheel_right_radps),
             },
         ];

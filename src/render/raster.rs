@@ -39,13 +39,7 @@ impl Raster {
                 Cell::Occupied => 1,
                 Cell::Unknown => 2,
             };
-            // occupied (1) beats unknown (2) beats free (0)
-            let cur = cells[k];
-            cells[k] = match (cur, v) {
-                (1, _) | (_, 1) => 1,
-                (2, _) | (_, 2) => 2,
-                _ => 0,
-            };
+            cells[k] = merge(cells[k], v);
         }
         Raster {
             width,
@@ -54,6 +48,45 @@ impl Raster {
             origin_m: grid.origin_m(),
             cells,
             factor,
+        }
+    }
+
+    /// The part of the raster that `bounds_m` `[min_x, min_y, max_x, max_y]` shows (the cells
+    /// it touches), downsampled by the same rule as [`Raster::from_grid`] to at most
+    /// `max_side` cells a side; an empty raster when they do not meet.
+    pub fn window(&self, bounds_m: [f64; 4], max_side: usize) -> Raster {
+        let cell = |v: f64, o: f64, n: usize| -> usize {
+            let c = ((v - o) / self.cell_m).floor();
+            if c.is_nan() {
+                0
+            } else {
+                c.clamp(0.0, n as f64) as usize
+            }
+        };
+        let (ox, oy) = (self.origin_m[0], self.origin_m[1]);
+        let c0 = cell(bounds_m[0], ox, self.width);
+        let r0 = cell(bounds_m[1], oy, self.height);
+        // the cell holding max (exclusive end one past it)
+        let c1 = (cell(bounds_m[2], ox, self.width) + 1).min(self.width);
+        let r1 = (cell(bounds_m[3], oy, self.height) + 1).min(self.height);
+        let (w, h) = (c1.saturating_sub(c0), r1.saturating_sub(r0));
+        let factor = w.max(h).div_ceil(max_side.max(1)).max(1);
+        let (width, height) = (w.div_ceil(factor), h.div_ceil(factor));
+        let mut cells = vec![0u8; width * height];
+        for row in r0..r0 + h {
+            for col in c0..c0 + w {
+                let v = self.cells[row * self.width + col];
+                let k = ((row - r0) / factor) * width + (col - c0) / factor;
+                cells[k] = merge(cells[k], v);
+            }
+        }
+        Raster {
+            width,
+            height,
+            cell_m: self.cell_m * factor as f64,
+            origin_m: [ox + c0 as f64 * self.cell_m, oy + r0 as f64 * self.cell_m],
+            cells,
+            factor: self.factor * factor,
         }
     }
 
@@ -92,6 +125,15 @@ impl Raster {
     }
 }
 
+/// Two cells as one block: occupied (1) beats unknown (2) beats free (0).
+fn merge(a: u8, b: u8) -> u8 {
+    match (a, b) {
+        (1, _) | (_, 1) => 1,
+        (2, _) | (_, 2) => 2,
+        _ => 0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -109,5 +151,26 @@ mod tests {
         assert_eq!(r.counts(), (14, 1, 1));
         let png = r.to_png().unwrap();
         assert_eq!(&png[1..4], b"PNG");
+    }
+
+    #[test]
+    fn a_window_holds_the_cells_it_shows() {
+        let mut g = OccupancyGrid::new(10, 10, 0.1, [1.0, 2.0], Cell::Free).unwrap();
+        g.set_cell(3, 4, Cell::Occupied);
+        g.set_cell(9, 9, Cell::Unknown);
+        let r = Raster::from_grid(&g, 100);
+        // x 1.25..1.55 -> columns 2..=5, y 2.35..2.45 -> rows 3..=4
+        let w = r.window([1.25, 2.35, 1.55, 2.45], 100);
+        assert_eq!((w.width, w.height, w.factor), (4, 2, 1));
+        assert!((w.origin_m[0] - 1.2).abs() < 1e-12 && (w.origin_m[1] - 2.3).abs() < 1e-12);
+        assert_eq!(w.counts(), (7, 1, 0));
+        assert_eq!(w.cells[4 + 1], 1); // row 4, column 3
+        // the whole raster, downsampled by 5
+        let w = r.window([0.0, 0.0, 100.0, 100.0], 2);
+        assert_eq!((w.width, w.height, w.factor), (2, 2, 5));
+        assert_eq!(w.counts(), (2, 1, 1));
+        // outside: empty
+        let w = r.window([50.0, 50.0, 60.0, 60.0], 100);
+        assert_eq!(w.cells.len(), 0);
     }
 }

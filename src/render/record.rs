@@ -104,18 +104,29 @@ pub fn robot_view(robot: &Robot) -> (Option<Shape>, Limits) {
     (shape, limits)
 }
 
-/// The title of a record: the scenario file name (else `plan`), the robot and the status.
-fn title(scenario: Option<&str>, robot: Option<&Robot>, status: Option<String>) -> String {
-    let what = scenario
-        .map(|s| {
-            std::path::Path::new(s)
-                .file_name()
-                .map_or(s.to_string(), |f| f.to_string_lossy().into_owned())
-        })
-        .unwrap_or_else(|| "plan".to_string());
+/// The file name of a path as written in a record.
+fn file_name(s: &str) -> String {
+    std::path::Path::new(s)
+        .file_name()
+        .map_or(s.to_string(), |f| f.to_string_lossy().into_owned())
+}
+
+/// The title of a record: the scenario file name and the map file name (`plan` when it names
+/// neither), the robot and the status.
+fn title(
+    scenario: Option<&str>,
+    map: Option<&str>,
+    robot: Option<&Robot>,
+    status: Option<String>,
+) -> String {
+    let mut what: Vec<String> = scenario.into_iter().chain(map).map(file_name).collect();
+    what.dedup();
+    if what.is_empty() {
+        what.push("plan".to_string());
+    }
     let robot_name = robot.map_or("robot", |r| r.name.as_str());
     let status = status.unwrap_or_else(|| "unknown".to_string());
-    format!("{what} · {robot_name} · {status}")
+    format!("{} · {robot_name} · {status}", what.join(" · "))
 }
 
 /// The metrics line of the header (`None` when no metric is known).
@@ -170,7 +181,12 @@ impl Scene {
             .chain(failure.map(|f| format!("{} ({}): {}", f.label, f.kind, f.message)))
             .collect();
         Ok(Scene {
-            title: title(scenario.as_deref(), robot.as_ref(), status),
+            title: title(
+                scenario.as_deref(),
+                map.path.as_deref(),
+                robot.as_ref(),
+                status,
+            ),
             notes,
             bounds_m: map.bounds_m,
             raster: None,
@@ -236,6 +252,7 @@ mod tests {
             Planner::new(s.robot.clone(), s.world.clone(), PlannerConfig::default()).unwrap();
         let sources = Sources {
             scenario: Some("maps/scenarios/parking-lot-parallel.toml".into()),
+            map: Some("maps/parking-lot.yaml".into()),
             ..Sources::default()
         };
         let record = plan_and_record(
@@ -254,7 +271,7 @@ mod tests {
         let scene = Scene::from_record(&json).unwrap();
         assert_eq!(
             scene.title,
-            "parking-lot-parallel.toml · compact-car · planned"
+            "parking-lot-parallel.toml · parking-lot.yaml · compact-car · planned"
         );
         assert_eq!(scene.path, record.path);
         assert_eq!(

@@ -70,18 +70,61 @@ pub struct Violation {
     /// One sentence.
     #[serde(default)]
     pub message: Option<String>,
+    /// The robot pose where it happens, when the report gives it.
+    #[serde(default)]
+    pub pose: Option<Pose2>,
 }
 
-/// A check report (the `check` of a plan record, or a `kinoplan check` answer): only the
-/// fields drawn are read.
+/// A check report (a `kinoplan check` answer, or the `check` of a plan record): only the
+/// fields drawn are read. A plan record's check holds a report on the path and one on the
+/// trajectory; read, their violations are one list, the path's first. A trajectory
+/// violation's `index` counts trajectory samples, not path samples: it is dropped, and the
+/// violation is placed by its `pose` or `s_m`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(from = "CheckWire")]
 pub struct CheckReport {
     /// Whether the path passed.
-    #[serde(default)]
     pub feasible: Option<bool>,
     /// The violations found, first first.
-    #[serde(default)]
     pub violations: Vec<Violation>,
+}
+
+/// A check report as written: a report's own `violations`, or a plan record's `path` and
+/// `trajectory` reports.
+#[derive(Deserialize)]
+struct CheckWire {
+    #[serde(default)]
+    feasible: Option<bool>,
+    #[serde(default)]
+    violations: Vec<Violation>,
+    #[serde(default)]
+    path: Option<SubReport>,
+    #[serde(default)]
+    trajectory: Option<SubReport>,
+}
+
+/// The `path` or `trajectory` report of a plan record's check.
+#[derive(Deserialize)]
+struct SubReport {
+    #[serde(default)]
+    violations: Vec<Violation>,
+}
+
+impl From<CheckWire> for CheckReport {
+    fn from(w: CheckWire) -> CheckReport {
+        let mut violations = w.violations;
+        violations.extend(w.path.into_iter().flat_map(|r| r.violations));
+        violations.extend(
+            w.trajectory
+                .into_iter()
+                .flat_map(|r| r.violations)
+                .map(|v| Violation { index: None, ..v }),
+        );
+        CheckReport {
+            feasible: w.feasible,
+            violations,
+        }
+    }
 }
 
 /// Everything a picture shows. Build one with [`Scene::from_record`] or by hand.
@@ -116,12 +159,14 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The first violation and the pose where it happens (by index, else by `s_m`).
+    /// The first violation and the pose where it happens (its own `pose`, else the path
+    /// sample at its index, else the one nearest its `s_m`).
     pub fn first_violation(&self) -> Option<(&Violation, Option<Pose2>)> {
         let v = self.check.as_ref()?.violations.first()?;
         let pose = v
-            .index
-            .and_then(|i| self.path.get(i).map(|s| s.pose))
+            .pose
+            .filter(|p| p.is_finite())
+            .or_else(|| v.index.and_then(|i| self.path.get(i).map(|s| s.pose)))
             .or_else(|| {
                 let s = v.s_m?;
                 self.path

@@ -6,7 +6,9 @@ use std::fmt::Write as _;
 use super::Shape;
 use crate::geom::Pose2;
 
-/// Text made safe inside an SVG element or attribute (control characters become spaces).
+/// Text made safe inside an SVG element or attribute: markup characters are escaped, control
+/// characters become spaces, and the two other characters XML 1.0 forbids (U+FFFE, U+FFFF)
+/// become U+FFFD, so any name read from a file gives a document that parses.
 pub(super) fn esc(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
@@ -16,25 +18,46 @@ pub(super) fn esc(s: &str) -> String {
             '>' => o.push_str("&gt;"),
             '"' => o.push_str("&quot;"),
             c if (c as u32) < 0x20 && c != '\t' => o.push(' '),
+            '\u{FFFE}' | '\u{FFFF}' => o.push('\u{FFFD}'),
             c => o.push(c),
         }
     }
     o
 }
 
-/// Splits `text` into lines of at most `width` characters at spaces (a longer word stays
-/// whole).
+/// Width of one character of text, as a fraction of the font size: a generous average for
+/// DejaVu Sans (regular 0.58, bold 0.66), so that a line measured with it fits.
+pub(super) const CHAR_EM: f64 = 0.58;
+/// [`CHAR_EM`] for bold text.
+pub(super) const CHAR_EM_BOLD: f64 = 0.66;
+
+/// How many characters of a font fit in `width_px` (at least 10).
+pub(super) fn chars_in(width_px: f64, font_px: f64, em: f64) -> usize {
+    ((width_px / (font_px * em)).floor() as usize).max(10)
+}
+
+/// Splits `text` into lines of at most `width` characters (at least 10) at spaces; a longer
+/// word is cut.
 pub(super) fn wrap(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(10);
     let mut lines = Vec::new();
     let mut line = String::new();
     for word in text.split(' ') {
-        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width.max(10) {
+        let mut word: Vec<char> = word.chars().collect();
+        while word.len() > width {
+            if !line.is_empty() {
+                lines.push(std::mem::take(&mut line));
+            }
+            lines.push(word.drain(..width).collect());
+        }
+        let n = line.chars().count();
+        if !line.is_empty() && n + 1 + word.len() > width {
             lines.push(std::mem::take(&mut line));
         }
         if !line.is_empty() {
             line.push(' ');
         }
-        line.push_str(word);
+        line.extend(word);
     }
     if !line.is_empty() {
         lines.push(line);
@@ -75,6 +98,21 @@ pub(super) fn nice_below(x: f64) -> f64 {
     p
 }
 
+/// A round number (1, 2 or 5 times a power of ten) not below `x`.
+pub(super) fn nice_above(x: f64) -> f64 {
+    let b = nice_below(x);
+    if b >= x {
+        return b;
+    }
+    let p = 10f64.powf(b.log10().floor());
+    for m in [1.0, 2.0, 5.0, 10.0] {
+        if m * p >= x {
+            return m * p;
+        }
+    }
+    10.0 * p
+}
+
 /// Round values from `lo` to `hi`, about `n` steps apart (at most 50).
 pub(super) fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     let step = nice_below((hi - lo) / n.max(1) as f64).max(1e-12);
@@ -85,6 +123,19 @@ pub(super) fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         t += step;
     }
     out
+}
+
+/// The multiples of `step` from `lo` to `hi` (at most 200).
+pub(super) fn ticks_every(lo: f64, hi: f64, step: f64) -> Vec<f64> {
+    if !(step.is_finite() && step > 0.0 && lo.is_finite() && hi.is_finite()) {
+        return Vec::new();
+    }
+    let k0 = (lo / step - 1e-9).ceil() as i64;
+    let k1 = (hi / step + 1e-9).floor() as i64;
+    (k0..=k1)
+        .take(200)
+        .map(|k| if k == 0 { 0.0 } else { k as f64 * step })
+        .collect()
 }
 
 /// A tick value with at most three decimals and no trailing zeros (`-0` as `0`).
@@ -173,5 +224,21 @@ mod tests {
             vec!["aaaa bbbb", "cccc dddd"]
         );
         assert_eq!(wrap("x", 10), vec!["x"]);
+        assert_eq!(
+            wrap("ab /a/very/long/path/name.yaml", 10),
+            vec!["ab", "/a/very/lo", "ng/path/na", "me.yaml"]
+        );
+        assert_eq!(nice_above(7.3), 10.0);
+        assert_eq!(nice_above(0.23), 0.5);
+        assert_eq!(nice_above(2.0), 2.0);
+        assert_eq!(nice_above(1.01), 2.0);
+    }
+
+    #[test]
+    fn text_is_valid_xml_whatever_its_characters() {
+        let s = esc("a\u{FFFE}b\u{FFFF}<&\"\u{1}\n");
+        assert_eq!(s, "a\u{FFFD}b\u{FFFD}&lt;&amp;&quot;  ");
+        let doc = format!("<svg><text>{s}</text></svg>");
+        assert!(roxmltree::Document::parse(&doc).is_ok());
     }
 }

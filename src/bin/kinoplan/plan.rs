@@ -28,6 +28,10 @@ pub struct Args {
     /// Also write an SVG picture of the plan here (atomically).
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// What the picture's map panel shows: the box around the manoeuvre (path, start and goal
+    /// with their footprints, plus 2 m), or the whole map.
+    #[arg(long, value_enum, default_value_t = crate::render::Frame::Manoeuvre)]
+    svg_frame: crate::render::Frame,
 }
 
 fn absolute(p: &Path) -> Result<PathBuf, CliError> {
@@ -145,7 +149,10 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     let svg = match &svg_output {
         Some(_) => {
             let value = serde_json::to_value(&record)?;
-            let options = kinoplan::render::RenderOptions::default();
+            let options = kinoplan::render::RenderOptions {
+                crop_margin_m: args.svg_frame.crop_margin_m(None, "--svg-frame")?,
+                ..kinoplan::render::RenderOptions::default()
+            };
             Some(crate::render::svg_of_record(
                 &value,
                 scenario.world.grid(),

@@ -40,12 +40,42 @@ pub struct Args {
     /// Largest side of the map panel, pixels.
     #[arg(long, default_value_t = 900.0, allow_hyphen_values = true)]
     size_px: f64,
-    /// Show only the box around the path, start and goal, grown by this margin (metres).
+    /// What the map panel shows: the box around the path, start and goal with their
+    /// footprints (manoeuvre), or the whole map. A map alone is shown whole either way.
+    #[arg(long, value_enum, default_value_t = Frame::Manoeuvre)]
+    frame: Frame,
+    /// Margin around the manoeuvre, metres (with --frame manoeuvre) [default: 2].
     #[arg(long, allow_hyphen_values = true)]
     crop_m: Option<f64>,
     /// Write the SVG here (atomically) instead of stdout.
     #[arg(short = 'o', long)]
     out: Option<PathBuf>,
+}
+
+/// What the map panel of a picture shows (`--frame`, `plan --svg-frame`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Frame {
+    /// The box around the path, start and goal with their footprints, plus a margin.
+    Manoeuvre,
+    /// The whole map.
+    Map,
+}
+
+impl Frame {
+    /// The picture's [`RenderOptions::crop_margin_m`] for this frame, with the margin `crop_m`
+    /// (`flag` names it in the error) when given.
+    pub fn crop_margin_m(self, crop_m: Option<f64>, flag: &str) -> Result<Option<f64>, CliError> {
+        match (self, crop_m) {
+            (_, Some(m)) if !(m.is_finite() && m >= 0.0) => Err(cli_err!(
+                "{flag} {m}: must be a finite number of metres >= 0"
+            )),
+            (Frame::Map, Some(m)) => Err(cli_err!(
+                "{flag} {m}: a margin around the manoeuvre needs --frame manoeuvre, not map"
+            )),
+            (Frame::Map, None) => Ok(None),
+            (Frame::Manoeuvre, m) => Ok(Some(m.unwrap_or(render::DEFAULT_FRAME_MARGIN_M))),
+        }
+    }
 }
 
 fn read_json(path: &Path, what: &str) -> Result<serde_json::Value, CliError> {
@@ -60,7 +90,8 @@ pub fn svg_of_record(
     options: &RenderOptions,
 ) -> Result<String, CliError> {
     let mut scene = Scene::from_record(record)?;
-    scene.raster = grid.map(|g| Raster::from_grid(g, options.max_raster_side_px));
+    // the full grid: the picture downsamples the part it shows
+    scene.raster = grid.map(|g| Raster::from_grid(g, usize::MAX));
     Ok(render::render_svg(&scene, options)?)
 }
 
@@ -76,14 +107,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
                 args.size_px
             ));
         },
-        crop_margin_m: match args.crop_m {
-            Some(m) if !(m.is_finite() && m >= 0.0) => {
-                return Err(cli_err!(
-                    "--crop-m {m}: must be a finite number of metres >= 0"
-                ));
-            }
-            m => m,
-        },
+        crop_margin_m: args.frame.crop_margin_m(args.crop_m, "--crop-m")?,
         ..RenderOptions::default()
     };
     if args.plan.is_none() && args.map.map.is_none() && args.path.is_none() {
@@ -153,7 +177,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
                 grid.resolution_m()
             ));
         }
-        scene.raster = Some(Raster::from_grid(&grid, options.max_raster_side_px));
+        scene.raster = Some(Raster::from_grid(&grid, usize::MAX));
     }
     if let Some(r) = &args.robot {
         let robot = load_robot(r)?;
