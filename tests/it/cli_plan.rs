@@ -268,7 +268,9 @@ fn a_goal_in_a_wall_is_rejected_in_record_and_svg_title() {
     assert_eq!(r["failure"]["kind"], "goal_in_collision");
     let picture = std::fs::read_to_string(&svg).unwrap();
     assert!(
-        picture.contains("office-turtlebot-goal-in-wall.toml · turtlebot3-burger · rejected"),
+        picture.contains(
+            "office-turtlebot-goal-in-wall.toml · office-warehouse.yaml · turtlebot3-burger · rejected"
+        ),
         "the SVG title does not show the record's status"
     );
     assert!(!picture.contains("no_path"));
