@@ -130,14 +130,14 @@ style=\"image-rendering:pixelated\" href=\"data:image/png;base64,{data}\"/></g>"
         (&unknown, "unknown", colour::UNKNOWN),
         (&occupied, "occupied", colour::OCCUPIED),
     ] {
-        let _ = writeln!(o, "<g fill=\"{fill}\">");
+        let _ = writeln!(o, "<g class=\"{class}\" fill=\"{fill}\">");
         for q in rects {
             // the top-left corner: row q[1] + q[3] is the top edge
             let x = x0 + q[0] as f64 * px;
             let y = y1 + (r.height - q[1] - q[3]) as f64 * px;
             let _ = writeln!(
                 o,
-                "<rect class=\"{class}\" x=\"{x:.2}\" y=\"{y:.2}\" width=\"{:.2}\" height=\"{:.2}\"/>",
+                "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{:.1}\" height=\"{:.1}\"/>",
                 q[2] as f64 * px,
                 q[3] as f64 * px
             );

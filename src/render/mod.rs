@@ -24,8 +24,8 @@
 //! Element names the tests and tools rely on: the full path is the `<polyline id="path">`
 //! with one point per path sample; motion runs are `<polyline class="run forward|reverse">`;
 //! in-place rotations are `<circle class="run rotate">`; footprints are `class="footprint"`;
-//! the map cells are `<g id="raster">` (`data-drawn="rects"` with `<rect class="occupied">`
-//! and `class="unknown"`, or `"png"` with one `<image>`); the frame is `<rect id="map-frame">`,
+//! the map cells are `<g id="raster">` (`data-drawn="rects"` with `<g class="occupied">` and
+//! `<g class="unknown">` of rects, or `"png"` with one `<image>`); the frame is `<rect id="map-frame">`,
 //! its ticks `<g id="ticks">`; the scale bar `<g id="scale-bar">`; legend entries
 //! `<g class="legend" data-label>`; the first violation is `<g id="violation">`; the plots are
 //! `<g id="speed-plot">` and `<g id="command-plot">`, their limit lines `class="limit"`.
@@ -103,7 +103,7 @@ pub const DEFAULT_FRAME_MARGIN_M: f64 = 2.0;
 /// At most this many rectangles draw the occupied and unknown cells of the shown part of the
 /// map as vector shapes (crisp at any zoom, in every viewer); a map needing more is embedded as
 /// one PNG drawn with `image-rendering: pixelated` instead, which keeps the file small.
-pub const MAX_CELL_RECTS: usize = 20_000;
+pub const MAX_CELL_RECTS: usize = 5_000;
 
 /// Settings of the picture.
 #[derive(Debug, Clone, Copy, PartialEq)]

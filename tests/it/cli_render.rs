@@ -729,7 +729,13 @@ fn the_legend_lists_what_is_drawn() {
     let labels = legend_labels(&doc);
     assert!(!labels.iter().any(|l| l == "rotate in place"), "{labels:?}");
     assert!(!labels.iter().any(|l| l == "unknown"), "{labels:?}");
-    assert!(with_class(&doc, "unknown").is_empty());
+    let unknown_rects = |doc: &roxmltree::Document<'_>| {
+        with_class(doc, "unknown")
+            .iter()
+            .flat_map(|g| g.children().filter(|n| n.tag_name().name() == "rect"))
+            .count()
+    };
+    assert_eq!(unknown_rects(&doc), 0);
     for l in ["forward", "start", "goal", "occupied"] {
         assert!(labels.iter().any(|x| x == l), "{l} missing from {labels:?}");
     }
@@ -754,7 +760,7 @@ fn the_legend_lists_what_is_drawn() {
     );
     let doc = parse(&svg);
     assert!(legend_labels(&doc).iter().any(|l| l == "unknown"));
-    assert!(!with_class(&doc, "unknown").is_empty());
+    assert!(unknown_rects(&doc) > 0);
     // a diff-drive robot turning in place: listed
     let amr = cli::root().join("maps/robots/warehouse-amr.toml");
     let (_, svg) = plan_svg(dir.path(), &map, &amr, "5,5,0", "5,5,1.5", &[]);
@@ -882,8 +888,11 @@ fn occupied_cells_are_crisp_rectangles() {
         !raster.descendants().any(|n| n.tag_name().name() == "image"),
         "the cells are an upscaled image"
     );
-    let wall = with_class(&doc, "occupied")
-        .into_iter()
+    let groups = with_class(&doc, "occupied");
+    assert_eq!(groups.len(), 1);
+    let wall = groups[0]
+        .children()
+        .filter(|n| n.tag_name().name() == "rect")
         .map(|r| {
             let (x, y) = ((num(r, "x") - x0) / scale, (y0 - num(r, "y")) / scale);
             (
@@ -897,7 +906,7 @@ fn occupied_cells_are_crisp_rectangles() {
         .expect("the wall's rectangle");
     // one rectangle: whole cells (0.1 m) around x = 15 m, from the frame's bottom to y = 12 m
     let cells = (wall.1 - wall.0) / 0.1;
-    assert!((cells - cells.round()).abs() < 0.01 && cells.round() >= 1.0);
+    assert!((cells - cells.round()).abs() < 0.05 && cells.round() >= 1.0);
     assert!(wall.0 <= 14.95 + 1e-6 && wall.1 >= 15.05 - 1e-6, "{wall:?}");
     assert!((wall.3 - 12.0).abs() < 0.01, "{wall:?}");
 }
