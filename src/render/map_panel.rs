@@ -431,3 +431,42 @@ fn scale_bar(o: &mut String, layout: &Layout) {
         fmt_tick(bar_m)
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn raster(width: usize, rows: &[&str]) -> Raster {
+        // rows top first, as drawn; '#' occupied, '?' unknown, '.' free
+        let mut cells = Vec::new();
+        for r in rows.iter().rev() {
+            cells.extend(r.chars().map(|c| match c {
+                '#' => 1u8,
+                '?' => 2,
+                _ => 0,
+            }));
+        }
+        Raster {
+            width,
+            height: rows.len(),
+            cell_m: 1.0,
+            origin_m: [0.0, 0.0],
+            cells,
+            factor: 1,
+        }
+    }
+
+    #[test]
+    fn cell_rects_merge_runs_along_rows_and_up_columns() {
+        let r = raster(5, &["##..?", "##..?", "#.#.."]);
+        // bottom row: (0,0) and (2,0) singles; rows 1-2: one 2x2 block; unknown column 4
+        assert_eq!(
+            cell_rects(&r, 1),
+            vec![[0, 0, 1, 1], [2, 0, 1, 1], [0, 1, 2, 2]]
+        );
+        assert_eq!(cell_rects(&r, 2), vec![[4, 1, 1, 2]]);
+        // every occupied cell is in exactly one rectangle
+        let covered: usize = cell_rects(&r, 1).iter().map(|q| q[2] * q[3]).sum();
+        assert_eq!(covered, r.counts().1);
+    }
+}

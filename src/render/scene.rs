@@ -196,3 +196,28 @@ pub fn cusp_indices(path: &[PathSample]) -> Vec<usize> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_plan_records_check_reads_as_one_list_path_first() {
+        let v = serde_json::json!({"feasible": false,
+            "path": {"feasible": false, "violations": [{"kind": "lateral_motion", "index": 7}]},
+            "trajectory": {"feasible": false, "violations": [{"kind": "speed_exceeded",
+                "index": 3, "pose": {"x_m": 1.0, "y_m": 2.0, "theta_rad": 0.0}}]}});
+        let c: CheckReport = serde_json::from_value(v).unwrap();
+        assert_eq!(c.feasible, Some(false));
+        let kinds: Vec<&str> = c.violations.iter().map(|v| v.kind.as_str()).collect();
+        assert_eq!(kinds, ["lateral_motion", "speed_exceeded"]);
+        assert_eq!(c.violations[0].index, Some(7));
+        // a trajectory index counts trajectory samples: dropped, the pose places it
+        assert_eq!(c.violations[1].index, None);
+        assert_eq!(c.violations[1].pose.map(|p| (p.x, p.y)), Some((1.0, 2.0)));
+        // a `kinoplan check` answer reads as before
+        let v = serde_json::json!({"feasible": true, "violations": []});
+        let c: CheckReport = serde_json::from_value(v).unwrap();
+        assert_eq!((c.feasible, c.violations.len()), (Some(true), 0));
+    }
+}

@@ -315,8 +315,29 @@ fn bad_inputs_exit_2_with_one_sentence() {
     );
     assert_eq!(code(&out), 2);
     assert!(stderr(&out).contains("none.yaml"), "{}", stderr(&out));
-    // refuses to overwrite its input
+    // a margin with the whole-map frame, or not a number of metres
     let map = room(dir.path());
+    for (args, want) in [
+        (
+            &["--frame", "map", "--crop-m", "2"][..],
+            "--crop-m 2: a margin",
+        ),
+        (
+            &["--crop-m", "nan"][..],
+            "--crop-m NaN: must be a finite number",
+        ),
+        (
+            &["--frame", "whole"][..],
+            "invalid value 'whole' for '--frame",
+        ),
+    ] {
+        let mut a = vec!["render", "--map", map.to_str().unwrap()];
+        a.extend_from_slice(args);
+        let out = kinoplan(&a, None);
+        assert_eq!(code(&out), 2);
+        assert!(stderr(&out).contains(want), "{}", stderr(&out));
+    }
+    // refuses to overwrite its input
     let out = kinoplan(
         &[
             "render",
