@@ -131,15 +131,20 @@ style=\"image-rendering:pixelated\" href=\"data:image/png;base64,{data}\"/></g>"
         (&occupied, "occupied", colour::OCCUPIED),
     ] {
         let _ = writeln!(o, "<g class=\"{class}\" fill=\"{fill}\">");
+        // each edge rounded from its own cell index, so that neighbours share it exactly
+        // (no seams between abutting rectangles)
+        let round = |v: f64| (v * 10.0).round() / 10.0;
+        let ex = |c: usize| round(x0 + c as f64 * px);
+        let ey = |row_from_top: usize| round(y1 + row_from_top as f64 * px);
         for q in rects {
-            // the top-left corner: row q[1] + q[3] is the top edge
-            let x = x0 + q[0] as f64 * px;
-            let y = y1 + (r.height - q[1] - q[3]) as f64 * px;
+            // row q[1] + q[3] is the top edge, counted from the top: height - q[1] - q[3]
+            let (xa, xb) = (ex(q[0]), ex(q[0] + q[2]));
+            let (ya, yb) = (ey(r.height - q[1] - q[3]), ey(r.height - q[1]));
             let _ = writeln!(
                 o,
-                "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{:.1}\" height=\"{:.1}\"/>",
-                q[2] as f64 * px,
-                q[3] as f64 * px
+                "<rect x=\"{xa:.1}\" y=\"{ya:.1}\" width=\"{:.1}\" height=\"{:.1}\"/>",
+                xb - xa,
+                yb - ya
             );
         }
         let _ = writeln!(o, "</g>");
