@@ -54,6 +54,7 @@
 mod bounds;
 mod program;
 mod solve;
+mod topp;
 mod trajectory;
 
 pub use bounds::minimum_time_bound_s;
@@ -115,6 +116,10 @@ pub struct ProfileOptions {
     /// Most samples after resampling (a guard against absurd inputs such as a 1e9 m path).
     /// Default 1,000,000.
     pub max_samples: usize,
+    /// Largest fraction of time the smoothing may cost on each stop-to-stop segment against
+    /// the exact time-optimal profile there (so on the whole path too): a smoothed profile
+    /// that costs more is mixed with the time-optimal one until it does not. Default 0.005.
+    pub max_time_loss: f64,
 }
 
 impl Default for ProfileOptions {
@@ -130,6 +135,7 @@ impl Default for ProfileOptions {
             max_iterations: 200,
             objective: Objective::MaxSpeed,
             max_samples: 1_000_000,
+            max_time_loss: 0.005,
         }
     }
 }
@@ -310,7 +316,9 @@ pub enum ProfileError {
         /// `tan(max_steer_rad) / wheelbase_m`, 1/m.
         limit_per_m: f64,
     },
-    /// The solver did not reach a solution.
+    /// Neither the solver nor the exact time-optimal pass gave a profile that passes the
+    /// verification (a bug or numerical trouble; a solver failure alone falls back to the
+    /// pass and is reported in [`SolverReport::status`]).
     #[error(
         "solver status {status} on segment {segment} (path samples {first_index}..{last_index}, s = {s_from_m}..{s_to_m} m); tightest limit there: {binding}"
     )]
@@ -366,9 +374,11 @@ impl Limit {
 impl ProfileError {
     /// The failure label of DESIGN §7: `planning_error` when the path itself cannot be
     /// driven by the platform (rotation in place for a car, reverse when forbidden,
-    /// curvature beyond the steering), `control_error` when no trajectory within the limits
-    /// was produced (solver failure, a limit broken after solving), and `invalid_input` for
-    /// a malformed path, robot or option (the plan record's `status` of that name).
+    /// curvature beyond the steering), `evaluation_error` when kinoplan failed itself (the
+    /// solver and the exact pass both failed, or a profile broke a limit after solving: a
+    /// bug or numerical trouble, never a claim that the path is infeasible, since every path
+    /// that passes the checks above has a feasible profile), and `invalid_input` for a
+    /// malformed path, robot or option (the plan record's `status` of that name).
     pub fn label(&self) -> Label {
         match self {
             ProfileError::InvalidPath(_)
@@ -379,7 +389,7 @@ impl ProfileError {
             | ProfileError::ReverseForbidden { .. }
             | ProfileError::CurvatureExceeded { .. } => Label::PlanningError,
             ProfileError::SolverFailed { .. } | ProfileError::LimitViolated { .. } => {
-                Label::ControlError
+                Label::EvaluationError
             }
         }
     }
@@ -453,11 +463,10 @@ pub fn profile_path(
     };
     let mut samples: Vec<TrajectorySample> = Vec::new();
     let mut t = 0.0;
+    let min_time = options.objective == Objective::MinTime;
+    let smoothing = options.jerk_weight > 0.0;
     for (k, seg) in segs.iter().enumerate() {
         let p = build_problem(robot, seg, options);
-        let reference = forward_backward(&p);
-        let jerk = jerk_weights(&p, &reference, options);
-        let min_time = options.objective == Objective::MinTime;
         let fail = |status| ProfileError::SolverFailed {
             status,
             segment: k,
@@ -467,63 +476,82 @@ pub fn profile_path(
             s_to_m: seg.nodes[seg.nodes.len() - 1].s_m,
             binding: binding_description(&p, seg),
         };
-        let out = solve::solve_segment(&p, &jerk, options.max_iterations, min_time)
-            .map_err(|_| fail("setup_failed"))?;
-        if !out.ok {
-            return Err(fail(out.status));
+        // 1. The exact time-optimal pass (no solver), checked like any solution.
+        let pass = topp::time_optimal(&p);
+        let positive = |b: &[f64]| b[1..b.len() - 1].iter().all(|&bj| bj > 0.0);
+        let pass_ok = verify(&p, seg, &pass.b).is_ok() && positive(&pass.b);
+        if pass_ok && pass.exact && !smoothing && !min_time {
+            emit(robot, &segs, k, &pass.b, &p.ds, &mut samples, &mut t);
+            continue;
         }
-        if out.status != "solved" {
-            report.status = out.status;
+        if !smoothing && !min_time {
+            // The pass may not be the optimum (a row couples both ends): the LP decides.
+            report.program = "lp";
         }
-        report.iterations += out.iterations;
-        report.objective += out.objective;
-        report.variables += out.variables;
-        report.constraints += out.rows;
-        // Project away solver noise: 0 <= b <= cap (caps are already shrunk by the margin).
-        let b: Vec<f64> = out
-            .b
-            .iter()
-            .zip(&p.cap)
-            .map(|(&b, c)| b.clamp(0.0, c.value))
-            .collect();
-        verify(&p, seg, &b)?;
-        if b[1..b.len() - 1].iter().any(|&bj| bj <= 0.0) {
-            return Err(fail("zero_speed"));
-        }
-        // Emit samples.
-        let n = seg.nodes.len();
-        if k > 0 {
-            let prev = samples.pop();
-            if let Some(prev) = prev {
-                let dwell = dwell_s(robot, prev.kappa_per_m.unwrap_or(0.0), seg.nodes[0].kappa);
-                if dwell > 0.0 {
-                    samples.push(prev);
-                    t += dwell;
+        // 2. The convex program: smoothing inside the trust box c b* <= b <= b* around the
+        // pass (which bounds the time lost), or the exact LP / SOCP without smoothing.
+        let reference = if pass_ok {
+            pass.b.clone()
+        } else {
+            forward_backward(&p)
+        };
+        let jerk = jerk_weights(&p, &reference, options);
+        let trust = (smoothing && pass_ok).then(|| {
+            let keep = (1.0 - SMOOTHING_BOX).powi(2);
+            solve::Trust {
+                lo: pass.b.iter().map(|&b| keep * b).collect(),
+                hi: pass.b.clone(),
+            }
+        });
+        let solved =
+            solve::solve_segment(&p, &jerk, options.max_iterations, min_time, trust.as_ref())
+                .map_err(|_| "setup_failed")
+                .and_then(|out| if out.ok { Ok(out) } else { Err(out.status) })
+                .and_then(|out| {
+                    // Project away solver noise: 0 <= b <= cap (caps are already shrunk by the margin).
+                    let b: Vec<f64> = out
+                        .b
+                        .iter()
+                        .zip(&p.cap)
+                        .map(|(&b, c)| b.clamp(0.0, c.value))
+                        .collect();
+                    match verify(&p, seg, &b) {
+                        Ok(()) if positive(&b) => Ok((out, b)),
+                        Ok(()) => Err("zero_speed"),
+                        Err(_) => Err("limit_violated"),
+                    }
+                });
+        let b = match solved {
+            Ok((out, b)) => {
+                if out.status != "solved" && report.status == "solved" {
+                    report.status = out.status;
+                }
+                report.iterations += out.iterations;
+                report.objective += out.objective;
+                report.variables += out.variables;
+                report.constraints += out.rows;
+                if trust.is_some() {
+                    let mixed = limit_time_loss(&p.ds, &pass.b, b, options.max_time_loss);
+                    if verify(&p, seg, &mixed).is_ok() && positive(&mixed) {
+                        mixed
+                    } else {
+                        report.status = "fallback";
+                        pass.b
+                    }
+                } else {
+                    b
                 }
             }
-        }
-        for (j, nd) in seg.nodes.iter().enumerate() {
-            if j > 0 {
-                t += interval_time(p.ds[j - 1], b[j - 1], b[j]);
+            // A solver failure is not a limit of the robot: the pass is a feasible,
+            // time-optimal profile of the segment, used unsmoothed.
+            Err(_) if pass_ok => {
+                report.status = "fallback";
+                pass.b
             }
-            let sdot = b[j].sqrt();
-            let (v, omega, kappa) = match seg.motion {
-                Motion::Rotate => {
-                    let half = robot.as_diff_drive().map_or(1.0, |d| 0.5 * d.track_width_m);
-                    (0.0, nd.turn * sdot / half, None)
-                }
-                m => {
-                    let v = m.sign() * sdot;
-                    (v, nd.kappa * v, Some(nd.kappa))
-                }
-            };
-            let motion = if j + 1 == n && k + 1 < segs.len() {
-                segs[k + 1].motion
-            } else {
-                seg.motion
-            };
-            samples.push(make_sample(robot, t, nd, motion, kappa, v, omega));
-        }
+            // Neither the pass nor the solver: say where, with the solver's word.
+            Err(status) => return Err(fail(status)),
+        };
+        emit(robot, &segs, k, &b, &p.ds, &mut samples, &mut t);
     }
     // Steering rates to the next sample.
     if let Platform::Car(_) = robot.platform {
@@ -545,10 +573,111 @@ pub fn profile_path(
     })
 }
 
+/// How far below the time-optimal speed the smoothing program may go at any sample, as a
+/// fraction (its trust box is `(1 - SMOOTHING_BOX)^2 b* <= b <= b*`).
+const SMOOTHING_BOX: f64 = 0.1;
+
+/// Duration of a segment's profile.
+fn duration(ds: &[f64], b: &[f64]) -> f64 {
+    (0..ds.len())
+        .map(|i| interval_time(ds[i], b[i], b[i + 1]))
+        .sum()
+}
+
+/// The smoothed profile `b`, or if it costs more than `loss` of the time-optimal duration, the
+/// mix `best + theta (b - best)` with the largest `theta` in [0, 1] (to 2^-40) that does not.
+/// Both are feasible and the constraints are convex, so the mix is feasible; the duration is
+/// convex in `theta`, so the admissible `theta` form an interval from 0.
+fn limit_time_loss(ds: &[f64], best: &[f64], b: Vec<f64>, loss: f64) -> Vec<f64> {
+    let budget = duration(ds, best) * (1.0 + loss);
+    if duration(ds, &b) <= budget {
+        return b;
+    }
+    let mix = |theta: f64| -> Vec<f64> {
+        best.iter()
+            .zip(&b)
+            .map(|(&s, &x)| s + theta * (x - s))
+            .collect()
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if duration(ds, &mix(mid)) <= budget {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    mix(lo)
+}
+
+/// Appends the samples of segment `k` with profile `b` (and the standstill steering dwell
+/// before it) to `samples`, advancing the clock `t`.
+fn emit(
+    robot: &Robot,
+    segs: &[Segment],
+    k: usize,
+    b: &[f64],
+    ds: &[f64],
+    samples: &mut Vec<TrajectorySample>,
+    t: &mut f64,
+) {
+    let seg = &segs[k];
+    let n = seg.nodes.len();
+    if k > 0
+        && let Some(prev) = samples.pop()
+    {
+        let dwell = dwell_s(robot, prev.kappa_per_m.unwrap_or(0.0), seg.nodes[0].kappa);
+        if dwell > 0.0 {
+            samples.push(prev);
+            *t += dwell;
+        }
+    }
+    for (j, nd) in seg.nodes.iter().enumerate() {
+        if j > 0 {
+            *t += interval_time(ds[j - 1], b[j - 1], b[j]);
+        }
+        let sdot = b[j].sqrt();
+        let (v, omega, kappa) = match seg.motion {
+            Motion::Rotate => {
+                let half = robot.as_diff_drive().map_or(1.0, |d| 0.5 * d.track_width_m);
+                (0.0, nd.turn * sdot / half, None)
+            }
+            m => {
+                let v = m.sign() * sdot;
+                (v, nd.kappa * v, Some(nd.kappa))
+            }
+        };
+        let motion = if j + 1 == n && k + 1 < segs.len() {
+            segs[k + 1].motion
+        } else {
+            seg.motion
+        };
+        samples.push(make_sample(robot, *t, nd, motion, kappa, v, omega));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::program::Bound;
     use super::*;
+
+    /// A solver failure is kinoplan's own failure, never a claim that the robot cannot drive
+    /// the path (issue 17).
+    #[test]
+    fn solver_failure_is_an_evaluation_error_not_infeasible() {
+        let e = ProfileError::SolverFailed {
+            status: "insufficient_progress",
+            segment: 0,
+            first_index: 0,
+            last_index: 61,
+            s_from_m: 0.0,
+            s_to_m: 3.0,
+            binding: String::new(),
+        };
+        assert_eq!(e.label(), Label::EvaluationError);
+        assert_eq!(e.kind(), "solver_failed");
+    }
 
     #[test]
     fn forward_backward_is_bang_bang_on_a_straight() {

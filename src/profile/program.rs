@@ -113,6 +113,13 @@ pub(super) fn check_options(o: &ProfileOptions) -> Result<(), ProfileError> {
     if !(o.limit_margin.is_finite() && (0.0..1e-3).contains(&o.limit_margin)) {
         return bad("limit_margin", o.limit_margin, "must lie in [0, 1e-3)");
     }
+    if !(o.max_time_loss.is_finite() && o.max_time_loss >= 0.0) {
+        return bad(
+            "max_time_loss",
+            o.max_time_loss,
+            "must be a finite number >= 0",
+        );
+    }
     if o.max_iterations == 0 {
         return bad("max_iterations", 0.0, "must be at least 1");
     }

@@ -54,6 +54,15 @@ fn status_name(s: SolverStatus) -> (&'static str, bool) {
     }
 }
 
+/// A trust region of the smoothing program: `lo_j <= b_j <= hi_j` at every sample (the pinned
+/// ends are zero whatever these say).
+pub(crate) struct Trust {
+    /// Lower bounds on `b`.
+    pub lo: Vec<f64>,
+    /// Upper bounds on `b`.
+    pub hi: Vec<f64>,
+}
+
 /// Solves one segment. `jerk_omega[i]` weighs `(a_{i+1} - a_i)^2` (length n-2, already
 /// scaled); an empty slice means no smoothing.
 ///
@@ -69,6 +78,7 @@ pub(crate) fn solve_segment(
     jerk_omega: &[f64],
     max_iter: u32,
     min_time: bool,
+    trust: Option<&Trust>,
 ) -> Result<SolveOutput, String> {
     let n = seg.ds.len() + 1;
     if n < 3 {
@@ -99,26 +109,48 @@ pub(crate) fn solve_segment(
         h.push(limit);
         *r += 1;
     };
+    // The box of every sample: [lo, hi] of the trust region, else [0, cap] (pinned ends 0).
+    let lo_of = |j: usize| match trust {
+        Some(t) if j >= 1 && j + 1 < n => t.lo[j],
+        _ => 0.0,
+    };
+    let hi_of = |j: usize| {
+        if j == 0 || j + 1 == n {
+            0.0
+        } else {
+            trust.map_or(seg.cap[j].value, |t| t.hi[j].min(seg.cap[j].value))
+        }
+    };
+    // A row `c0 b_i + c1 b_{i+1} <= limit` that every point of the trust box satisfies with
+    // room to spare is left out (only with a trust region: the box rows imply it).
+    let implied = |i: usize, c0: f64, c1: f64, limit: f64| {
+        trust.is_some() && {
+            let end = |j: usize, c: f64| c * if c > 0.0 { hi_of(j) } else { lo_of(j) };
+            let most = end(i, c0) + end(i + 1, c1);
+            let scale = limit.abs() + c0.abs() * hi_of(i) + c1.abs() * hi_of(i + 1);
+            most <= limit - 1e-9 * scale
+        }
+    };
     for j in 1..n - 1 {
-        row2(j, -1.0, 0.0, 0.0, &mut r, &mut h);
-        row2(j, 1.0, 0.0, seg.cap[j].value, &mut r, &mut h);
+        row2(j, -1.0, 0.0, -lo_of(j), &mut r, &mut h);
+        row2(j, 1.0, 0.0, hi_of(j), &mut r, &mut h);
     }
     for i in 0..n - 1 {
         let g = 0.5 / seg.ds[i];
-        row2(i, -g, g, seg.a_hi[i].value, &mut r, &mut h);
-        row2(i, g, -g, -seg.a_lo[i].value, &mut r, &mut h);
+        if !implied(i, -g, g, seg.a_hi[i].value) {
+            row2(i, -g, g, seg.a_hi[i].value, &mut r, &mut h);
+        }
+        if !implied(i, g, -g, -seg.a_lo[i].value) {
+            row2(i, g, -g, -seg.a_lo[i].value, &mut r, &mut h);
+        }
     }
     for row in &seg.rows {
         let i = row.interval;
         let g = 0.5 / seg.ds[i];
-        row2(
-            i,
-            row.coef_b0 - row.coef_a * g,
-            row.coef_b1 + row.coef_a * g,
-            row.limit,
-            &mut r,
-            &mut h,
-        );
+        let (c0, c1) = (row.coef_b0 - row.coef_a * g, row.coef_b1 + row.coef_a * g);
+        if !implied(i, c0, c1, row.limit) {
+            row2(i, c0, c1, row.limit, &mut r, &mut h);
+        }
     }
     let n_lin = r;
     let mut cones = vec![SupportedConeT::NonnegativeConeT(n_lin)];

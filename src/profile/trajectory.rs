@@ -5,7 +5,7 @@ use super::*;
 pub(super) fn program_name(o: &ProfileOptions) -> &'static str {
     match (o.objective, o.jerk_weight > 0.0) {
         (Objective::MinTime, _) => "socp",
-        (Objective::MaxSpeed, false) => "lp",
+        (Objective::MaxSpeed, false) => "topp",
         (Objective::MaxSpeed, true) => "qp",
     }
 }

@@ -526,39 +526,36 @@ mod fuzz {
     }
 }
 
-/// A solver that stops early is an error that names the status, the segment and the limit
-/// that binds there; no profile is returned.
+/// A solver that stops early is not a limit of the robot: the segment falls back to the exact
+/// time-optimal pass (feasible, unsmoothed), the report says `fallback`, and no error claims
+/// the path cannot be driven.
 #[test]
-fn solver_failure_names_status_segment_and_binding_limit() {
-    let robot = robot("turtlebot3-burger");
-    let path = test_path(&robot);
-    let o = ProfileOptions {
-        max_iterations: 2,
-        ..Default::default()
-    };
-    match profile_path(&robot, &path, &o) {
-        Err(
-            e @ ProfileError::SolverFailed {
-                status, segment, ..
+fn solver_failure_falls_back_to_the_time_optimal_pass() {
+    for name in ROBOTS {
+        let robot = robot(name);
+        let path = test_path(&robot);
+        let o = ProfileOptions {
+            max_iterations: 2,
+            ..Default::default()
+        };
+        let traj = solve(&robot, &path, &o);
+        assert_eq!(traj.solver.status, "fallback", "{name}");
+        let exact = solve(
+            &robot,
+            &path,
+            &ProfileOptions {
+                jerk_weight: 0.0,
+                ..Default::default()
             },
-        ) => {
-            assert_eq!(status, "max_iterations");
-            assert_eq!(
-                (e.kind(), e.label().name()),
-                ("solver_failed", "control_error")
-            );
-            assert_eq!(segment, 0);
-            let text = e.to_string();
-            // The first segment (5 m straight, then arcs) is capped by the wheel speed limit
-            // on the arcs, from their start at 5 m (the body limit caps the straights).
-            assert!(
-                text.contains("path samples 0..") && text.contains("s = 0.."),
-                "{text}"
-            );
-            assert!(text.contains("max_wheel_speed_radps at"), "{text}");
-            assert!(text.contains("(s = 5 m)"), "{text}");
-        }
-        other => panic!("{other:?}"),
+        );
+        assert!(
+            traj.duration_s >= exact.duration_s * (1.0 - 1e-9)
+                && traj.duration_s <= exact.duration_s * 1.01,
+            "{name}: {} vs {}",
+            traj.duration_s,
+            exact.duration_s
+        );
+        assert!(broken_limits(&robot, &traj).is_empty(), "{name}");
     }
 }
 
@@ -581,7 +578,7 @@ fn surrogate_equals_exact_minimum_time_socp() {
         };
         let t_lp = solve(&robot, &path, &lp);
         let t_socp = solve(&robot, &path, &socp);
-        assert_eq!(t_lp.solver.program, "lp");
+        assert_eq!(t_lp.solver.program, "topp");
         assert_eq!(t_socp.solver.program, "socp");
         let (a, b) = (t_lp.duration_s, t_socp.duration_s);
         assert!((a - b).abs() <= 1e-6 * b, "{name}: LP {a} s vs SOCP {b} s");
@@ -647,4 +644,194 @@ fn absurdly_long_paths_are_refused_not_allocated() {
         "{e}"
     );
     assert!(e.to_string().contains("max_samples"), "{e}");
+}
+
+/// The car of issue 17: wheelbase 1 m, 2.24 m/s, 0.67 m/s^2, lateral 0.751 m/s^2.
+fn issue17_car() -> Robot {
+    Robot::from_toml_str(
+        r#"
+name = "issue17-car"
+model = "car"
+footprint_m = [[-0.5, -0.5], [1.5, -0.5], [1.5, 0.5], [-0.5, 0.5]]
+[car]
+wheelbase_m = 1.0
+max_steer_rad = 1.2
+reverse = true
+max_speed_mps = 2.24
+max_reverse_speed_mps = 2.24
+max_accel_mps2 = 0.67
+max_decel_mps2 = 0.67
+max_lateral_accel_mps2 = 0.751
+"#,
+        "issue17-car",
+    )
+    .expect("robot")
+}
+
+/// Default smoothing against the exact time-optimal pass (`jerk_weight` 0): never faster,
+/// at most 1 % slower, every limit kept. Returns the relative cost.
+fn smoothing_cost(what: &str, robot: &Robot, path: &Path) -> f64 {
+    let exact = profile_path(
+        robot,
+        path,
+        &ProfileOptions {
+            jerk_weight: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{what}: {e}"));
+    let smooth = profile_path(robot, path, &ProfileOptions::default())
+        .unwrap_or_else(|e| panic!("{what}: {e}"));
+    let (t, t0) = (smooth.duration_s, exact.duration_s);
+    assert!(
+        t >= t0 * (1.0 - 1e-6),
+        "{what}: smoothed {t} s beats {t0} s"
+    );
+    assert!(
+        t <= t0 * 1.01,
+        "{what}: default {t} s is {:.2} % over the time-optimal {t0} s",
+        100.0 * (t / t0 - 1.0)
+    );
+    assert!(broken_limits(robot, &smooth).is_empty(), "{what}");
+    assert!(broken_limits(robot, &exact).is_empty(), "{what}");
+    println!(
+        "{what}: peak jerk {:.2} -> {:.2} m/s^3",
+        peak_jerk(&exact),
+        peak_jerk(&smooth)
+    );
+    t / t0 - 1.0
+}
+
+/// The largest `|a_{k+1} - a_k| / ((dt_k + dt_{k+1}) / 2)` with `a_k` the mean change of
+/// `|v|` over interval k, m/s^3.
+fn peak_jerk(traj: &Trajectory) -> f64 {
+    let s = &traj.samples;
+    let acc: Vec<(f64, f64)> = s
+        .windows(2)
+        .map(|w| {
+            let dt = w[1].t_s - w[0].t_s;
+            ((w[1].v_mps.abs() - w[0].v_mps.abs()) / dt, dt)
+        })
+        .collect();
+    acc.windows(2)
+        .map(|w| (w[1].0 - w[0].0).abs() / (0.5 * (w[0].1 + w[1].1)))
+        .fold(0.0, f64::max)
+}
+
+/// Regression (issue 17, gap 1): the default jerk smoothing cost 1.5 % of time on this path
+/// (11.058 s against 10.891 s): 12 m straight, 0.6 m arc at kappa 2.5 into a cusp, 0.33 m
+/// reverse arc. It must stay within 1 % of the time-optimal profile on every path.
+#[test]
+fn regression_default_smoothing_within_one_percent_of_time_optimal() {
+    let car = issue17_car();
+    let path = path_of(&poses(
+        Pose2::new(0.0, 0.0, 0.0),
+        &[
+            Piece::Arc(12.0, 0.0),
+            Piece::Arc(0.6, 2.5),
+            Piece::Arc(-0.33, 2.5),
+        ],
+        0.05,
+    ));
+    let exact = profile_path(
+        &car,
+        &path,
+        &ProfileOptions {
+            jerk_weight: 0.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        (exact.duration_s - 10.89).abs() < 0.01,
+        "{}",
+        exact.duration_s
+    );
+    let cost = smoothing_cost("issue 17 car", &car, &path);
+    println!("issue 17 car: smoothing costs {:.3} %", 100.0 * cost);
+    for name in ROBOTS {
+        let robot = robot(name);
+        let cost = smoothing_cost(name, &robot, &test_path(&robot));
+        println!("{name}: smoothing costs {:.3} %", 100.0 * cost);
+    }
+}
+
+/// The same on the plans of every shipped scenario that has one.
+#[test]
+fn default_smoothing_within_one_percent_on_the_shipped_scenarios() {
+    use kinoplan::planner::{Planner, PlannerConfig};
+    use kinoplan::problem::Budget;
+    use kinoplan::scenario::load_scenario;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/scenarios");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let mut planned = 0;
+    for file in files {
+        let s = load_scenario(&file).unwrap();
+        let config = PlannerConfig::from_toml_table(&s.planner).unwrap();
+        let planner = Planner::new(s.robot.clone(), s.world.clone(), config).unwrap();
+        if let Ok(plan) = planner.plan(s.start, s.goal, s.goal_tolerance, &Budget::default()) {
+            let what = file.file_name().unwrap().to_string_lossy().into_owned();
+            let cost = smoothing_cost(&what, &s.robot, &plan.path);
+            println!("{what}: smoothing costs {:.3} %", 100.0 * cost);
+            planned += 1;
+        }
+    }
+    assert!(planned >= 9, "only {planned} scenarios planned");
+}
+
+/// Regression (issue 17, gap 2): a 3 m straight sampled every 5 cm plus one pose 1e-6 ..
+/// 1e-4 m after x = 2.0 stopped the solver (`insufficient_progress`, reported as "cannot
+/// drive") while the checker passes the path. It must profile, within every limit.
+#[test]
+fn regression_near_duplicate_pose_profiles() {
+    for step in [1e-6, 1e-5, 1e-4] {
+        let mut poses: Vec<Pose2> = (0..=60)
+            .map(|i| Pose2::new(0.05 * i as f64, 0.0, 0.0))
+            .collect();
+        poses.insert(41, Pose2::new(2.0 + step, 0.0, 0.0));
+        let path = path_of(&poses);
+        let mut robots: Vec<Robot> = ROBOTS.iter().map(|n| robot(n)).collect();
+        robots.push(issue17_car());
+        for robot in &robots {
+            let what = format!("{} step {step}", robot.name);
+            let traj = profile_path(robot, &path, &ProfileOptions::default())
+                .unwrap_or_else(|e| panic!("{what}: {e}"));
+            println!(
+                "{what}: {} s, status {}",
+                traj.duration_s, traj.solver.status
+            );
+            smoothing_cost(&what, robot, &path);
+        }
+    }
+}
+
+/// Without smoothing the profile is the exact pass alone (no solver call), equal to the
+/// forward/backward bound where no coupled row binds.
+#[test]
+fn unsmoothed_profile_is_the_exact_pass() {
+    for name in ["compact-car", "tpcap-car", "turtlebot3-burger"] {
+        let robot = robot(name);
+        let path = test_path(&robot);
+        let o = ProfileOptions {
+            jerk_weight: 0.0,
+            ..Default::default()
+        };
+        let traj = solve(&robot, &path, &o);
+        assert_eq!(
+            (traj.solver.program, traj.solver.iterations),
+            ("topp", 0),
+            "{name}"
+        );
+        let bound = minimum_time_bound_s(&robot, &path, &o).unwrap();
+        assert!(
+            (traj.duration_s - bound).abs() <= 1e-9 * bound,
+            "{name}: {} vs {bound}",
+            traj.duration_s
+        );
+    }
 }
