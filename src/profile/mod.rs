@@ -18,14 +18,28 @@
 //! (Int. J. Control 2014): `b_{i+1} - b_i = 2 ds_i a_i` exactly, so speed varies linearly in
 //! time inside each interval and `dt_i = 2 ds_i / (sqrt b_i + sqrt b_{i+1})`.
 //!
-//! The default objective ([`Objective::MaxSpeed`]) is the LP surrogate `max sum w_j b_j`,
-//! which is exactly time-optimal for these constraint sets (they form a lattice: the
-//! pointwise maximum of feasible profiles is feasible); [`Objective::MinTime`] minimises the
-//! exact duration as a second-order-cone program instead (same optimum, about four times the
-//! solve time; the tests check LP = SOCP = TOPP-RA). Both add a convex jerk surrogate
-//! `lambda sum omega_i (a_{i+1} - a_i)^2 / J_ref` with `omega_i = (v_ref + v_floor) / ds_mid`
-//! from a forward/backward reference `v_ref`, normalised by its value `J_ref` at that
-//! reference (a penalty, not a hard jerk limit; see [`ProfileOptions::jerk_weight`]).
+//! Each segment is first solved exactly without a solver by the classic forward/backward
+//! pass of time-optimal path parameterisation (`topp.rs`, the bound TOPP-RA computes): the
+//! greatest feasible profile `b*`, so exactly time-optimal whenever the constraint set is a
+//! lattice (the pointwise maximum of feasible profiles is feasible), which holds unless a
+//! coupled wheel-acceleration row has two positive coefficients (a very tight arc). With
+//! `jerk_weight = 0` and [`Objective::MaxSpeed`] that pass is the profile (program `"topp"`,
+//! no solver call); where the lattice argument does not hold the LP surrogate
+//! `max sum w_j b_j` decides instead. [`Objective::MinTime`] minimises the exact duration as
+//! a second-order-cone program (same optimum; the tests check pass = LP = SOCP = TOPP-RA).
+//!
+//! The clarabel program then only smooths: it maximises the time surrogate minus a convex
+//! jerk surrogate `lambda sum omega_i (a_{i+1} - a_i)^2 / J_ref` with
+//! `omega_i = (v_ref + v_floor) / ds_mid` from `v_ref = sqrt(b*)`, normalised by its value
+//! `J_ref` at `b*` (a penalty, not a hard jerk limit; see [`ProfileOptions::jerk_weight`]),
+//! inside the trust box `0.81 b* <= b <= b*` (speeds within 10 % below the optimum). clarabel
+//! 0.11 has no warm start (an interior-point method), so the pass shrinks the program
+//! instead: the caps become the box, and every acceleration or coupled row that the box
+//! already implies is left out. A smoothed segment that costs more than
+//! [`ProfileOptions::max_time_loss`] of its time-optimal duration is mixed with `b*` until it
+//! does not (both are feasible and the constraints convex). If the solver fails, or its
+//! answer breaks a limit, the segment keeps `b*` unsmoothed and the report's status says
+//! `"fallback"`: a solver failure is never a claim that the robot cannot drive the path.
 //! Each segment's program is scaled by the largest `b` it can reach and by its length, so
 //! that a 1 mm segment is solved as accurately as a 100 m one.
 //!
@@ -87,9 +101,11 @@ pub enum Objective {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ProfileOptions {
     /// Weight lambda of the jerk surrogate, relative to the time surrogate (0 = exactly
-    /// time-optimal, no smoothing; the smoothing gives up at most about lambda of the time
-    /// surrogate). Default 1e-2: on the test paths it costs 0.02-0.4 % of time and lowers
-    /// the peak jerk 1.1-6x.
+    /// time-optimal, no smoothing; the time lost is capped by
+    /// [`ProfileOptions::max_time_loss`]). Default 1e-2: measured against the exact
+    /// time-optimal profile it costs 0.014-0.28 % of time on the plans of the shipped
+    /// scenarios and 0.02-0.23 % on the test paths (0.45 % on issue 17's car path, where the
+    /// 0.5 % cap binds; 1.5 % before the cap), and lowers the peak jerk 1.0-6.3x.
     pub jerk_weight: f64,
     /// Longest interval between samples along a translation, metres; longer intervals are
     /// subdivided along their exact arc. Default 0.05 m.
@@ -223,10 +239,13 @@ pub struct TrajectorySample {
 pub struct SolverReport {
     /// The solver.
     pub solver: &'static str,
-    /// The program solved: `"lp"` (time surrogate), `"qp"` (surrogate + jerk penalty) or
-    /// `"socp"` (exact time, with or without the jerk penalty).
+    /// The program solved: `"topp"` (the exact time-optimal pass alone, no solver call),
+    /// `"lp"` (time surrogate), `"qp"` (surrogate + jerk penalty) or `"socp"` (exact time,
+    /// with or without the jerk penalty).
     pub program: &'static str,
-    /// The worst status over the segments: `"solved"` or `"almost_solved"`.
+    /// The worst status over the segments: `"solved"`, `"almost_solved"`, or `"fallback"`
+    /// (the solver failed on a segment, which keeps its exact time-optimal profile,
+    /// unsmoothed).
     pub status: &'static str,
     /// Interior-point iterations, summed over segments.
     pub iterations: u32,

@@ -134,7 +134,7 @@ pub(crate) fn time_optimal(p: &SegmentProblem) -> Pass {
             all_halves(p, i, rows, k[i + 1], &mut halves);
             max_x(&halves)
         };
-        if !(k[i] >= 0.0) {
+        if k[i].is_nan() || k[i] < 0.0 {
             k[i] = 0.0;
         }
     }
