@@ -1,6 +1,8 @@
 //! Velocity-profile benchmark: `profile_path` on seeded paths of about 500 and 2,000
-//! samples (after resampling at 5 cm), for a differential drive and a car. Each result is
-//! asserted outside the timed loop. Run: `cargo bench --bench profile`.
+//! samples (after resampling at 5 cm), for a differential drive and a car: the default
+//! (exact pass, then the smoothing program), the exact time-optimal pass alone
+//! (`jerk_weight` 0) and the SOCP. Each result is asserted outside the timed loop. Run:
+//! `cargo bench --bench profile`.
 
 // criterion_group! generates an undocumented public function.
 #![allow(missing_docs)]
@@ -71,6 +73,20 @@ fn bench(c: &mut Criterion) {
             c.bench_function(&format!("profile_path/{name}/{samples}"), |b| {
                 b.iter(|| {
                     profile_path(black_box(&robot), black_box(&path), &o).map(|t| t.duration_s)
+                })
+            });
+            // The exact time-optimal pass alone (no smoothing, no solver call).
+            let pass = ProfileOptions {
+                jerk_weight: 0.0,
+                ..o
+            };
+            let exact = profile_path(&robot, &path, &pass).expect("pass");
+            assert_eq!(exact.solver.iterations, 0);
+            assert!(exact.duration_s >= bound * (1.0 - 1e-6));
+            assert!(exact.duration_s <= t.duration_s * (1.0 + 1e-9));
+            c.bench_function(&format!("profile_path_pass/{name}/{samples}"), |b| {
+                b.iter(|| {
+                    profile_path(black_box(&robot), black_box(&path), &pass).map(|t| t.duration_s)
                 })
             });
             if samples == 500 {
