@@ -31,14 +31,20 @@ use std::fmt;
 
 use serde::Serialize;
 
-use crate::robot::{Footprint, Robot, RobotError};
+use crate::robot::{Robot, RobotError};
 
+mod car;
+mod footprint;
 mod params;
 mod platform;
+mod sheet;
 mod urdf;
+mod write;
 
 use params::{Node, ParamFile};
+use sheet::{Sheet, Val, reconcile};
 use urdf::Urdf;
+use write::write_toml;
 
 /// Two lengths closer than this (metres) agree.
 pub const AGREE_M: f64 = 1e-4;
@@ -213,150 +219,6 @@ impl fmt::Display for ImportError {
 
 impl std::error::Error for ImportError {}
 
-/// A value of the TOML being built.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) enum Val {
-    Num(f64),
-    Bool(bool),
-}
-
-impl Val {
-    fn toml(&self) -> String {
-        match self {
-            Val::Num(v) => format!("{v:?}"),
-            Val::Bool(b) => b.to_string(),
-        }
-    }
-}
-
-/// The values collected so far, with their sources.
-#[derive(Debug, Default)]
-pub(crate) struct Sheet {
-    pub(crate) entries: Vec<(String, Val, String, bool)>,
-    pub(crate) notes: Vec<String>,
-    pub(crate) set: Vec<(String, String)>,
-    pub(crate) missing: Vec<String>,
-}
-
-impl Sheet {
-    /// Records `key`: the caller's `--set` value wins over `found` (a note records it).
-    pub(crate) fn put(
-        &mut self,
-        key: &str,
-        found: Option<(Val, String, bool)>,
-    ) -> Result<(), ImportError> {
-        let given = self
-            .set
-            .iter()
-            .find(|(k, _)| k == key)
-            .map(|(_, v)| v.clone());
-        let entry = match (given, found) {
-            (Some(text), found) => {
-                let val = match found.as_ref().map(|f| &f.0) {
-                    Some(Val::Bool(_)) => Val::Bool(parse_bool(key, &text)?),
-                    _ if key.ends_with("reverse") => Val::Bool(parse_bool(key, &text)?),
-                    _ => Val::Num(parse_num(key, &text)?),
-                };
-                if let Some((old, src, _)) = found
-                    && old != val
-                {
-                    self.notes.push(format!(
-                        "{key}: --set {} replaces {} from {src}",
-                        val.toml(),
-                        old.toml()
-                    ));
-                }
-                Some((val, "--set".to_string(), false))
-            }
-            (None, found) => found,
-        };
-        match entry {
-            Some((v, src, assumed)) => self.entries.push((key.to_string(), v, src, assumed)),
-            None => self.missing.push(key.to_string()),
-        }
-        Ok(())
-    }
-
-    /// The number recorded for `key`.
-    pub(crate) fn num(&self, key: &str) -> Option<f64> {
-        self.entries
-            .iter()
-            .find(|e| e.0 == key)
-            .and_then(|e| match e.1 {
-                Val::Num(v) => Some(v),
-                Val::Bool(_) => None,
-            })
-    }
-}
-
-fn parse_num(key: &str, text: &str) -> Result<f64, ImportError> {
-    text.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite())
-        .ok_or_else(|| ImportError::new("--set", key, text, "expected a finite number"))
-}
-
-fn parse_bool(key: &str, text: &str) -> Result<bool, ImportError> {
-    match text.trim() {
-        "true" => Ok(true),
-        "false" => Ok(false),
-        _ => Err(ImportError::new(
-            "--set",
-            key,
-            text,
-            "expected true or false",
-        )),
-    }
-}
-
-/// Reconciles a value given by the controller and by the URDF. `tol` is the agreement
-/// tolerance; the result is the value, its source, and whether it was assumed.
-pub(crate) fn reconcile(
-    key: &str,
-    controller: Option<(f64, String)>,
-    urdf: Option<(f64, String)>,
-    tol: f64,
-    prefer: Option<Prefer>,
-    notes: &mut Vec<String>,
-) -> Result<Option<(Val, String, bool)>, ImportError> {
-    Ok(match (controller, urdf) {
-        (None, None) => None,
-        (Some((v, s)), None) | (None, Some((v, s))) => Some((Val::Num(v), s, false)),
-        (Some((a, sa)), Some((b, sb))) => {
-            if (a - b).abs() <= tol {
-                Some((Val::Num(a), format!("{sa} (the URDF agrees: {b:?})"), false))
-            } else {
-                let both = format!("{sa} says {a:?}, {sb} says {b:?}");
-                match prefer {
-                    None => {
-                        let file = sa.split_once(": ").map_or(sa.as_str(), |(f, _)| f);
-                        return Err(ImportError::new(
-                            file,
-                            key,
-                            &format!("{a:?}"),
-                            &format!(
-                                "the files disagree ({both}, by {:.6}); fix one, or choose with --prefer controller|urdf",
-                                (a - b).abs()
-                            ),
-                        ));
-                    }
-                    Some(Prefer::Controller) => {
-                        notes.push(format!(
-                            "{key}: the files disagree ({both}); --prefer controller"
-                        ));
-                        Some((Val::Num(a), sa, false))
-                    }
-                    Some(Prefer::Urdf) => {
-                        notes.push(format!("{key}: the files disagree ({both}); --prefer urdf"));
-                        Some((Val::Num(b), sb, false))
-                    }
-                }
-            }
-        }
-    })
-}
-
 /// The files of a request, read.
 fn read(request: &ImportRequest) -> Result<(ParamFile, Option<Urdf>), ImportError> {
     let file = ParamFile::parse(&request.params_text, &request.params_origin)?;
@@ -404,7 +266,7 @@ fn apply_rules<'f>(
     };
     let (section, joints, axle) = match kind {
         ControllerKind::DiffDrive => platform::diff_drive(&ctx, &mut sheet)?,
-        _ => platform::car(&ctx, kind, &mut sheet)?,
+        _ => car::car(&ctx, kind, &mut sheet)?,
     };
     Ok(Ruled {
         node,
@@ -490,7 +352,7 @@ pub fn import_ros2_control(request: &ImportRequest) -> Result<ImportedRobot, Imp
             ),
         ));
     }
-    let footprint = platform::footprint(
+    let footprint = footprint::footprint(
         &request.footprint,
         urdf.as_ref(),
         &base,
@@ -633,70 +495,4 @@ fn choose_controller<'f>(
             }
         }
     }
-}
-
-fn toml_string(s: &str) -> String {
-    toml::Value::String(s.to_string()).to_string()
-}
-
-fn write_toml(
-    request: &ImportRequest,
-    name: &str,
-    kind: ControllerKind,
-    controller: &str,
-    section: &str,
-    footprint: &(Footprint, String),
-    sheet: &Sheet,
-) -> String {
-    let mut out = String::new();
-    let comment = |s: &str| crate::text::one_line(s);
-    out.push_str("# Imported by `kinoplan robot import`; every value names its source.\n");
-    out.push_str(&format!(
-        "# ros2_control parameters: {} (controller `{}`, {})\n",
-        comment(&request.params_origin),
-        comment(controller),
-        kind.package()
-    ));
-    if let Some((_, origin)) = &request.urdf {
-        out.push_str(&format!("# URDF: {}\n", comment(origin)));
-    }
-    out.push_str("# ASSUMED marks a value derived by a rule, not read from a file.\n");
-    for n in &sheet.notes {
-        out.push_str(&format!("# note: {}\n", comment(n)));
-    }
-    out.push_str(&format!("name = {}\n", toml_string(name)));
-    let model = if section == "car" {
-        "car"
-    } else {
-        "diff-drive"
-    };
-    out.push_str(&format!("model = \"{model}\"\n"));
-    match &footprint.0 {
-        Footprint::Circle { radius_m } => out.push_str(&format!(
-            "footprint_radius_m = {radius_m:?}  # {}\n",
-            comment(&footprint.1)
-        )),
-        Footprint::Polygon { vertices_m } => {
-            let v: Vec<String> = vertices_m
-                .iter()
-                .map(|p| format!("[{:?}, {:?}]", p[0], p[1]))
-                .collect();
-            out.push_str(&format!(
-                "footprint_m = [{}]  # {}\n",
-                v.join(", "),
-                comment(&footprint.1)
-            ));
-        }
-    }
-    out.push_str(&format!("\n[{section}]\n"));
-    for (key, val, source, assumed) in &sheet.entries {
-        let short = key.rsplit('.').next().unwrap_or(key);
-        out.push_str(&format!(
-            "{short} = {}  # {}{}\n",
-            val.toml(),
-            if *assumed { "ASSUMED: " } else { "" },
-            comment(source)
-        ));
-    }
-    out
 }
