@@ -66,24 +66,27 @@
 //! returned: a profile that breaks a limit is an error, never a silent result.
 
 mod bounds;
+mod error;
 mod program;
+mod smooth;
 mod solve;
 mod topp;
 mod trajectory;
 
 pub use bounds::minimum_time_bound_s;
-use bounds::{binding_description, dwell_s, forward_backward, interval_time, jerk_weights, verify};
+use bounds::{binding_description, forward_backward, jerk_weights, verify};
+pub use error::ProfileError;
 pub(crate) use program::SegmentProblem;
 use program::{Node, Segment, build_problem, check_options, check_path, segments, steer_of};
+use smooth::{SMOOTHING_BOX, emit, limit_time_loss};
 use trajectory::{make_sample, program_name};
 
 use serde::Serialize;
 
-use crate::failure::Label;
 use crate::geom::{Pose2, angle_diff, normalize_angle};
-use crate::path::{Motion, Path, PathError};
+use crate::path::{Motion, Path};
 use crate::robot::kinematics::{Command, TimedCommand, integrate_exact};
-use crate::robot::{Car, DiffDrive, Platform, Robot, RobotError};
+use crate::robot::{Car, DiffDrive, Platform, Robot};
 
 /// The objective of the speed program.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
@@ -272,166 +275,6 @@ pub struct Trajectory {
     pub solver: SolverReport,
 }
 
-/// Why no profile was produced. Each variant names the place (path sample index and `s_m`)
-/// and the values.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ProfileError {
-    /// The path is malformed.
-    #[error("invalid path: {0}")]
-    InvalidPath(#[from] PathError),
-    /// The robot's parameters are invalid.
-    #[error("invalid robot: {0}")]
-    InvalidRobot(#[from] RobotError),
-    /// An option is out of range.
-    #[error("invalid profile option {field} = {value}: {reason}")]
-    InvalidOption {
-        /// The option.
-        field: &'static str,
-        /// Its value.
-        value: String,
-        /// The valid range.
-        reason: &'static str,
-    },
-    /// Resampling would need more samples than [`ProfileOptions::max_samples`].
-    #[error(
-        "the path needs {count} samples at max_spacing_m / max_rotation_step_rad, more than max_samples = {limit}"
-    )]
-    TooManySamples {
-        /// Samples needed.
-        count: f64,
-        /// The limit.
-        limit: usize,
-    },
-    /// A car path contains a rotation in place.
-    #[error("path sample {index} (s = {s_m} m) rotates in place, which a car cannot drive")]
-    RotationInPlaceForbidden {
-        /// Path sample index.
-        index: usize,
-        /// Distance along the path, metres.
-        s_m: f64,
-    },
-    /// The path reverses but the robot may not.
-    #[error(
-        "path sample {index} (s = {s_m} m) drives in reverse but the robot has reverse = false"
-    )]
-    ReverseForbidden {
-        /// Path sample index.
-        index: usize,
-        /// Distance along the path, metres.
-        s_m: f64,
-    },
-    /// A car path is tighter than the steering allows.
-    #[error(
-        "path sample {index} (s = {s_m} m): curvature {kappa_per_m} 1/m exceeds the car's limit {limit_per_m} 1/m"
-    )]
-    CurvatureExceeded {
-        /// Path sample index.
-        index: usize,
-        /// Distance along the path, metres.
-        s_m: f64,
-        /// The path curvature, 1/m.
-        kappa_per_m: f64,
-        /// `tan(max_steer_rad) / wheelbase_m`, 1/m.
-        limit_per_m: f64,
-    },
-    /// Neither the solver nor the exact time-optimal pass gave a profile that passes the
-    /// verification (a bug or numerical trouble; a solver failure alone falls back to the
-    /// pass and is reported in [`SolverReport::status`]).
-    #[error(
-        "solver status {status} on segment {segment} (path samples {first_index}..{last_index}, s = {s_from_m}..{s_to_m} m); tightest limit there: {binding}"
-    )]
-    SolverFailed {
-        /// The clarabel status.
-        status: &'static str,
-        /// Segment number (0-based).
-        segment: usize,
-        /// First path sample of the segment.
-        first_index: usize,
-        /// Last path sample of the segment.
-        last_index: usize,
-        /// Start of the segment, metres.
-        s_from_m: f64,
-        /// End of the segment, metres.
-        s_to_m: f64,
-        /// The limit that is tightest in the segment (from the reference profile), and where.
-        binding: String,
-    },
-    /// The solution breaks a limit beyond the tolerance (a bug or numerical trouble; never
-    /// returned silently).
-    #[error(
-        "profile breaks {} near path sample {index} (s = {s_m} m): {value} beyond the limit {bound}",
-        .limit.key()
-    )]
-    LimitViolated {
-        /// The limit.
-        limit: Limit,
-        /// Path sample index.
-        index: usize,
-        /// Distance along the path, metres.
-        s_m: f64,
-        /// The value reached (in the program's units).
-        value: f64,
-        /// The bound.
-        bound: f64,
-    },
-}
-
-impl Limit {
-    /// The violation kind of DESIGN §7 that breaking this limit is reported as.
-    pub fn violation_kind(self) -> &'static str {
-        match self {
-            Limit::WheelSpeed => "wheel_speed_exceeded",
-            Limit::Speed | Limit::ReverseSpeed | Limit::YawRate => "speed_exceeded",
-            Limit::WheelAccel | Limit::Accel | Limit::Decel => "accel_exceeded",
-            Limit::LateralAccel => "lateral_accel_exceeded",
-            Limit::SteerRate => "steer_rate_exceeded",
-        }
-    }
-}
-
-impl ProfileError {
-    /// The failure label of DESIGN §7: `planning_error` when the path itself cannot be
-    /// driven by the platform (rotation in place for a car, reverse when forbidden,
-    /// curvature beyond the steering), `evaluation_error` when kinoplan failed itself (the
-    /// solver and the exact pass both failed, or a profile broke a limit after solving: a
-    /// bug or numerical trouble, never a claim that the path is infeasible, since every path
-    /// that passes the checks above has a feasible profile), and `invalid_input` for a
-    /// malformed path, robot or option (the plan record's `status` of that name).
-    pub fn label(&self) -> Label {
-        match self {
-            ProfileError::InvalidPath(_)
-            | ProfileError::InvalidRobot(_)
-            | ProfileError::InvalidOption { .. }
-            | ProfileError::TooManySamples { .. } => Label::InvalidInput,
-            ProfileError::RotationInPlaceForbidden { .. }
-            | ProfileError::ReverseForbidden { .. }
-            | ProfileError::CurvatureExceeded { .. } => Label::PlanningError,
-            ProfileError::SolverFailed { .. } | ProfileError::LimitViolated { .. } => {
-                Label::EvaluationError
-            }
-        }
-    }
-
-    /// A machine-readable kind: the DESIGN §7 violation kind where one fits
-    /// (`rotation_in_place_forbidden`, `reverse_forbidden`, `curvature_exceeded`,
-    /// `wheel_speed_exceeded`, ...), otherwise `invalid_path`, `invalid_robot`,
-    /// `invalid_option`, `too_many_samples` or `solver_failed`.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            ProfileError::InvalidPath(_) => "invalid_path",
-            ProfileError::InvalidRobot(_) => "invalid_robot",
-            ProfileError::InvalidOption { .. } => "invalid_option",
-            ProfileError::TooManySamples { .. } => "too_many_samples",
-            ProfileError::RotationInPlaceForbidden { .. } => "rotation_in_place_forbidden",
-            ProfileError::ReverseForbidden { .. } => "reverse_forbidden",
-            ProfileError::CurvatureExceeded { .. } => "curvature_exceeded",
-            ProfileError::SolverFailed { .. } => "solver_failed",
-            ProfileError::LimitViolated { limit, .. } => limit.violation_kind(),
-        }
-    }
-}
-
 /// Computes a near time-optimal, smooth velocity profile of `path` for `robot` within every
 /// platform limit (see the module docs for the program). Zero speed at start, goal, cusps
 /// and rotation pivots.
@@ -592,94 +435,11 @@ pub fn profile_path(
     })
 }
 
-/// How far below the time-optimal speed the smoothing program may go at any sample, as a
-/// fraction (its trust box is `(1 - SMOOTHING_BOX)^2 b* <= b <= b*`).
-const SMOOTHING_BOX: f64 = 0.1;
-
-/// Duration of a segment's profile.
-fn duration(ds: &[f64], b: &[f64]) -> f64 {
-    (0..ds.len())
-        .map(|i| interval_time(ds[i], b[i], b[i + 1]))
-        .sum()
-}
-
-/// The smoothed profile `b`, or if it costs more than `loss` of the time-optimal duration, the
-/// mix `best + theta (b - best)` with the largest `theta` in [0, 1] (to 2^-40) that does not.
-/// Both are feasible and the constraints are convex, so the mix is feasible; the duration is
-/// convex in `theta`, so the admissible `theta` form an interval from 0.
-fn limit_time_loss(ds: &[f64], best: &[f64], b: Vec<f64>, loss: f64) -> Vec<f64> {
-    let budget = duration(ds, best) * (1.0 + loss);
-    if duration(ds, &b) <= budget {
-        return b;
-    }
-    let mix = |theta: f64| -> Vec<f64> {
-        best.iter()
-            .zip(&b)
-            .map(|(&s, &x)| s + theta * (x - s))
-            .collect()
-    };
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..40 {
-        let mid = 0.5 * (lo + hi);
-        if duration(ds, &mix(mid)) <= budget {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    mix(lo)
-}
-
-/// Appends the samples of segment `k` with profile `b` (and the standstill steering dwell
-/// before it) to `samples`, advancing the clock `t`.
-fn emit(
-    robot: &Robot,
-    segs: &[Segment],
-    k: usize,
-    b: &[f64],
-    ds: &[f64],
-    samples: &mut Vec<TrajectorySample>,
-    t: &mut f64,
-) {
-    let seg = &segs[k];
-    let n = seg.nodes.len();
-    if k > 0
-        && let Some(prev) = samples.pop()
-    {
-        let dwell = dwell_s(robot, prev.kappa_per_m.unwrap_or(0.0), seg.nodes[0].kappa);
-        if dwell > 0.0 {
-            samples.push(prev);
-            *t += dwell;
-        }
-    }
-    for (j, nd) in seg.nodes.iter().enumerate() {
-        if j > 0 {
-            *t += interval_time(ds[j - 1], b[j - 1], b[j]);
-        }
-        let sdot = b[j].sqrt();
-        let (v, omega, kappa) = match seg.motion {
-            Motion::Rotate => {
-                let half = robot.as_diff_drive().map_or(1.0, |d| 0.5 * d.track_width_m);
-                (0.0, nd.turn * sdot / half, None)
-            }
-            m => {
-                let v = m.sign() * sdot;
-                (v, nd.kappa * v, Some(nd.kappa))
-            }
-        };
-        let motion = if j + 1 == n && k + 1 < segs.len() {
-            segs[k + 1].motion
-        } else {
-            seg.motion
-        };
-        samples.push(make_sample(robot, *t, nd, motion, kappa, v, omega));
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::program::Bound;
     use super::*;
+    use crate::failure::Label;
 
     /// A solver failure is kinoplan's own failure, never a claim that the robot cannot drive
     /// the path (issue 17).
