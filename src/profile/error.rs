@@ -27,7 +27,7 @@ pub enum ProfileError {
         /// The valid range.
         reason: &'static str,
     },
-    /// Resampling would need more samples than [`ProfileOptions::max_samples`].
+    /// Resampling would need more samples than [`ProfileOptions::max_samples`](super::ProfileOptions::max_samples).
     #[error(
         "the path needs {count} samples at max_spacing_m / max_rotation_step_rad, more than max_samples = {limit}"
     )]
@@ -71,7 +71,7 @@ pub enum ProfileError {
     },
     /// Neither the solver nor the exact time-optimal pass gave a profile that passes the
     /// verification (a bug or numerical trouble; a solver failure alone falls back to the
-    /// pass and is reported in [`SolverReport::status`]).
+    /// pass and is reported in [`SolverReport::status`](super::SolverReport::status)).
     #[error(
         "solver status {status} on segment {segment} (path samples {first_index}..{last_index}, s = {s_from_m}..{s_to_m} m); tightest limit there: {binding}"
     )]
