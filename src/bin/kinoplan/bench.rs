@@ -41,7 +41,7 @@ use kinoplan::robot::load_robot;
 use kinoplan::scenario::Scenario;
 
 use crate::cli_err;
-use crate::common::{CliError, Output, read_text, stdout_error};
+use crate::common::{CliError, Output, read_text};
 use crate::problem::{BudgetArgs, MapArgs, flag_error, load_grid, load_scenario, sources};
 
 /// The schema name of the JSON results.
@@ -631,13 +631,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     bar.finish_and_clear();
     rows.sort_by_key(|r| r.index);
     let summary = summarize(&rows);
-    {
-        use std::io::Write as _;
-        let mut out = std::io::stdout().lock();
-        out.write_all(table(&summary, shard).as_bytes())
-            .and_then(|_| out.flush())
-            .map_err(stdout_error)?;
-    }
+    crate::common::write_stdout(table(&summary, shard).as_bytes())?;
     let csv_text = csv_out.as_ref().map(|_| to_csv(&rows));
     let mut json_text = None;
     if json_out.is_some() {

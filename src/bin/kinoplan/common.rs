@@ -3,6 +3,8 @@
 use std::fmt;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 use kinoplan::Pose2;
 use kinoplan::map::RosMapMeta;
@@ -129,93 +131,200 @@ pub fn with_map_images(inputs: &[&Path]) -> Vec<PathBuf> {
     out
 }
 
-/// Where machine output goes: stdout, or a file written atomically.
+/// Where one output goes.
+#[derive(Debug)]
+enum Sink {
+    /// Standard output (no path, or the path `-`).
+    Stdout,
+    /// A character device or a FIFO (`/dev/null`, a named pipe, `/dev/stdout` on a terminal
+    /// or a pipe): opened and written to directly, never renamed over.
+    Direct(PathBuf),
+    /// A regular file, or a new one: written to an exclusive temporary file in the directory
+    /// of `target` and renamed over `target`. `target` is `shown` with its symlinks followed
+    /// (a symlink's target is replaced; the symlink stays).
+    File {
+        /// The path as given, for messages.
+        shown: PathBuf,
+        /// The file that is replaced.
+        target: PathBuf,
+    },
+}
+
+/// Where machine output goes: stdout, a device or FIFO written directly, or a regular file
+/// replaced atomically (README, "Outputs").
+#[derive(Debug)]
 pub struct Output {
-    path: Option<PathBuf>,
+    sink: Sink,
 }
 
 impl Output {
-    /// Output to `path` (or stdout when `None`). Refuses a path that names one of `inputs`.
+    /// Output to `path` (or stdout when `None` or `-`). Refuses a path that names one of
+    /// `inputs`, a directory, a dangling symlink, a block device or socket, and a file in a
+    /// missing directory.
     pub fn new(path: Option<PathBuf>, inputs: &[&Path]) -> Result<Self, CliError> {
-        if let Some(p) = &path {
-            for input in with_map_images(inputs) {
-                if same_file(p, &input) {
-                    return Err(cli_err!(
-                        "output {} names an input file; refusing to overwrite it",
-                        p.display()
-                    ));
-                }
-            }
-            if p.is_dir() {
-                return Err(cli_err!("output {} is a directory", p.display()));
-            }
-            let dir = p
-                .parent()
-                .filter(|d| !d.as_os_str().is_empty())
-                .unwrap_or(Path::new("."));
-            if !dir.is_dir() {
+        let Some(p) = path.filter(|p| p.as_os_str() != "-") else {
+            return Ok(Self { sink: Sink::Stdout });
+        };
+        for input in with_map_images(inputs) {
+            if same_file(&p, &input) {
                 return Err(cli_err!(
-                    "output {}: directory {} does not exist",
-                    p.display(),
-                    dir.display()
+                    "output {} names an input file; refusing to overwrite it",
+                    p.display()
                 ));
             }
         }
-        Ok(Self { path })
+        let shown = p.display();
+        let link = std::fs::symlink_metadata(&p);
+        let is_link = link.as_ref().is_ok_and(|m| m.file_type().is_symlink());
+        let meta = match std::fs::metadata(&p) {
+            Ok(m) => Some(m),
+            Err(_) if is_link => {
+                let to = std::fs::read_link(&p)
+                    .map(|t| t.display().to_string())
+                    .unwrap_or_default();
+                return Err(cli_err!(
+                    "output {shown} is a symlink to {to}, which does not exist; refusing to write through a dangling symlink"
+                ));
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(cli_err!("output {shown}: {e}")),
+        };
+        use std::os::unix::fs::FileTypeExt as _;
+        let sink = match &meta {
+            Some(m) if m.is_dir() => {
+                return Err(cli_err!("output {shown} is a directory"));
+            }
+            Some(m) if m.file_type().is_char_device() || m.file_type().is_fifo() => {
+                Sink::Direct(p.clone())
+            }
+            Some(m) if !m.is_file() => {
+                return Err(cli_err!(
+                    "output {shown} is a {}, not a regular file, character device or FIFO",
+                    if m.file_type().is_block_device() {
+                        "block device"
+                    } else {
+                        "socket"
+                    }
+                ));
+            }
+            _ => {
+                // A regular file (or none yet): the file behind any symlinks is replaced.
+                let target = if is_link {
+                    std::fs::canonicalize(&p)
+                        .map_err(|e| cli_err!("output {shown}: cannot follow the symlink: {e}"))?
+                } else {
+                    p.clone()
+                };
+                let dir = parent_dir(&target);
+                if !dir.is_dir() {
+                    return Err(cli_err!(
+                        "output {shown}: directory {} does not exist",
+                        dir.display()
+                    ));
+                }
+                Sink::File { shown: p.clone(), target }
+            }
+        };
+        Ok(Self { sink })
     }
 
-    /// Writes `bytes` in full: to stdout, or to a temporary file beside the target that is
-    /// then renamed over it, so that no half-written file is ever left.
+    /// Writes `bytes` in full: to stdout, straight to a device or FIFO, or to a temporary
+    /// file beside the target that is then renamed over it, so that no half-written file is
+    /// ever left.
     pub fn write(&self, bytes: &[u8]) -> Result<(), CliError> {
-        match &self.path {
-            None => {
-                let mut out = std::io::stdout().lock();
-                out.write_all(bytes)
-                    .and_then(|_| out.flush())
-                    .map_err(stdout_error)
-            }
-            Some(p) => write_atomic(p, bytes),
-        }
+        write_together(&[(self, bytes)])
     }
 }
 
-/// Writes several outputs as one: every file output is first written in full to its
-/// temporary file, and only when all of them are written are they renamed into place (then
-/// stdout, if one of them is stdout). A failure leaves none of the files, not some of them.
+/// The directory a file lives in (`.` for a bare name).
+fn parent_dir(path: &Path) -> &Path {
+    path.parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+}
+
+/// Writes several outputs as one. Every regular-file output is first written in full to
+/// its temporary file; only when all are written are they renamed into place, in the order
+/// given, and then the devices, FIFOs and stdout are written, in the order given. Callers list
+/// the commit point (the plan record) last: it lands only after everything before it landed.
+/// A failure before the renames leaves none of the files; a failed rename leaves the outputs
+/// listed before it new, it and those after it old, and no temporary file.
 pub fn write_together(items: &[(&Output, &[u8])]) -> Result<(), CliError> {
-    let mut staged: Vec<(PathBuf, &Path)> = Vec::new();
-    let discard = |staged: &[(PathBuf, &Path)]| {
-        for (tmp, _) in staged {
-            let _ = std::fs::remove_file(tmp);
-        }
-    };
+    let mut staged: Vec<(Staged, &Path)> = Vec::new();
     for (out, bytes) in items {
-        if let Some(p) = &out.path {
-            match stage(p, bytes) {
-                Ok(tmp) => staged.push((tmp, p.as_path())),
-                Err(e) => {
-                    discard(&staged);
-                    return Err(e);
-                }
-            }
+        if let Sink::File { shown, target } = &out.sink {
+            // On an error `staged` is dropped, which removes every temporary file.
+            staged.push((stage(shown, target, bytes)?, shown.as_path()));
         }
     }
-    for (k, (tmp, path)) in staged.iter().enumerate() {
-        if let Err(e) = std::fs::rename(tmp, path) {
-            discard(&staged[k..]);
-            return Err(cli_err!("cannot write {}: {e}", path.display()));
-        }
+    for (tmp, shown) in staged {
+        tmp.commit(shown)?;
     }
     for (out, bytes) in items {
-        if out.path.is_none() {
-            out.write(bytes)?;
+        match &out.sink {
+            Sink::Stdout => write_stdout(bytes)?,
+            Sink::Direct(p) => write_direct(p, bytes)?,
+            Sink::File { .. } => {}
         }
     }
     Ok(())
 }
 
+/// Set when the process started with its standard output closed.
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Records whether standard output was closed when the process started (`kinoplan ... >&-`).
+/// Rust's runtime reopens a closed descriptor 1 on `/dev/null` (read-write) before `main`, so
+/// writes would silently vanish; that descriptor is told from a `>/dev/null` redirection
+/// (write-only) by its access mode. Linux (`/proc/self/fd`); elsewhere nothing is detected.
+pub fn note_closed_stdout() {
+    let is_null = std::fs::read_link("/proc/self/fd/1").is_ok_and(|t| t == Path::new("/dev/null"));
+    let read_write = std::fs::read_to_string("/proc/self/fdinfo/1").is_ok_and(|info| {
+        info.lines()
+            .find_map(|l| l.strip_prefix("flags:"))
+            .and_then(|f| u32::from_str_radix(f.trim(), 8).ok())
+            .is_some_and(|flags| flags & 0o3 == 0o2)
+    });
+    STDOUT_CLOSED.store(is_null && read_write, Ordering::Relaxed);
+}
+
+/// Writes `bytes` in full to stdout; a closed stdout or a failed write is an error.
+pub fn write_stdout(bytes: &[u8]) -> Result<(), CliError> {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Err(cli_err!(
+            "stdout is closed (the command was started with `>&-`); nothing was written"
+        ));
+    }
+    let mut out = std::io::stdout().lock();
+    out.write_all(bytes)
+        .and_then(|_| out.flush())
+        .map_err(stdout_error)
+}
+
+/// Writes `bytes` straight to a character device or FIFO (a FIFO blocks until it has a
+/// reader, as a shell redirection does).
+fn write_direct(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    std::fs::OpenOptions::new()
+        .write(true)
+        .open(path)
+        .and_then(|mut f| f.write_all(bytes).and_then(|_| f.flush()))
+        .map_err(|e| write_error(path, &e))
+}
+
+/// The error of a failed write to the file `path`, as one line.
+fn write_error(path: &Path, e: &std::io::Error) -> CliError {
+    if e.raw_os_error() == Some(libc::EFBIG) {
+        cli_err!(
+            "cannot write {}: {e}: the file size limit (`ulimit -f`) is smaller than the output",
+            path.display()
+        )
+    } else {
+        cli_err!("cannot write {}: {e}", path.display())
+    }
+}
+
 /// The error of a failed write to stdout (a closed pipe is said so, in one line).
-pub fn stdout_error(e: std::io::Error) -> CliError {
+fn stdout_error(e: std::io::Error) -> CliError {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
         cli_err!("stdout was closed before all output was written (broken pipe)")
     } else {
@@ -223,42 +332,133 @@ pub fn stdout_error(e: std::io::Error) -> CliError {
     }
 }
 
-/// Writes `bytes` to `path` through a temporary file and a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let tmp = stage(path, bytes)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        cli_err!("cannot write {}: {e}", path.display())
-    })
+/// The temporary files that exist now; a SIGINT or SIGTERM removes them before the process
+/// ends ([`install_signal_cleanup`]). Creating, renaming and removing one holds the lock.
+static TEMP_FILES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn temp_files() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    TEMP_FILES.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-/// Writes `bytes` in full to a temporary file beside `path` (synced) and returns its name;
-/// on failure nothing is left.
-fn stage(path: &Path, bytes: &[u8]) -> Result<PathBuf, CliError> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| cli_err!("output path {} has no file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()
-    })();
-    match result {
-        Ok(()) => Ok(tmp),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(cli_err!("cannot write {}: {e}", path.display()))
+/// Installs the process-wide signal behaviour of the outputs: SIGXFSZ (a write beyond
+/// `ulimit -f`) no longer ends the process, so the write fails with EFBIG and is reported;
+/// SIGINT, SIGTERM and SIGHUP remove the temporary files that exist at that moment and then end
+/// the process as that signal would have (a thread of `signal-hook` waits for them).
+pub fn install_signal_cleanup() -> Result<(), CliError> {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM, SIGXFSZ};
+    signal_hook::flag::register(SIGXFSZ, Arc::new(AtomicBool::new(false)))
+        .map_err(|e| cli_err!("cannot install the SIGXFSZ handler: {e}"))?;
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
+        .map_err(|e| cli_err!("cannot install the signal handlers: {e}"))?;
+    std::thread::Builder::new()
+        .name("signals".into())
+        .spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                let temps = temp_files();
+                for t in temps.iter() {
+                    let _ = std::fs::remove_file(t);
+                }
+                // Ends the process by the signal (the lock stays held: no new temporary file).
+                let _ = signal_hook::low_level::emulate_default_handler(sig);
+                std::process::exit(128 + sig);
+            }
+        })
+        .map_err(|e| cli_err!("cannot start the signal thread: {e}"))?;
+    Ok(())
+}
+
+/// A temporary file written in full and synced, not yet renamed into place. Dropping it
+/// removes it.
+struct Staged {
+    path: PathBuf,
+    target: PathBuf,
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        let mut temps = temp_files();
+        let _ = std::fs::remove_file(&self.path);
+        temps.retain(|t| t != &self.path);
+    }
+}
+
+impl Staged {
+    /// Renames the temporary file over its target (`shown` names it in messages).
+    fn commit(self, shown: &Path) -> Result<(), CliError> {
+        test_hook_pause();
+        let mut temps = temp_files();
+        let result = match test_hook_rename_error(&self.target) {
+            Some(e) => Err(e),
+            None => std::fs::rename(&self.path, &self.target),
+        };
+        match result {
+            Ok(()) => {
+                temps.retain(|t| t != &self.path);
+                drop(temps);
+                std::mem::forget(self);
+                Ok(())
+            }
+            Err(e) => {
+                drop(temps);
+                Err(write_error(shown, &e))
+            }
         }
     }
+}
+
+/// Test only (tests/it/cli_faults.rs): `KINOPLAN_TEST_PAUSE_BEFORE_RENAME=MS` sleeps that many
+/// milliseconds after a temporary file is written and before it is renamed, so that a test can
+/// send a signal at that point.
+fn test_hook_pause() {
+    if let Some(ms) = std::env::var("KINOPLAN_TEST_PAUSE_BEFORE_RENAME")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+    }
+}
+
+/// Test only (tests/it/cli_faults.rs): `KINOPLAN_TEST_FAIL_RENAME=NAME` makes the rename onto a
+/// file named `NAME` fail with EIO.
+fn test_hook_rename_error(target: &Path) -> Option<std::io::Error> {
+    let name = std::env::var_os("KINOPLAN_TEST_FAIL_RENAME")?;
+    (target.file_name() == Some(name.as_os_str()))
+        .then(|| std::io::Error::from_raw_os_error(libc::EIO))
+}
+
+/// Writes `bytes` in full to a new exclusive temporary file (a random name, `O_EXCL`, so a
+/// planted file or symlink is never written through; its name does not grow with the
+/// target's, so any legal name works) in the directory of `target` (synced), and returns it.
+/// On failure nothing is left.
+fn stage(shown: &Path, target: &Path, bytes: &[u8]) -> Result<Staged, CliError> {
+    use std::os::unix::fs::PermissionsExt as _;
+    let dir = parent_dir(target);
+    let staged = {
+        let mut temps = temp_files();
+        let file = tempfile::Builder::new()
+            .prefix(".kinoplan-")
+            .suffix(".tmp")
+            // The mode a new file gets (less the umask), as `File::create` gives.
+            .permissions(std::fs::Permissions::from_mode(0o666))
+            .tempfile_in(dir)
+            .map_err(|e| write_error(shown, &e))?;
+        let (file, path) = file
+            .keep()
+            .map_err(|e| write_error(shown, &e.error))?;
+        temps.push(path.clone());
+        (
+            file,
+            Staged {
+                path,
+                target: target.to_path_buf(),
+            },
+        )
+    };
+    let (mut file, staged) = staged;
+    file.write_all(bytes)
+        .and_then(|_| file.sync_all())
+        .map_err(|e| write_error(shown, &e))?;
+    Ok(staged)
 }
 
 /// True when `a` and `b` name the same file; a path that does not exist yet is compared

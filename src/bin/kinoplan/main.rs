@@ -90,6 +90,11 @@ fn usage_line(e: &clap::Error) -> String {
 }
 
 fn main() -> ExitCode {
+    common::note_closed_stdout();
+    if let Err(e) = common::install_signal_cleanup() {
+        eprintln!("kinoplan: error: {e}");
+        return ExitCode::from(2);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

@@ -154,11 +154,13 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         }
         None => None,
     };
-    // The record and its picture land together or not at all.
-    let mut outputs: Vec<(&Output, &[u8])> = vec![(&output, text.as_bytes())];
+    // The record is the commit point: its picture is renamed into place first, the record
+    // last, so a new record always has its new picture beside it (README, "Outputs").
+    let mut outputs: Vec<(&Output, &[u8])> = Vec::new();
     if let (Some(o), Some(svg)) = (&svg_output, &svg) {
         outputs.push((o, svg.as_bytes()));
     }
+    outputs.push((&output, text.as_bytes()));
     crate::common::write_together(&outputs)?;
     if let Some(f) = &record.failure {
         eprintln!(
