@@ -443,9 +443,19 @@ pub(crate) fn load_path_with(
         Some("csv") => parse_path_csv,
         _ => return Err(PathError::UnknownFormat { file: name }),
     };
-    let text = std::fs::read_to_string(file).map_err(|e| PathError::Io {
+    let bytes =
+        crate::text::read_input_file(file, crate::text::MAX_INPUT_FILE_BYTES).map_err(|e| {
+            PathError::Io {
+                file: name.clone(),
+                message: e.to_string(),
+            }
+        })?;
+    let text = String::from_utf8(bytes).map_err(|e| PathError::Io {
         file: name.clone(),
-        message: e.to_string(),
+        message: format!(
+            "not valid UTF-8 text (byte {})",
+            e.utf8_error().valid_up_to()
+        ),
     })?;
     parse(&text).map_err(|e| PathError::InFile {
         file: name,

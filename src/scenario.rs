@@ -221,9 +221,19 @@ pub fn load_scenario(path: &Path) -> Result<Scenario, ScenarioError> {
 /// [`load_scenario`] with other map size limits.
 pub fn load_scenario_with(path: &Path, limits: &MapLimits) -> Result<Scenario, ScenarioError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+    let bytes =
+        crate::text::read_input_file(path, crate::text::MAX_INPUT_FILE_BYTES).map_err(|e| {
+            ScenarioError::Io {
+                file: file.clone(),
+                message: e.to_string(),
+            }
+        })?;
+    let text = String::from_utf8(bytes).map_err(|e| ScenarioError::Io {
         file: file.clone(),
-        message: e.to_string(),
+        message: format!(
+            "not valid UTF-8 text (byte {})",
+            e.utf8_error().valid_up_to()
+        ),
     })?;
     let base = path.parent().unwrap_or_else(|| Path::new("."));
     Scenario::from_toml_str_with(&text, path, base, limits)

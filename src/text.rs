@@ -18,6 +18,61 @@ pub(crate) fn one_line(s: &str) -> String {
     out
 }
 
+/// The most bytes an input file other than a map (a robot, scenario, path, panel, record or
+/// commands file) may have: 256 MiB. Maps have their own cap, from their cell limit.
+pub const MAX_INPUT_FILE_BYTES: u64 = 256 << 20;
+
+/// Reads an input file of at most `max_bytes` bytes. Only a regular file is read (a FIFO, a
+/// device, a socket or a directory is refused without blocking: it is opened non-blocking and
+/// told by `fstat`), and at most `max_bytes` bytes are read whatever size it claims, so
+/// neither a named pipe nor `/dev/zero` hangs a loader or fills memory. The error says the
+/// cause in words (the caller names the file).
+pub fn read_input_file(path: &std::path::Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::{Error, ErrorKind, Read as _};
+    use std::os::unix::fs::{FileTypeExt as _, OpenOptionsExt as _};
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)?;
+    let meta = file.metadata()?;
+    let kind = meta.file_type();
+    let what = if kind.is_dir() {
+        Some("a directory")
+    } else if kind.is_fifo() {
+        Some("a FIFO (named pipe)")
+    } else if kind.is_char_device() {
+        Some("a character device")
+    } else if kind.is_block_device() {
+        Some("a block device")
+    } else if kind.is_socket() {
+        Some("a socket")
+    } else {
+        None
+    };
+    if let Some(what) = what {
+        return Err(Error::new(
+            ErrorKind::InvalidInput,
+            format!("it is {what}, not a regular file"),
+        ));
+    }
+    let too_big = |n: &str| {
+        Error::new(
+            ErrorKind::InvalidInput,
+            format!("the file has {n} bytes, the most an input may have is {max_bytes}"),
+        )
+    };
+    if meta.len() > max_bytes {
+        return Err(too_big(&meta.len().to_string()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_big(&format!("more than {max_bytes}")));
+    }
+    Ok(bytes)
+}
+
 /// A number for a message: plain when it reads well, in exponent form when it is huge or tiny
 /// (so `1e-300` does not print three hundred digits).
 pub(crate) fn number(v: f64) -> String {

@@ -246,7 +246,8 @@ impl MapError {
     }
 }
 
-/// Reads a map file of at most `max_bytes` bytes (refused from its size before reading).
+/// Reads a map file of at most `max_bytes` bytes (refused from its size before reading; only a
+/// regular file is read, and never more than `max_bytes`: [`crate::text::read_input_file`]).
 pub(crate) fn read_map_bytes(path: &Path, max_bytes: u64) -> Result<Vec<u8>, MapError> {
     let io = |message: String| MapError::Io {
         path: path.to_path_buf(),
@@ -263,7 +264,7 @@ pub(crate) fn read_map_bytes(path: &Path, max_bytes: u64) -> Result<Vec<u8>, Map
             meta.len()
         )));
     }
-    std::fs::read(path).map_err(|e| MapError::io(path, &e))
+    crate::text::read_input_file(path, max_bytes).map_err(|e| MapError::io(path, &e))
 }
 
 /// [`read_map_bytes`] for a text file; non-UTF-8 text is an error naming the byte.

@@ -204,10 +204,13 @@ impl Robot {
 /// Reads and validates a robot file. Errors name the file, the key and the value.
 pub fn load_robot(path: &Path) -> Result<Robot, RobotError> {
     let origin = one_line(&path.display().to_string());
-    let bytes = std::fs::read(path).map_err(|e| RobotError::Io {
-        file: origin.clone(),
-        message: e.to_string(),
-    })?;
+    let bytes =
+        crate::text::read_input_file(path, crate::text::MAX_INPUT_FILE_BYTES).map_err(|e| {
+            RobotError::Io {
+                file: origin.clone(),
+                message: e.to_string(),
+            }
+        })?;
     let text = String::from_utf8(bytes).map_err(|e| RobotError::Parse {
         file: origin.clone(),
         message: format!(

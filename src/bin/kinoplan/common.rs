@@ -41,8 +41,8 @@ pub fn read_text(path: &Path, what: &str) -> Result<String, CliError> {
             path.display()
         ));
     }
-    let bytes =
-        std::fs::read(path).map_err(|e| cli_err!("cannot read {what} {}: {e}", path.display()))?;
+    let bytes = kinoplan::text::read_input_file(path, kinoplan::text::MAX_INPUT_FILE_BYTES)
+        .map_err(|e| cli_err!("cannot read {what} {}: {e}", path.display()))?;
     String::from_utf8(bytes).map_err(|e| {
         cli_err!(
             "{what} {} is not valid UTF-8 (byte {})",
@@ -122,7 +122,8 @@ pub fn with_map_images(inputs: &[&Path]) -> Vec<PathBuf> {
         if !is_yaml {
             continue;
         }
-        if let Ok(text) = std::fs::read_to_string(p)
+        if let Ok(bytes) = kinoplan::text::read_input_file(p, 1 << 20)
+            && let Ok(text) = String::from_utf8(bytes)
             && let Ok(meta) = RosMapMeta::parse(&text, "")
         {
             out.push(p.parent().unwrap_or(Path::new(".")).join(meta.image));
@@ -222,7 +223,10 @@ impl Output {
                         dir.display()
                     ));
                 }
-                Sink::File { shown: p.clone(), target }
+                Sink::File {
+                    shown: p.clone(),
+                    target,
+                }
             }
         };
         Ok(Self { sink })
@@ -337,7 +341,9 @@ fn stdout_error(e: std::io::Error) -> CliError {
 static TEMP_FILES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 fn temp_files() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
-    TEMP_FILES.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    TEMP_FILES
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 /// Installs the process-wide signal behaviour of the outputs: SIGXFSZ (a write beyond
@@ -442,9 +448,7 @@ fn stage(shown: &Path, target: &Path, bytes: &[u8]) -> Result<Staged, CliError> 
             .permissions(std::fs::Permissions::from_mode(0o666))
             .tempfile_in(dir)
             .map_err(|e| write_error(shown, &e))?;
-        let (file, path) = file
-            .keep()
-            .map_err(|e| write_error(shown, &e.error))?;
+        let (file, path) = file.keep().map_err(|e| write_error(shown, &e.error))?;
         temps.push(path.clone());
         (
             file,
