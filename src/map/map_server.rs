@@ -4,7 +4,9 @@
 //! value (the mean of the colour channels) divided by the image's maximum; the occupancy is
 //! `p = 1 - s` (`p = s` when `negate` is set). Modes:
 //! - `trinary` (default): occupied if `p > occupied_thresh`, free if `p < free_thresh`, else
-//!   unknown.
+//!   unknown. In an image with an alpha channel the opacity is averaged into the shade as a
+//!   fourth channel, `s = (r + g + b + alpha) / 4` (a grey image counts as three equal
+//!   channels), as Nav2's `map_io` does: a transparent white pixel is unknown.
 //! - `scale`: as trinary, except that a pixel that is not fully opaque is unknown. map_server
 //!   would give an intermediate cost to values between the thresholds; this crate has no
 //!   costs and keeps them [`Cell::Unknown`] (an obstacle unless unknown space is allowed).
@@ -89,6 +91,8 @@ fn yaml_text(v: &Value) -> String {
 impl RosMapMeta {
     /// Parses and validates the YAML text; `file` names it in errors. Unknown keys are errors.
     pub fn parse(text: &str, file: &str) -> Result<Self, MapError> {
+        // A UTF-8 byte order mark (editors on Windows write one) is not part of the YAML.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let doc: Value = serde_yaml_ng::from_str(text)
             .map_err(|e| MapError::invalid(file, "yaml", e.to_string(), "not valid YAML"))?;
         let Value::Mapping(map) = doc else {
@@ -303,7 +307,7 @@ pub(crate) fn grid_from_image_bytes(
     limits: &MapLimits,
 ) -> Result<OccupancyGrid, MapError> {
     let img = if bytes.starts_with(b"\x89PNG") {
-        decode_png(bytes, file, limits)?
+        decode_png(bytes, file, limits, meta.mode == RosMapMode::Trinary)?
     } else if bytes.starts_with(b"P5") || bytes.starts_with(b"P2") {
         decode_pgm(bytes, file, limits)?
     } else {
@@ -471,7 +475,16 @@ fn decode_pgm(bytes: &[u8], file: &str, limits: &MapLimits) -> Result<GrayImage,
     })
 }
 
-fn decode_png(bytes: &[u8], file: &str, limits: &MapLimits) -> Result<GrayImage, MapError> {
+/// Decodes a PNG into grey values. With `average_alpha` (trinary mode) an image with an alpha
+/// channel has its opacity averaged into the grey value as a fourth channel, as Nav2's
+/// `map_io` does (a grey image counts as three equal colour channels there): a transparent
+/// white pixel is `(3 * 255 + 0) / 4`, unknown at the default thresholds.
+fn decode_png(
+    bytes: &[u8],
+    file: &str,
+    limits: &MapLimits,
+    average_alpha: bool,
+) -> Result<GrayImage, MapError> {
     let err = |e: png::DecodingError| MapError::image(file, format!("PNG: {e}"));
     let mut decoder = png::Decoder::new(Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::EXPAND);
@@ -518,7 +531,10 @@ fn decode_png(bytes: &[u8], file: &str, limits: &MapLimits) -> Result<GrayImage,
                     px[k] as f64
                 }
             };
-            let g = (0..color_channels).map(sample).sum::<f64>() / color_channels as f64;
+            let mut g = (0..color_channels).map(sample).sum::<f64>() / color_channels as f64;
+            if has_alpha && average_alpha {
+                g = (3.0 * g + sample(channels - 1)) / 4.0;
+            }
             gray.push(g as f32);
             if let Some(o) = opaque.as_mut() {
                 o.push(sample(channels - 1) >= max);

@@ -145,7 +145,8 @@ fn negate_modes_and_thresholds() {
     );
     let cells = load_ros_map(&y).expect("loads").0.cells().to_vec();
     assert_eq!(cells, vec![F, U, U, O, O, O]);
-    // Scale mode: a transparent pixel is unknown; trinary ignores alpha.
+    // Scale mode: a transparent pixel is unknown; trinary averages alpha in (see
+    // `trinary_averages_alpha_in_like_nav2_map_io`).
     let ga = [0u8, 255, 254, 128, 254, 255];
     write(
         &d,
@@ -162,6 +163,58 @@ fn negate_modes_and_thresholds() {
     assert_eq!(load_ros_map(&y).expect("loads").0.cells(), &[O, U, F]);
     let y = write(&d, "t2.yaml", yaml("t.png", "").as_bytes());
     assert_eq!(load_ros_map(&y).expect("loads").0.cells(), &[O, F, F]);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Regression (issue 18): trinary mode ignored alpha, so a transparent white pixel was free;
+/// Nav2's `map_io` averages the opacity in as a fourth channel, which makes it unknown.
+#[test]
+fn trinary_averages_alpha_in_like_nav2_map_io() {
+    let d = tmp_dir("alpha");
+    use Cell::{Free as F, Occupied as O, Unknown as U};
+    // (grey, alpha): transparent white (3*255 + 0) / 4 = 191.25 -> p = 0.25: unknown;
+    // opaque white: free; half-transparent black (0 + 128) / 4 = 32 -> p = 0.87: occupied;
+    // transparent black (0 + 0) / 4 -> p = 1: occupied.
+    let ga = [255u8, 0, 255, 255, 0, 128, 0, 0];
+    write(
+        &d,
+        "a.png",
+        &png_bytes(
+            4,
+            1,
+            png::ColorType::GrayscaleAlpha,
+            png::BitDepth::Eight,
+            &ga,
+        ),
+    );
+    let y = write(&d, "a.yaml", yaml("a.png", "").as_bytes());
+    assert_eq!(load_ros_map(&y).expect("loads").0.cells(), &[U, F, O, O]);
+    // RGBA: (r + g + b + a) / 4; transparent white unknown, opaque white free.
+    let rgba = [255u8, 255, 255, 0, 255, 255, 255, 255];
+    write(
+        &d,
+        "c.png",
+        &png_bytes(2, 1, png::ColorType::Rgba, png::BitDepth::Eight, &rgba),
+    );
+    let y = write(&d, "c.yaml", yaml("c.png", "mode: trinary\n").as_bytes());
+    assert_eq!(load_ros_map(&y).expect("loads").0.cells(), &[U, F]);
+    // Raw mode takes the colour alone (as map_io does): 255 > 100 is unknown either way.
+    let y = write(&d, "r.yaml", yaml("c.png", "mode: raw\n").as_bytes());
+    assert_eq!(load_ros_map(&y).expect("loads").0.cells(), &[U, U]);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Regression (issue 18): a UTF-8 byte order mark before a map YAML was refused ("more than one
+/// document"); it is skipped, as the robot TOML loader does.
+#[test]
+fn a_byte_order_mark_before_the_yaml_is_skipped() {
+    let d = tmp_dir("bom");
+    write(&d, "ok.pgm", &p5(3, 2, &ASYM));
+    let text = format!("\u{feff}{}", yaml("ok.pgm", ""));
+    let y = write(&d, "bom.yaml", text.as_bytes());
+    let (g, meta) = load_ros_map(&y).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(meta.resolution_m, 0.5);
+    assert_asymmetric(&g);
     let _ = std::fs::remove_dir_all(&d);
 }
 
