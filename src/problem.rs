@@ -65,3 +65,40 @@ pub struct Budget {
     /// Set to true from another thread to cancel.
     pub cancel: Option<Arc<AtomicBool>>,
 }
+
+/// CPU time the calling thread has used so far (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`), or
+/// `None` where the clock is not available. Unlike wall time it does not grow while the thread
+/// waits for a core, so a CPU-time budget
+/// ([`crate::planner::PlannerConfig::cpu_budget_ms`]) gives the same verdict on a loaded
+/// machine as on an idle one.
+#[allow(unsafe_code)]
+pub fn thread_cpu_time() -> Option<std::time::Duration> {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; the call writes only into it.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (rc == 0 && ts.tv_sec >= 0 && ts.tv_nsec >= 0)
+        .then(|| std::time::Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_thread_cpu_clock_advances_with_work_not_with_sleep() {
+        let t0 = thread_cpu_time().expect("the clock exists on Linux");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let slept = thread_cpu_time().expect("clock") - t0;
+        assert!(slept.as_millis() < 25, "sleeping used {slept:?} of CPU");
+        let mut x = 0u64;
+        let t1 = thread_cpu_time().expect("clock");
+        while thread_cpu_time().expect("clock") - t1 < std::time::Duration::from_millis(20) {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1);
+        }
+        assert!(thread_cpu_time().expect("clock") - t1 >= std::time::Duration::from_millis(20));
+        std::hint::black_box(x);
+    }
+}

@@ -44,6 +44,11 @@ pub struct PlannerConfig {
     /// Building the [`Planner`] (the collision checker's
     /// distance field) and, in the CLI, the profile and re-check afterwards are not counted.
     pub time_budget_ms: f64,
+    /// CPU-time budget of one [`Planner::plan`] call, milliseconds of the calling thread's CPU
+    /// time ([`crate::problem::thread_cpu_time`]); `None` (the default) = none. Polled with the
+    /// wall-time budget; unlike it, it does not run out faster on a loaded machine. (The
+    /// expansion budget is the fully reproducible one.)
+    pub cpu_budget_ms: Option<f64>,
     /// Try analytic expansions (a Dubins / Reeds-Shepp or rotate-straight-rotate shot to the
     /// exact goal). Default true.
     pub analytic_expansion: bool,
@@ -70,6 +75,7 @@ impl Default for PlannerConfig {
             max_gear_changes: None,
             max_expansions: 200_000,
             time_budget_ms: 10_000.0,
+            cpu_budget_ms: None,
             analytic_expansion: true,
             accept_first_solution: true,
             sample_step_m: None,
@@ -128,6 +134,15 @@ impl PlannerConfig {
             return bad(
                 "time_budget_ms",
                 self.time_budget_ms.to_string(),
+                "must be a positive number of milliseconds",
+            );
+        }
+        if let Some(t) = self.cpu_budget_ms
+            && !(t.is_finite() && t > 0.0)
+        {
+            return bad(
+                "cpu_budget_ms",
+                t.to_string(),
                 "must be a positive number of milliseconds",
             );
         }

@@ -34,6 +34,8 @@ pub enum BudgetLimit {
     MaxExpansions(usize),
     /// [`PlannerConfig::time_budget_ms`] milliseconds (or the caller's deadline).
     TimeBudgetMs(f64),
+    /// [`PlannerConfig::cpu_budget_ms`] milliseconds of the planning thread's CPU time.
+    CpuBudgetMs(f64),
 }
 
 impl std::fmt::Display for BudgetLimit {
@@ -41,6 +43,7 @@ impl std::fmt::Display for BudgetLimit {
         match self {
             BudgetLimit::MaxExpansions(n) => write!(f, "max_expansions = {n}"),
             BudgetLimit::TimeBudgetMs(t) => write!(f, "time_budget_ms = {t}"),
+            BudgetLimit::CpuBudgetMs(t) => write!(f, "cpu_budget_ms = {t}"),
         }
     }
 }
@@ -153,7 +156,7 @@ pub enum PlanError {
         /// For a forward-only robot: whether a search that may reverse found a path.
         reverse_would_help: Option<bool>,
     },
-    /// The expansion or time budget ran out.
+    /// The expansion, wall-time or CPU-time budget ran out (`budget` says which).
     #[error("search budget exhausted: {budget} after {} expansions{}", .stats.expansions, reverse_hint(.reverse_would_help))]
     BudgetExhausted {
         /// Which budget.

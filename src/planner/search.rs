@@ -163,6 +163,13 @@ impl Planner {
             });
         }
         let cancelled = AtomicBool::new(false);
+        // The CPU-time budget counts the calling thread's CPU time from here (a poll from
+        // another thread, in the parallel table build, checks the wall clock only).
+        let caller = std::thread::current().id();
+        let cpu_limit = self.config.cpu_budget_ms.and_then(|ms| {
+            Some(crate::problem::thread_cpu_time()? + Duration::from_secs_f64(ms / 1e3))
+        });
+        let out_of_cpu = AtomicBool::new(false);
         let stop = || {
             if budget
                 .cancel
@@ -170,6 +177,13 @@ impl Planner {
                 .is_some_and(|c| c.load(Ordering::Relaxed))
             {
                 cancelled.store(true, Ordering::Relaxed);
+                return true;
+            }
+            if let Some(limit) = cpu_limit
+                && std::thread::current().id() == caller
+                && crate::problem::thread_cpu_time().is_some_and(|t| t >= limit)
+            {
+                out_of_cpu.store(true, Ordering::Relaxed);
                 return true;
             }
             Instant::now() >= deadline
@@ -182,8 +196,12 @@ impl Planner {
             if cancelled.load(Ordering::Relaxed) {
                 PlanError::Cancelled { stats }
             } else {
+                let which = match self.config.cpu_budget_ms {
+                    Some(ms) if out_of_cpu.load(Ordering::Relaxed) => BudgetLimit::CpuBudgetMs(ms),
+                    _ => BudgetLimit::TimeBudgetMs(self.config.time_budget_ms),
+                };
                 PlanError::BudgetExhausted {
-                    budget: BudgetLimit::TimeBudgetMs(self.config.time_budget_ms),
+                    budget: which,
                     stats,
                     reverse_would_help: None,
                 }

@@ -236,6 +236,11 @@ impl DiffDrive {
     }
 }
 
+/// The smallest turning radius a [`Car`] may have, metres: 1 mm. Below it the arcs' closed
+/// forms and the checker's tolerances no longer agree (a car with `max_steer_rad` = 1.5707963,
+/// R_min = 7e-8 m, planned paths its own check refused), so such a car is refused when loaded.
+pub const MIN_CAR_TURN_RADIUS_M: f64 = 1e-3;
+
 /// A car-like base (bicycle model, reference point at the rear-axle centre). It turns with
 /// radius at least `R_min = L / tan(delta_max)` and can never rotate in place.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -272,6 +277,17 @@ impl Car {
                 "max_steer_rad",
                 self.max_steer_rad.to_string(),
                 "must lie in the open interval (0, pi/2)",
+            ));
+        }
+        let r_min = self.min_turn_radius_m();
+        if r_min.is_nan() || r_min < MIN_CAR_TURN_RADIUS_M {
+            return Err(RobotError::invalid(
+                "max_steer_rad",
+                self.max_steer_rad.to_string(),
+                &format!(
+                    "gives R_min = wheelbase_m / tan(max_steer_rad) = {} m, below the {MIN_CAR_TURN_RADIUS_M} m the planner's numerics carry (MIN_CAR_TURN_RADIUS_M)",
+                    crate::text::number(r_min)
+                ),
             ));
         }
         positive_opt("max_steer_rate_radps", self.max_steer_rate_radps)?;

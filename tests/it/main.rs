@@ -16,6 +16,7 @@ mod check_table;
 mod cli_bad_inputs;
 mod cli_bench;
 mod cli_check;
+mod cli_faults;
 mod cli_plan;
 mod cli_profile;
 mod cli_render;

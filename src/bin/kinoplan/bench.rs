@@ -267,54 +267,87 @@ fn parse_shard(text: &str) -> Result<(usize, usize), CliError> {
     Ok((i, n))
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
 fn opt<T: std::fmt::Display>(v: &Option<T>) -> String {
     v.as_ref().map_or(String::new(), |x| x.to_string())
 }
 
-fn to_csv(rows: &[Row]) -> String {
-    let mut t = String::from(
-        "index,id,status,label,kind,expansions,generated,motion_checks,search_ms,profile_ms,total_ms,length_m,cusps,rotation_rad,duration_s,min_clearance_m,goal_position_error_m\n",
-    );
+/// The results as RFC 4180 CSV (the `csv` crate): a field holding a comma, a quote, CR or LF
+/// is quoted, so every row has the header's columns whatever a problem's id holds.
+fn to_csv(rows: &[Row]) -> Result<String, CliError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record([
+        "index",
+        "id",
+        "status",
+        "label",
+        "kind",
+        "expansions",
+        "generated",
+        "motion_checks",
+        "search_ms",
+        "profile_ms",
+        "total_ms",
+        "length_m",
+        "cusps",
+        "rotation_rad",
+        "duration_s",
+        "min_clearance_m",
+        "goal_position_error_m",
+    ])
+    .map_err(|e| cli_err!("cannot write the CSV: {e}"))?;
     for r in rows {
-        let _ = writeln!(
-            t,
-            "{},{},{},{},{},{},{},{},{:.3},{:.3},{:.3},{},{},{},{},{},{}",
-            r.index,
-            csv_field(&r.id),
-            r.status,
-            csv_field(&opt(&r.label)),
-            csv_field(&opt(&r.kind)),
-            r.expansions,
-            r.generated,
-            r.motion_checks,
-            r.search_ms,
-            r.profile_ms,
-            r.total_ms,
+        w.write_record([
+            r.index.to_string(),
+            r.id.clone(),
+            r.status.to_string(),
+            opt(&r.label),
+            opt(&r.kind),
+            r.expansions.to_string(),
+            r.generated.to_string(),
+            r.motion_checks.to_string(),
+            format!("{:.3}", r.search_ms),
+            format!("{:.3}", r.profile_ms),
+            format!("{:.3}", r.total_ms),
             opt(&r.length_m),
             opt(&r.cusps),
             opt(&r.rotation_rad),
             opt(&r.duration_s),
             opt(&r.min_clearance_m),
             opt(&r.goal_position_error_m),
-        );
+        ])
+        .map_err(|e| cli_err!("cannot write the CSV: {e}"))?;
     }
-    t
+    let bytes = w
+        .into_inner()
+        .map_err(|e| cli_err!("cannot write the CSV: {e}"))?;
+    String::from_utf8(bytes).map_err(|e| cli_err!("cannot write the CSV: {e}"))
 }
 
 fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
 
+/// The wall-time budget of a bench problem when neither `--time-budget-ms` nor the
+/// scenario's `[planner]` sets one: an hour, so that the expansion budget (reproducible on any
+/// machine and under any load) is what stops a search.
+const BENCH_TIME_BUDGET_MS: f64 = 3_600_000.0;
+
+/// The planner settings of a bench problem: as `plan` has them, except that the expansion
+/// budget, not the wall clock, stops a search unless a time budget is asked for.
+fn bench_config(
+    budget: &BudgetArgs,
+    table: &toml::Table,
+    source: &Path,
+) -> Result<PlannerConfig, CliError> {
+    let mut c = budget.config(table, source)?;
+    if budget.time_budget_ms.is_none() && !table.contains_key("time_budget_ms") {
+        c.time_budget_ms = BENCH_TIME_BUDGET_MS;
+    }
+    Ok(c)
+}
+
 fn job_of_scenario(args: &Args, index: usize, id: String, s: Scenario) -> Result<Job, CliError> {
-    let config = args.budget.config(&s.planner, &s.source)?;
+    let config = bench_config(&args.budget, &s.planner, &s.source)?;
     let sources = sources(&s, Some(&s.source));
     let planner = Planner::new(s.robot, s.world, config)
         .map_err(|e| cli_err!("{}: {e}", s.source.display()))?;
@@ -393,7 +426,7 @@ fn panel_jobs(
                 let grid = load_grid(&map_path, p.map_resolution_m, &args.map.limits())
                     .map_err(|e| at(e.into()))?;
                 let robot = load_robot(&robot_path).map_err(|e| at(e.into()))?;
-                let config = args.budget.config(&toml::Table::new(), panel_path)?;
+                let config = bench_config(&args.budget, &toml::Table::new(), panel_path)?;
                 let world = World::from_grid(grid).with_allow_unknown(allow);
                 let pl = Planner::new(robot, world, config).map_err(|e| at(e.into()))?;
                 let pl = Arc::new(args.map.bounded(pl, &map_path).map_err(at)?);
@@ -632,7 +665,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     rows.sort_by_key(|r| r.index);
     let summary = summarize(&rows);
     crate::common::write_stdout(table(&summary, shard).as_bytes())?;
-    let csv_text = csv_out.as_ref().map(|_| to_csv(&rows));
+    let csv_text = csv_out.as_ref().map(|_| to_csv(&rows)).transpose()?;
     let mut json_text = None;
     if json_out.is_some() {
         #[derive(Serialize)]

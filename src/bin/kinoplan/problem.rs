@@ -184,6 +184,10 @@ pub struct BudgetArgs {
     /// Wall-time budget of a search, milliseconds (overrides the planner settings).
     #[arg(long, allow_hyphen_values = true)]
     pub time_budget_ms: Option<f64>,
+    /// CPU-time budget of a search, milliseconds of the planning thread's CPU time (overrides
+    /// the planner settings; not slowed down by a loaded machine).
+    #[arg(long, allow_hyphen_values = true)]
+    pub cpu_budget_ms: Option<f64>,
 }
 
 impl BudgetArgs {
@@ -197,6 +201,9 @@ impl BudgetArgs {
         }
         if let Some(t) = self.time_budget_ms {
             c.time_budget_ms = t;
+        }
+        if let Some(t) = self.cpu_budget_ms {
+            c.cpu_budget_ms = Some(t);
         }
         c.validate()?;
         Ok(c)
