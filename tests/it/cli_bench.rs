@@ -272,3 +272,43 @@ fn bad_usage_exits_2() {
         stderr(&out)
     );
 }
+
+/// Regression (issue 18): an id holding a CR was written unquoted, so a CSV reader saw a
+/// ragged row. The CSV is RFC 4180: every record has the header's columns and the id comes
+/// back whole.
+#[test]
+fn csv_ids_with_cr_comma_and_quote_read_back_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    room(dir.path());
+    let ids = ["a\rb", "c,d", "e\"f", "g\r\nh"];
+    let mut panel = String::from("{\"schema\":\"kinoplan/panel/v1\"}\n");
+    for id in ids {
+        panel.push_str(&format!(
+            "{{\"id\":{},\"map\":\"room.yaml\",\"robot\":{:?},\"start\":[1,1,0],\"goal\":[1.5,1,0]}}\n",
+            serde_json::to_string(id).unwrap(),
+            robot()
+        ));
+    }
+    std::fs::write(dir.path().join("p.jsonl"), panel).unwrap();
+    let out = run(
+        &["bench", "--panel", "p.jsonl", "--csv", "out.csv"],
+        1,
+        dir.path(),
+    );
+    assert!(code(&out) <= 1, "{}", stderr(&out));
+    let text = std::fs::read(dir.path().join("out.csv")).unwrap();
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(false)
+        .from_reader(text.as_slice());
+    let header = reader.headers().unwrap().clone();
+    assert_eq!(&header[1], "id");
+    let got: Vec<String> = reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap_or_else(|e| panic!("a ragged CSV row: {e}"));
+            assert_eq!(r.len(), header.len());
+            r[1].to_string()
+        })
+        .collect();
+    assert_eq!(got, ids);
+}

@@ -434,7 +434,8 @@ fn rows() -> Vec<Row> {
             outputs: vec![("out.json", New), ("out.svg", Old)],
             ..row(
                 "planted_temp_symlinks_are_not_written_through",
-                &format!("{plan} --out out.json; c=$?; rm -f .out.json.*.tmp; exit $c"),
+                // Not `exec`: the shell removes the planted links after the run.
+                "$K plan s.toml --out out.json; c=$?; rm -f .out.json.*.tmp; exit $c",
                 Code(0),
             )
         },

@@ -797,3 +797,47 @@ fn solve_plans_tiny_rotations_at_start_and_goal() {
         }
     }
 }
+
+/// Regression (issue 18): only the wall clock bounded a query, so a verdict depended on the
+/// machine's load. A CPU-time budget stops the search too, and the error names it (not the
+/// wall-clock budget); a budget that is not a positive number is refused by name.
+#[test]
+fn a_cpu_budget_stops_the_search_and_is_named() {
+    let w = world([0.0, 0.0, 40.0, 30.0], vec![rect(18.0, 0.0, 22.0, 26.0)]);
+    let start = Pose2::new(6.0, 8.0, 0.0);
+    let goal = Pose2::new(34.0, 8.0, PI);
+    let config = PlannerConfig {
+        cpu_budget_ms: Some(1e-3),
+        ..PlannerConfig::default()
+    };
+    let planner = Planner::new(robot("compact-car"), w.clone(), config).unwrap();
+    let err = planner
+        .plan(start, goal, tol(), &Budget::default())
+        .unwrap_err();
+    match &err {
+        PlanError::BudgetExhausted { budget, .. } => assert_eq!(
+            *budget,
+            kinoplan::planner::BudgetLimit::CpuBudgetMs(1e-3),
+            "{err}"
+        ),
+        other => panic!("expected budget_exhausted, got {other:?}"),
+    }
+    assert!(err.to_string().contains("cpu_budget_ms = 0.001"), "{err}");
+    // A generous CPU budget lets the same query succeed.
+    let roomy = PlannerConfig {
+        cpu_budget_ms: Some(60_000.0),
+        ..PlannerConfig::default()
+    };
+    Planner::new(robot("compact-car"), w, roomy)
+        .unwrap()
+        .plan(start, goal, tol(), &Budget::default())
+        .unwrap();
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let c = PlannerConfig {
+            cpu_budget_ms: Some(bad),
+            ..PlannerConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("cpu_budget_ms"), "{e}");
+    }
+}
