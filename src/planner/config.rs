@@ -2,6 +2,10 @@
 
 use super::*;
 
+/// The largest `time_budget_ms` and `cpu_budget_ms`, milliseconds: 1e12 (about 31 years).
+/// A larger budget would overflow the clock's deadline arithmetic.
+pub const MAX_BUDGET_MS: f64 = 1e12;
+
 /// Planner settings. Every field has a documented default; a scenario's `[planner]` table
 /// overrides them by name (unknown names are errors).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -130,20 +134,20 @@ impl PlannerConfig {
         if self.max_expansions == 0 {
             return bad("max_expansions", "0".into(), "must be at least 1");
         }
-        if !(self.time_budget_ms.is_finite() && self.time_budget_ms > 0.0) {
+        if !(self.time_budget_ms > 0.0 && self.time_budget_ms <= MAX_BUDGET_MS) {
             return bad(
                 "time_budget_ms",
                 self.time_budget_ms.to_string(),
-                "must be a positive number of milliseconds",
+                "must be a positive number of milliseconds, at most 1e12 (MAX_BUDGET_MS)",
             );
         }
         if let Some(t) = self.cpu_budget_ms
-            && !(t.is_finite() && t > 0.0)
+            && !(t > 0.0 && t <= MAX_BUDGET_MS)
         {
             return bad(
                 "cpu_budget_ms",
                 t.to_string(),
-                "must be a positive number of milliseconds",
+                "must be a positive number of milliseconds, at most 1e12 (MAX_BUDGET_MS)",
             );
         }
         if let Some(s) = self.sample_step_m

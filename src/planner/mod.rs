@@ -79,7 +79,7 @@ mod error;
 mod search;
 pub mod solve;
 
-pub use config::PlannerConfig;
+pub use config::{MAX_BUDGET_MS, PlannerConfig};
 pub use error::{BudgetLimit, ObstacleRef, PlanError, PoseProblem};
 
 use crate::problem::{Budget, GoalTolerance};

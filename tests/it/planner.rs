@@ -832,12 +832,20 @@ fn a_cpu_budget_stops_the_search_and_is_named() {
         .unwrap()
         .plan(start, goal, tol(), &Budget::default())
         .unwrap();
-    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e300] {
         let c = PlannerConfig {
             cpu_budget_ms: Some(bad),
             ..PlannerConfig::default()
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("cpu_budget_ms"), "{e}");
+        // Regression: a finite but huge wall-time budget (1e300 ms) passed validation and then
+        // panicked converting it to a Duration.
+        let c = PlannerConfig {
+            time_budget_ms: bad,
+            ..PlannerConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("time_budget_ms"), "{e}");
     }
 }

@@ -68,7 +68,10 @@ fn every_scenario_file_has_a_golden() {
 fn scenarios_match_their_goldens() {
     for (file, expect) in goldens() {
         let s = load_scenario(&scenario_dir().join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
-        let config = PlannerConfig::from_toml_table(&s.planner).unwrap();
+        let mut config = PlannerConfig::from_toml_table(&s.planner).unwrap();
+        // The goldens are verdicts of the expansion budget, not of the machine's load: under
+        // a loaded machine the 10 s wall clock ran out first (issue 18).
+        config.time_budget_ms = 3_600_000.0;
         let planner = Planner::new(s.robot.clone(), s.world.clone(), config).unwrap();
         let result = planner.plan(s.start, s.goal, s.goal_tolerance, &Budget::default());
         match (result, expect) {
