@@ -2,6 +2,10 @@
 
 use super::*;
 
+/// The largest `time_budget_ms` and `cpu_budget_ms`, milliseconds: 1e12 (about 31 years).
+/// A larger budget would overflow the clock's deadline arithmetic.
+pub const MAX_BUDGET_MS: f64 = 1e12;
+
 /// Planner settings. Every field has a documented default; a scenario's `[planner]` table
 /// overrides them by name (unknown names are errors).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -44,6 +48,11 @@ pub struct PlannerConfig {
     /// Building the [`Planner`] (the collision checker's
     /// distance field) and, in the CLI, the profile and re-check afterwards are not counted.
     pub time_budget_ms: f64,
+    /// CPU-time budget of one [`Planner::plan`] call, milliseconds of the calling thread's CPU
+    /// time ([`crate::problem::thread_cpu_time`]); `None` (the default) = none. Polled with the
+    /// wall-time budget; unlike it, it does not run out faster on a loaded machine. (The
+    /// expansion budget is the fully reproducible one.)
+    pub cpu_budget_ms: Option<f64>,
     /// Try analytic expansions (a Dubins / Reeds-Shepp or rotate-straight-rotate shot to the
     /// exact goal). Default true.
     pub analytic_expansion: bool,
@@ -70,6 +79,7 @@ impl Default for PlannerConfig {
             max_gear_changes: None,
             max_expansions: 200_000,
             time_budget_ms: 10_000.0,
+            cpu_budget_ms: None,
             analytic_expansion: true,
             accept_first_solution: true,
             sample_step_m: None,
@@ -124,11 +134,20 @@ impl PlannerConfig {
         if self.max_expansions == 0 {
             return bad("max_expansions", "0".into(), "must be at least 1");
         }
-        if !(self.time_budget_ms.is_finite() && self.time_budget_ms > 0.0) {
+        if !(self.time_budget_ms > 0.0 && self.time_budget_ms <= MAX_BUDGET_MS) {
             return bad(
                 "time_budget_ms",
                 self.time_budget_ms.to_string(),
-                "must be a positive number of milliseconds",
+                "must be a positive number of milliseconds, at most 1e12 (MAX_BUDGET_MS)",
+            );
+        }
+        if let Some(t) = self.cpu_budget_ms
+            && !(t > 0.0 && t <= MAX_BUDGET_MS)
+        {
+            return bad(
+                "cpu_budget_ms",
+                t.to_string(),
+                "must be a positive number of milliseconds, at most 1e12 (MAX_BUDGET_MS)",
             );
         }
         if let Some(s) = self.sample_step_m

@@ -171,14 +171,17 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
         (Some(_), Some(t)) => Some(args.commands.csv(t, &scenario.robot)?),
         _ => None,
     };
-    // The record, its picture and its commands land together or not at all.
-    let mut outputs: Vec<(&Output, &[u8])> = vec![(&output, text.as_bytes())];
+    // The record is the commit point: its picture and commands are renamed into place first,
+    // the record last, so a new record always has its new picture and commands beside it
+    // (README, "Outputs").
+    let mut outputs: Vec<(&Output, &[u8])> = Vec::new();
     if let (Some(o), Some(svg)) = (&svg_output, &svg) {
         outputs.push((o, svg.as_bytes()));
     }
     if let (Some(o), Some(c)) = (&commands_output, &commands) {
         outputs.push((o, c.as_bytes()));
     }
+    outputs.push((&output, text.as_bytes()));
     crate::common::write_together(&outputs)?;
     if let Some(f) = &record.failure {
         eprintln!(

@@ -111,7 +111,7 @@ pub fn run(args: Args) -> Result<ExitCode, CliError> {
     s.push('\n');
     if let Some(out) = &commands_out {
         let csv = args.commands.csv(&trajectory, &robot)?;
-        crate::common::write_together(&[(&output, s.as_bytes()), (out, csv.as_bytes())])?;
+        crate::common::write_together(&[(out, csv.as_bytes()), (&output, s.as_bytes())])?;
     } else {
         output.write(s.as_bytes())?;
     }
