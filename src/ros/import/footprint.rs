@@ -41,32 +41,26 @@ pub(super) fn footprint(
             }
         }
         FootprintSource::Radius(r) => {
-            if axle != [0.0, 0.0] {
-                let v = circle_points([0.0, 0.0], *r)
-                    .into_iter()
-                    .map(shift)
-                    .collect();
-                let fp = Footprint::polygon(v).map_err(|e| {
-                    ImportError::new(
-                        "--footprint-radius-m",
-                        "radius",
-                        &format!("{r:?}"),
-                        &e.to_string(),
-                    )
-                })?;
-                return Ok((
-                    fp,
-                    format!("--footprint-radius-m {r:?} about `{base}` (circumscribed 16-gon)"),
-                ));
-            }
-            let fp = Footprint::circle(*r).map_err(|e| {
+            let bad_radius = |e: crate::robot::RobotError| {
                 ImportError::new(
                     "--footprint-radius-m",
                     "radius",
                     &format!("{r:?}"),
                     &e.to_string(),
                 )
-            })?;
+            };
+            if axle != [0.0, 0.0] {
+                let v = circle_points([0.0, 0.0], *r)
+                    .into_iter()
+                    .map(shift)
+                    .collect();
+                let fp = Footprint::polygon(v).map_err(bad_radius)?;
+                return Ok((
+                    fp,
+                    format!("--footprint-radius-m {r:?} about `{base}` (circumscribed 16-gon)"),
+                ));
+            }
+            let fp = Footprint::circle(*r).map_err(bad_radius)?;
             Ok((fp, format!("--footprint-radius-m {r:?}")))
         }
         FootprintSource::UrdfLink(link) => {
